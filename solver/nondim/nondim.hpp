@@ -1,0 +1,74 @@
+// Non-dimensional parameters of the flapping/plunging-wing FSI problem (DESIGN.md, "Physics").
+// The one implementation shared by the engine (design, a-priori estimates) and the solver (result files).
+#pragma once
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fsidoe::nondim {
+
+// Thrown when a parameter set is incomplete, over-determined or out of its physical range.
+// `parameter` names the offending input, so callers can point at it (a JSON path, a CLI flag).
+class ParameterError : public std::runtime_error {
+ public:
+  ParameterError(std::string parameter, const std::string& message)
+      : std::runtime_error(parameter + ": " + message), parameter_(std::move(parameter)) {}
+  const std::string& parameter() const { return parameter_; }
+
+ private:
+  std::string parameter_;
+};
+
+// One physical input of a case, given either directly or through one of its alternatives
+// (St or k, Pi1 or E_star): exactly one name of a group must be given.
+struct ParameterGroup {
+  std::vector<std::string> names;
+};
+
+// Inputs of a case, by name ("Re", "St", ...), as they appear in campaign and point files.
+using ParameterValues = std::map<std::string, double>;
+
+// The cases the solver knows, and the parameter groups each one takes.
+std::vector<std::string> known_cases();
+std::vector<ParameterGroup> case_parameters(const std::string& case_name);
+bool is_case_parameter(const std::string& case_name, const std::string& name);
+
+// Geometry of the 2D plunging airfoil (lengths in chords): a rigid leading-edge part of
+// `rigid_fraction` followed by the elastic plate, clamped at its junction with the rigid part.
+struct PlungingAirfoilGeometry {
+  double rigid_fraction = 0.1;
+  double elastic_length() const { return 1.0 - rigid_fraction; }
+};
+
+// Every scaling parameter of DESIGN.md, with ρ_f, U_ref, c_m as basis.
+struct Scaling {
+  double Re = 0, St = 0, k = 0, rho_star = 0, h_s_star = 0, h_a_star = 0, nu = 0, E_star = 0;
+  double Pi0 = 0;           // effective inertia ρ* h_s* (k/π)²
+  double Pi1 = 0;           // effective stiffness E* h_s*³ / (12 (1−ν²)), plate in cylindrical bending
+  double f_n_over_f = 0;    // first natural frequency (cantilever, in vacuo) over the motion frequency
+  double gamma_fsi = 0;     // (St k / Π0)(St k / Π1)
+  double gamma_thrust = 0;  // St k / (Π0 ((f_n/f)² − 1)); negative above the first resonance
+  double N_ei = 0;          // elastoinertial number ρ_f h_s h_a f² c³ / (E h_s³)
+};
+
+// Resolves the alternatives of each group (St <-> k via h_a*, Pi1 <-> E_star via h_s*, nu) and computes
+// every scaling parameter. Throws ParameterError naming the parameter that is missing, doubled or invalid.
+Scaling plunging_airfoil(const ParameterValues& given, const PlungingAirfoilGeometry& geometry = {});
+
+// Dispatch on the case name; throws ParameterError("case", ...) for an unknown case.
+Scaling compute(const std::string& case_name, const ParameterValues& given);
+
+// All values of `s` by the names used in result files and design listings.
+std::map<std::string, double> to_map(const Scaling& s);
+
+// Published a-priori thrust law of the reference study: <C_T> ≈ 10^2.26 · Π1 · St · γ_thrust^1.28.
+// Empty where γ_thrust ≤ 0 (above resonance the law does not apply).
+std::optional<double> apriori_thrust(const Scaling& s);
+
+// First root of cos(kL) cosh(kL) = −1 (clamped-free beam).
+constexpr double kCantileverFirstRoot = 1.8751040687119611;
+
+}  // namespace fsidoe::nondim
