@@ -1,0 +1,69 @@
+// Implicit time integration of M a + f_int(q) = f_ext: generalized-α (Chung & Hulbert, J. Appl. Mech.
+// 60, 1993), with Newmark's average-acceleration rule as the special case α_m = α_f = 0, β = ¼, γ = ½.
+// Newton iterations for nonlinear models; one factorization for linear ones.
+#pragma once
+
+#include <Eigen/SparseCholesky>
+#include <iosfwd>
+#include <stdexcept>
+
+#include "structure/structural_model.hpp"
+
+namespace fsidoe::structure {
+
+enum class Scheme { newmark, generalized_alpha };
+
+struct IntegratorOptions {
+  Scheme scheme = Scheme::newmark;
+  double rho_inf = 0.8;             // spectral radius at infinite frequency (generalized-α only)
+  double newton_tolerance = 1e-11;  // on the increment, relative to 1 + ‖q‖∞
+  int newton_max_iterations = 30;
+};
+
+struct StructuralState {
+  double t = 0;
+  Eigen::VectorXd q, v, a;
+};
+
+// Thrown when Newton's method fails or the solution is not finite.
+class IntegrationError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class TimeIntegrator {
+ public:
+  // `model` must outlive the integrator.
+  TimeIntegrator(const StructuralModel& model, const IntegratorOptions& options, double dt);
+
+  // Initial state with q, v; the acceleration from M a = f_ext − f_int(q).
+  void initialize(double t, const Eigen::VectorXd& q, const Eigen::VectorXd& v, const Eigen::VectorXd& f_ext);
+
+  // The state at time() + dt under the external load `f_ext` (at that time), from the accepted state:
+  // no state changes, so a coupling iteration may call it as often as it needs.
+  const StructuralState& solve(const Eigen::VectorXd& f_ext);
+  // Accepts the last solve().
+  void advance();
+
+  const StructuralState& state() const { return state_; }
+  const StructuralState& trial() const { return trial_; }
+  double dt() const { return dt_; }
+  double kinetic_energy(const StructuralState& s) const { return 0.5 * s.v.dot(model_.mass() * s.v); }
+
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+ private:
+  void factorize(const SparseMatrix& effective);
+
+  const StructuralModel& model_;
+  IntegratorOptions options_;
+  double dt_, alpha_m_, alpha_f_, beta_, gamma_;
+  StructuralState state_, trial_;
+  Eigen::VectorXd f_ext_, f_int_;  // at the accepted state
+  Eigen::VectorXd trial_f_ext_, trial_f_int_;
+  Eigen::SimplicialLDLT<SparseMatrix> solver_;
+  bool pattern_analyzed_ = false;
+};
+
+}  // namespace fsidoe::structure

@@ -1,0 +1,86 @@
+// Co-rotational beam: consistency with the linear beam, the elastica, and its Jacobians.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "structure/corotational_beam.hpp"
+#include "structure/linear_beam.hpp"
+#include "structure/static_solver.hpp"
+
+namespace fsidoe::structure {
+namespace {
+
+BeamSection slender(int elements) {
+  BeamSection s;
+  s.length = 1.0;
+  s.bending_stiffness = 1.0;
+  s.axial_stiffness = 12.0 / (1e-3 * 1e-3);  // h/L = 1e-3: practically inextensible
+  s.mass_per_length = 1.0;
+  s.elements = elements;
+  return s;
+}
+
+TEST(CorotationalBeam, MatchesTheLinearBeamAtSmallLoads) {
+  const BeamSection s = slender(20);
+  const LinearBeam linear(s);
+  const CorotationalBeam corotational(s);
+  const double P = 1e-4;  // P L² / EI
+  const Eigen::VectorXd ul = solve_static(linear, linear.uniform_transverse_load(P));
+  const Eigen::VectorXd uc = solve_static(corotational, corotational.uniform_transverse_load(P));
+  for (double X : {0.25, 0.5, 0.77, 1.0}) {
+    const double wl = linear.point_displacement(X, ul).y();
+    EXPECT_NEAR(corotational.point_displacement(X, uc).y() / wl, 1.0, 1e-4) << "X = " << X;
+  }
+}
+
+// Bisshopp & Drucker (Q. Appl. Math. 3, 1945): cantilever under a tip load of fixed direction,
+// P L² / EI = 1: vertical tip deflection 0.3017 L, horizontal tip displacement 0.0566 L.
+TEST(CorotationalBeam, ReproducesTheElasticaUnderALargeTipLoad) {
+  const BeamSection s = slender(20);
+  const CorotationalBeam beam(s);
+  const Eigen::VectorXd u = solve_static(beam, beam.tip_load({0.0, 1.0}));
+  const Eigen::Vector2d tip = beam.point_displacement(1.0, u);
+  EXPECT_NEAR(tip.y(), 0.3017, 5e-4);
+  EXPECT_NEAR(-tip.x(), 0.0566, 5e-4);
+  // The linear beam overestimates it (L³ P / 3 EI = 0.333) and does not shorten.
+  const LinearBeam linear(s);
+  EXPECT_GT(linear.point_displacement(1.0, solve_static(linear, linear.tip_load({0.0, 1.0}))).y(), 0.33);
+}
+
+TEST(CorotationalBeam, PointJacobianMatchesFiniteDifferences) {
+  const BeamSection s = slender(5);
+  const CorotationalBeam beam(s);
+  const Eigen::VectorXd u = solve_static(beam, beam.tip_load({0.0, 2.0}));
+  for (double X : {0.1, 0.33, 0.5, 0.93}) {
+    const PointJacobian J = beam.point_jacobian(X, u);
+    for (std::size_t j = 0; j < J.dofs.size(); ++j) {
+      if (J.dofs[j] < 0) continue;
+      Eigen::VectorXd up = u, um = u;
+      const double eps = 1e-6;
+      up[J.dofs[j]] += eps;
+      um[J.dofs[j]] -= eps;
+      const Eigen::Vector2d fd =
+          (beam.point_displacement(X, up) - beam.point_displacement(X, um)) / (2 * eps);
+      EXPECT_NEAR((fd - J.values.col(j)).norm(), 0.0, 1e-8) << "X = " << X << ", dof " << J.dofs[j];
+    }
+  }
+}
+
+TEST(CorotationalBeam, TangentStiffnessMatchesFiniteDifferencesOfTheInternalForce) {
+  const BeamSection s = slender(4);
+  const CorotationalBeam beam(s);
+  const Eigen::VectorXd u = solve_static(beam, beam.tip_load({-0.5, 2.0}));
+  const Eigen::MatrixXd K(beam.tangent_stiffness(u));
+  const double scale = K.cwiseAbs().maxCoeff();
+  for (int j = 0; j < beam.dofs(); ++j) {
+    Eigen::VectorXd up = u, um = u;
+    const double eps = 1e-7;
+    up[j] += eps;
+    um[j] -= eps;
+    const Eigen::VectorXd fd = (beam.internal_force(up) - beam.internal_force(um)) / (2 * eps);
+    EXPECT_LT((fd - K.col(j)).cwiseAbs().maxCoeff() / scale, 1e-6) << "column " << j;
+  }
+}
+
+}  // namespace
+}  // namespace fsidoe::structure
