@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "structure/corotational_beam.hpp"
+#include "structure/interface_map.hpp"
 #include "structure/linear_beam.hpp"
 #include "structure/static_solver.hpp"
 
@@ -80,6 +81,34 @@ TEST(CorotationalBeam, TangentStiffnessMatchesFiniteDifferencesOfTheInternalForc
     const Eigen::VectorXd fd = (beam.internal_force(up) - beam.internal_force(um)) / (2 * eps);
     EXPECT_LT((fd - K.col(j)).cwiseAbs().maxCoeff() / scale, 1e-6) << "column " << j;
   }
+}
+
+}  // namespace
+}  // namespace fsidoe::structure
+
+namespace fsidoe::structure {
+namespace {
+
+TEST(InterfaceMap, LoadTransferConservesVirtualWork) {
+  BeamSection s;
+  s.x_root = 0.1;
+  s.length = 0.9;
+  s.axial_stiffness = 1e4;
+  s.elements = 7;
+  const CorotationalBeam beam(s);
+  const Eigen::VectorXd q = solve_static(beam, beam.tip_load({0.0, 3.0}));
+  std::vector<double> points;
+  for (int i = 0; i <= 18; ++i) points.push_back(0.1 + 0.05 * i);
+  const InterfaceMap map(beam, points);
+  const Eigen::VectorXd forces = Eigen::VectorXd::LinSpaced(2 * map.points(), -1.0, 2.0);
+  const Eigen::VectorXd dq = Eigen::VectorXd::LinSpaced(beam.dofs(), 0.3, -0.2);
+  // Fᵀ (J δq) = (Jᵀ F)ᵀ δq, with J δq the velocities of the points for q̇ = δq.
+  EXPECT_NEAR(forces.dot(map.velocities(q, dq)), map.load(q, forces).dot(dq), 1e-12);
+  // A force at a node of the linear beam lands on that node's transverse DOF only.
+  const LinearBeam linear(s);
+  const InterfaceMap at_tip(linear, {1.0});
+  EXPECT_EQ(at_tip.load(Eigen::VectorXd::Zero(linear.dofs()), Eigen::Vector2d(5.0, 2.0)),
+            linear.tip_load({0.0, 2.0}));
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+#include "structure/interface_map.hpp"
+
+#include <stdexcept>
+
+namespace fsidoe::structure {
+
+InterfaceMap::InterfaceMap(const StructuralModel& model, std::vector<double> points)
+    : model_(model), points_(std::move(points)) {
+  const BeamSection& s = model.section();
+  for (double X : points_)
+    if (X < s.x_root - 1e-12 || X > s.x_root + s.length + 1e-12)
+      throw std::invalid_argument("interface point outside the beam");
+}
+
+Eigen::VectorXd InterfaceMap::displacements(const Eigen::VectorXd& q) const {
+  Eigen::VectorXd d(2 * points());
+  for (int i = 0; i < points(); ++i) d.segment<2>(2 * i) = model_.point_displacement(points_[i], q);
+  return d;
+}
+
+Eigen::VectorXd InterfaceMap::velocities(const Eigen::VectorXd& q, const Eigen::VectorXd& v) const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(2 * points());
+  for (int i = 0; i < points(); ++i) {
+    const PointJacobian J = model_.point_jacobian(points_[i], q);
+    for (std::size_t j = 0; j < J.dofs.size(); ++j)
+      if (J.dofs[j] >= 0) d.segment<2>(2 * i) += J.values.col(j) * v[J.dofs[j]];
+  }
+  return d;
+}
+
+Eigen::VectorXd InterfaceMap::load(const Eigen::VectorXd& q, const Eigen::VectorXd& forces) const {
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(model_.dofs());
+  for (int i = 0; i < points(); ++i) {
+    const PointJacobian J = model_.point_jacobian(points_[i], q);
+    const Eigen::Vector2d F = forces.segment<2>(2 * i);
+    for (std::size_t j = 0; j < J.dofs.size(); ++j)
+      if (J.dofs[j] >= 0) f[J.dofs[j]] += J.values.col(j).dot(F);
+  }
+  return f;
+}
+
+}  // namespace fsidoe::structure
