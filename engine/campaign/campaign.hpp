@@ -1,0 +1,102 @@
+// The campaign model: what a campaign JSON file says, validated field by field before anything happens.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fsidoe::campaign {
+
+enum class Scale { linear, log };
+
+struct Variable {
+  std::string name;
+  double min = 0, max = 0;
+  Scale scale = Scale::linear;
+
+  // Scaled coordinate (log10 for log-scaled variables) and back.
+  double to_scaled(double physical) const;
+  double to_physical(double scaled) const;
+  double scaled_min() const { return to_scaled(min); }
+  double scaled_max() const { return to_scaled(max); }
+};
+
+// Σ coefficient · scaled(parameter) within [min, max]; parameters other than design variables
+// (fixed or derived ones such as Pi1 or gamma_thrust) enter as log10 of their value.
+struct Constraint {
+  std::vector<std::pair<std::string, double>> coefficients;
+  std::optional<double> min, max;
+};
+
+struct Design {
+  std::string method = "fccd";
+  int training_points = 0;
+  int test_points = 0;
+  unsigned seed = 1;
+  std::vector<std::vector<std::pair<std::string, double>>> explicit_tests;  // physical values by variable
+};
+
+struct Solver {
+  nlohmann::json fluid, structure, coupling, time;  // passed to the solver's point file as they are
+  int ranks = 1;
+  double timeout_s = 900;
+};
+
+struct Executor {
+  std::string backend = "local";
+  int slots = 1;
+  int retries = 1;
+  double kill_grace_s = 10;  // between SIGTERM (checkpoint and stop) and SIGKILL
+};
+
+struct Surrogates {
+  std::vector<std::string> members;
+  std::string weighting = "pws";
+  std::optional<int> best;
+};
+
+struct Campaign {
+  std::string name;
+  std::string case_name;
+  std::vector<std::pair<std::string, double>> fixed;
+  std::vector<Variable> variables;
+  std::vector<Constraint> constraints;
+  Design design;
+  Solver solver;
+  std::vector<std::string> objectives;
+  Surrogates surrogates;
+  Executor executor;
+  nlohmann::json normalized;  // the whole campaign with every default filled in: compared on re-runs
+};
+
+// One validation failure: a JSON pointer into the campaign and what was expected there.
+struct Issue {
+  std::string path;
+  std::string message;
+  std::string to_string() const { return (path.empty() ? "/" : path) + ": " + message; }
+};
+
+class ValidationError : public std::runtime_error {
+ public:
+  explicit ValidationError(std::vector<Issue> issues);
+  ValidationError(std::string path, std::string message)
+      : ValidationError(std::vector<Issue>{{std::move(path), std::move(message)}}) {}
+  const std::vector<Issue>& issues() const { return issues_; }
+
+ private:
+  std::vector<Issue> issues_;
+};
+
+// Validates and builds a campaign; throws ValidationError listing every problem found.
+Campaign parse(const nlohmann::json& document);
+
+// Reads and parses a file; malformed JSON is reported with its line and column.
+Campaign load(const std::string& path);
+
+// The objectives the solver reports and the surrogate members the library offers.
+const std::vector<std::string>& known_objectives();
+const std::vector<std::string>& known_members();
+
+}  // namespace fsidoe::campaign

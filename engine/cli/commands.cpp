@@ -1,0 +1,384 @@
+#include "cli/commands.hpp"
+
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "campaign/campaign.hpp"
+#include "cli/progress.hpp"
+#include "doe/design.hpp"
+#include "executors/local/local_executor.hpp"
+#include "nondim/nondim.hpp"
+#include "scheduler/scheduler.hpp"
+#include "store/store.hpp"
+
+namespace fsidoe::cli {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+void print_validation_error(const std::string& file, const campaign::ValidationError& e) {
+  for (const auto& issue : e.issues()) std::cerr << "error: " << file << ": " << issue.to_string() << "\n";
+}
+
+std::string format_number(double value) {
+  std::ostringstream s;
+  s << std::setprecision(6) << value;
+  return s.str();
+}
+
+std::string csv_field(const json& value) {
+  if (value.is_null()) return "";
+  if (value.is_number()) {
+    std::ostringstream s;
+    s << std::setprecision(17) << value.get<double>();
+    return s.str();
+  }
+  std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+// A CSV row keeps its columns in order: fixed columns first, then each group's entries not yet taken.
+using CsvRow = std::vector<std::pair<std::string, json>>;
+
+CsvRow flatten(const json& head, std::initializer_list<const json*> groups) {
+  CsvRow row;
+  std::set<std::string> taken;
+  for (const auto& [key, value] : head.items())
+    if (taken.insert(key).second) row.emplace_back(key, value);
+  for (const json* group : groups)
+    if (group->is_object())
+      for (const auto& [key, value] : group->items())
+        if (taken.insert(key).second) row.emplace_back(key, value);
+  return row;
+}
+
+// Prints rows with the union of their columns, in first-seen order.
+void print_csv(const std::vector<CsvRow>& rows) {
+  std::vector<std::string> columns;
+  std::set<std::string> seen;
+  for (const auto& row : rows)
+    for (const auto& entry : row)
+      if (seen.insert(entry.first).second) columns.push_back(entry.first);
+  for (size_t i = 0; i < columns.size(); ++i) std::cout << (i ? "," : "") << columns[i];
+  std::cout << "\n";
+  for (const auto& row : rows) {
+    for (size_t i = 0; i < columns.size(); ++i) {
+      json value;
+      for (const auto& [key, v] : row)
+        if (key == columns[i]) value = v;
+      std::cout << (i ? "," : "") << csv_field(value);
+    }
+    std::cout << "\n";
+  }
+}
+
+std::optional<store::Store> open_existing_store(const std::string& db) {
+  if (!fs::exists(db)) {
+    std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
+    return std::nullopt;
+  }
+  return std::optional<store::Store>(std::in_place, db);
+}
+
+std::optional<store::CampaignRow> find_campaign(store::Store& store, const std::string& name) {
+  if (name.empty()) {
+    auto all = store.campaigns();
+    if (all.size() == 1) return all.front();
+    std::cerr << "error: the store holds " << all.size() << " campaigns: name one\n";
+    return std::nullopt;
+  }
+  auto row = store.find_campaign(name);
+  if (!row) std::cerr << "error: no campaign \"" << name << "\" in " << store.path() << "\n";
+  return row;
+}
+
+std::vector<std::string> solver_command(const std::string& requested) {
+  std::string solver = requested;
+  if (solver.empty()) {
+    if (const char* env = std::getenv("FSIDOE_SOLVER")) solver = env;
+  }
+  if (solver.empty()) solver = (fs::read_symlink("/proc/self/exe").parent_path() / "fsi-solve").string();
+  return {fs::absolute(solver).string()};
+}
+
+// One runner per campaign and store: an exclusive lock that dies with its holder, even under kill -9.
+class RunLock {
+ public:
+  explicit RunLock(const fs::path& path) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0 || ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      if (fd_ >= 0) ::close(fd_);
+      fd_ = -1;
+    }
+  }
+  ~RunLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  bool held() const { return fd_ >= 0; }
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
+int run(const RunOptions& options) {
+  campaign::Campaign campaign;
+  std::vector<doe::DesignPoint> design;
+  try {
+    campaign = campaign::load(options.campaign_file);
+    design = doe::build(campaign);
+  } catch (const campaign::ValidationError& e) {
+    print_validation_error(options.campaign_file, e);
+    return 2;
+  }
+  const auto solver = solver_command(options.solver);
+  if (::access(solver.front().c_str(), X_OK) != 0) {
+    std::cerr << "error: solver " << solver.front()
+              << " is not an executable file (build it, or give --solver)\n";
+    return 2;
+  }
+  try {
+    store::Store store(options.db);
+    const fs::path runs = fs::absolute(options.db).parent_path() / "runs";
+    fs::create_directories(runs / campaign.name);
+    RunLock lock(runs / campaign.name / ".lock");
+    if (!lock.held()) {
+      std::cerr << "error: campaign \"" << campaign.name << "\" is being run by another fsidoe on "
+                << options.db << "\n";
+      return 1;
+    }
+    const auto row = store.register_campaign(campaign, design);
+    if (row.state == "cancelled") {
+      std::cerr << "campaign \"" << campaign.name << "\" was cancelled; `fsidoe retry " << campaign.name
+                << "` makes its points pending again\n";
+    }
+    executors::LocalExecutor executor;
+    scheduler::Options scheduler_options;
+    scheduler_options.runs_directory = runs;
+    scheduler_options.solver = solver;
+    Progress progress(campaign, store.counts(row.id), ::isatty(STDOUT_FILENO) != 0);
+    scheduler::Scheduler scheduler(store, campaign, row, executor, scheduler_options, progress.observer());
+    const auto counts = scheduler.run();
+    progress.finish(counts);
+    std::cout << "store: " << fs::absolute(options.db).string()
+              << "  point files: " << (runs / campaign.name).string() << "\n";
+    return counts.done == counts.total() ? 0 : 1;
+  } catch (const store::CampaignChanged& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int design(const std::string& campaign_file, const std::string& format) {
+  campaign::Campaign campaign;
+  std::vector<doe::DesignPoint> points;
+  try {
+    campaign = campaign::load(campaign_file);
+    points = doe::build(campaign);
+  } catch (const campaign::ValidationError& e) {
+    print_validation_error(campaign_file, e);
+    return 2;
+  }
+  std::vector<json> rows;
+  for (const auto& p : points) {
+    const auto scaling = nondim::compute(campaign.case_name, p.physical);
+    json scaled = json::object();
+    for (size_t j = 0; j < campaign.variables.size(); ++j) scaled[campaign.variables[j].name] = p.scaled[j];
+    json row = {
+        {"id", p.id},       {"role", doe::to_string(p.role)}, {"origin", p.origin},
+        {"scaled", scaled}, {"physical", json(p.physical)},   {"nondim", json(nondim::to_map(scaling))}};
+    if (auto ct = nondim::apriori_thrust(scaling)) row["apriori"] = {{"thrust", *ct}};
+    rows.push_back(row);
+  }
+  if (format == "json") {
+    std::cout << json{{"campaign", campaign.name}, {"points", rows}}.dump(2) << "\n";
+    return 0;
+  }
+  if (format == "csv") {
+    std::vector<CsvRow> flat;
+    for (const auto& r : rows) {
+      json scaled = json::object();
+      for (const auto& [name, value] : r["scaled"].items()) scaled["scaled_" + name] = value;
+      json apriori = {{"apriori_thrust", r.contains("apriori") ? r["apriori"]["thrust"] : json()}};
+      CsvRow row = {{"id", r["id"]}, {"role", r["role"]}, {"origin", r["origin"]}};
+      for (auto& entry : flatten(scaled, {&r["physical"], &r["nondim"], &apriori})) row.push_back(entry);
+      flat.push_back(row);
+    }
+    print_csv(flat);
+    return 0;
+  }
+  std::cout << campaign.name << ": " << points.size() << " points (case " << campaign.case_name << ")\n";
+  std::cout << std::left << std::setw(7) << "id" << std::setw(6) << "role" << std::setw(9) << "origin";
+  for (const auto& v : campaign.variables) std::cout << std::setw(12) << v.name;
+  std::cout << std::setw(12) << "Pi1" << std::setw(12) << "gamma_fsi" << std::setw(13) << "gamma_thrust"
+            << "apriori C_T\n";
+  for (const auto& r : rows) {
+    std::cout << std::setw(7) << r["id"].get<std::string>() << std::setw(6) << r["role"].get<std::string>()
+              << std::setw(9) << r["origin"].get<std::string>();
+    for (const auto& v : campaign.variables)
+      std::cout << std::setw(12) << format_number(r["physical"][v.name]);
+    std::cout << std::setw(12) << format_number(r["nondim"]["Pi1"]) << std::setw(12)
+              << format_number(r["nondim"]["gamma_fsi"]) << std::setw(13)
+              << format_number(r["nondim"]["gamma_thrust"])
+              << (r.contains("apriori") ? format_number(r["apriori"]["thrust"]) : "-") << "\n";
+  }
+  return 0;
+}
+
+int status(const std::string& db, const std::string& name, bool as_json) {
+  try {
+    auto store = open_existing_store(db);
+    if (!store) return 2;
+    json out = json::array();
+    for (const auto& c : store->campaigns()) {
+      if (!name.empty() && c.name != name) continue;
+      const auto n = store->counts(c.id);
+      json running = json::array();
+      for (const auto& [point, attempt] : store->running_attempts(c.id))
+        running.push_back({{"id", point.label}, {"attempt", attempt.number}, {"progress", attempt.progress}});
+      out.push_back({{"campaign", c.name},
+                     {"state", c.state},
+                     {"total", n.total()},
+                     {"pending", n.pending},
+                     {"running", n.running},
+                     {"done", n.done},
+                     {"failed", n.failed},
+                     {"timeout", n.timeout},
+                     {"cancelled", n.cancelled},
+                     {"running_points", running}});
+    }
+    if (!name.empty() && out.empty()) {
+      std::cerr << "error: no campaign \"" << name << "\" in " << db << "\n";
+      return 2;
+    }
+    if (as_json) {
+      std::cout << json{{"campaigns", out}}.dump(2) << "\n";
+      return 0;
+    }
+    for (const auto& c : out) {
+      std::cout << c["campaign"].get<std::string>() << " (" << c["state"].get<std::string>()
+                << "): " << c["done"] << "/" << c["total"] << " done, " << c["running"] << " running, "
+                << c["pending"] << " pending, " << c["failed"] << " failed, " << c["timeout"] << " timeout, "
+                << c["cancelled"] << " cancelled\n";
+      for (const auto& r : c["running_points"]) {
+        std::cout << "  " << r["id"].get<std::string>() << " attempt " << r["attempt"];
+        if (r["progress"].contains("step"))
+          std::cout << ": step " << r["progress"]["step"] << "/" << r["progress"].value("steps", 0);
+        std::cout << "\n";
+      }
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int cancel(const std::string& db, const std::string& name) {
+  try {
+    auto store = open_existing_store(db);
+    if (!store) return 2;
+    auto row = find_campaign(*store, name);
+    if (!row) return 2;
+    const int cancelled = store->cancel(row->id);
+    // A running `fsidoe run` stops its solvers within a second; without one, stop them here.
+    const fs::path runs = fs::absolute(db).parent_path() / "runs" / row->name;
+    RunLock lock(runs / ".lock");
+    int stopped = 0;
+    if (lock.held()) {
+      executors::LocalExecutor executor;
+      for (const auto& [point, attempt] : store->running_attempts(row->id)) {
+        if (auto job = executor.adopt({runs / point.label, attempt.number})) {
+          executor.terminate(*job);
+          ++stopped;
+        }
+      }
+    }
+    std::cout << "cancelled " << row->name << ": " << cancelled << " pending points cancelled"
+              << (lock.held() ? ", " + std::to_string(stopped) + " running solvers sent SIGTERM"
+                              : "; the running fsidoe stops the running points")
+              << "\n";
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int retry(const std::string& db, const std::string& name, const std::vector<std::string>& points) {
+  try {
+    auto store = open_existing_store(db);
+    if (!store) return 2;
+    auto row = find_campaign(*store, name);
+    if (!row) return 2;
+    const int changed = store->retry(row->id, points);
+    std::cout << row->name << ": " << changed
+              << " points pending again; `fsidoe run` runs them (a running one "
+              << "picks them up)\n";
+    return 0;
+  } catch (const store::SqliteError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int export_results(const std::string& db, const std::string& name, const std::string& format) {
+  try {
+    auto store = open_existing_store(db);
+    if (!store) return 2;
+    auto row = find_campaign(*store, name);
+    if (!row) return 2;
+    std::vector<json> points;
+    for (const auto& p : store->points(row->id)) {
+      const auto result = store->result(p.id);
+      points.push_back({{"id", p.label},
+                        {"role", p.role},
+                        {"state", store::to_string(p.state)},
+                        {"attempts", p.attempts},
+                        {"physical", p.physical},
+                        {"objectives", result ? result->objectives : json::object()},
+                        {"nondim", result ? result->nondim : p.nondim},
+                        {"wall_s", result ? json(result->wall_s) : json()}});
+    }
+    if (format == "json") {
+      std::cout << json{{"campaign", row->name}, {"points", points}}.dump(2) << "\n";
+      return 0;
+    }
+    std::vector<CsvRow> flat;
+    for (const auto& p : points) {
+      CsvRow row = {{"id", p["id"]}, {"role", p["role"]}, {"state", p["state"]}, {"attempts", p["attempts"]}};
+      const json wall = {{"wall_s", p["wall_s"]}};
+      for (auto& entry : flatten(p["physical"], {&p["objectives"], &p["nondim"], &wall}))
+        row.push_back(entry);
+      flat.push_back(row);
+    }
+    print_csv(flat);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace fsidoe::cli

@@ -1,0 +1,23 @@
+// The `fsidoe` subcommands. Each returns the process exit code: 0 success, 1 the work did not complete
+// (points failed, campaign cancelled), 2 invalid input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fsidoe::cli {
+
+struct RunOptions {
+  std::string campaign_file;
+  std::string db = "fsidoe.db";
+  std::string solver;  // empty: fsi-solve beside fsidoe (or $FSIDOE_SOLVER)
+};
+int run(const RunOptions& options);
+
+int design(const std::string& campaign_file, const std::string& format);
+int status(const std::string& db, const std::string& campaign, bool json);
+int cancel(const std::string& db, const std::string& campaign);
+int retry(const std::string& db, const std::string& campaign, const std::vector<std::string>& points);
+int export_results(const std::string& db, const std::string& campaign, const std::string& format);
+
+}  // namespace fsidoe::cli

@@ -1,0 +1,69 @@
+// fsidoe: design-of-experiments campaigns over FSI simulations of flexible flapping and plunging wings.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "cli/surrogate_command.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"fsidoe: design-of-experiments campaigns over FSI simulations of flapping and plunging wings"};
+  app.require_subcommand(1);
+  int exit_code = 0;
+  const std::string db_help = "the campaign store (SQLite file)";
+
+  fsidoe::cli::RunOptions run;
+  auto* run_cmd =
+      app.add_subcommand("run", "lay out a campaign's design and run every point (resumes a stopped run)");
+  run_cmd->add_option("campaign", run.campaign_file, "campaign file (JSON)")->required();
+  run_cmd->add_option("--db", run.db, db_help)->capture_default_str();
+  run_cmd->add_option("--solver", run.solver, "solver executable (default: fsi-solve beside fsidoe)");
+  run_cmd->callback([&] { exit_code = fsidoe::cli::run(run); });
+
+  std::string campaign_file, format = "table";
+  auto* design_cmd =
+      app.add_subcommand("design", "print a campaign's design points without running or storing anything");
+  design_cmd->add_option("campaign", campaign_file, "campaign file (JSON)")->required();
+  design_cmd->add_option("--format", format, "table, csv or json")
+      ->check(CLI::IsMember({"table", "csv", "json"}))
+      ->capture_default_str();
+  design_cmd->callback([&] { exit_code = fsidoe::cli::design(campaign_file, format); });
+
+  std::string db = "fsidoe.db", campaign;
+  bool as_json = false;
+  auto* status_cmd = app.add_subcommand("status", "counts per state of each campaign in the store");
+  status_cmd->add_option("campaign", campaign, "only this campaign");
+  status_cmd->add_option("--db", db, db_help)->capture_default_str();
+  status_cmd->add_flag("--json", as_json, "machine-readable output");
+  status_cmd->callback([&] { exit_code = fsidoe::cli::status(db, campaign, as_json); });
+
+  auto* cancel_cmd =
+      app.add_subcommand("cancel", "cancel a campaign: pending points are dropped, running ones stopped");
+  cancel_cmd->add_option("campaign", campaign, "campaign name")->required();
+  cancel_cmd->add_option("--db", db, db_help)->capture_default_str();
+  cancel_cmd->callback([&] { exit_code = fsidoe::cli::cancel(db, campaign); });
+
+  std::vector<std::string> points;
+  auto* retry_cmd = app.add_subcommand("retry", "make failed, timed-out and cancelled points pending again");
+  retry_cmd->add_option("campaign", campaign, "campaign name")->required();
+  retry_cmd->add_option("--point", points, "only these points (e.g. --point p0003 --point p0007)");
+  retry_cmd->add_option("--db", db, db_help)->capture_default_str();
+  retry_cmd->callback([&] { exit_code = fsidoe::cli::retry(db, campaign, points); });
+
+  std::string export_format;
+  auto* export_cmd = app.add_subcommand("export", "every point with its state, parameters and objectives");
+  export_cmd->add_option("campaign", campaign, "only this campaign (default: the only one in the store)");
+  export_cmd->add_option("--db", db, db_help)->capture_default_str();
+  export_cmd->add_option("--format", export_format, "csv or json")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->required();
+  export_cmd->callback([&] { exit_code = fsidoe::cli::export_results(db, campaign, export_format); });
+
+  fsidoe::cli::add_surrogate_command(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  return exit_code;
+}

@@ -1,0 +1,35 @@
+// Runs attempts on this machine. Each attempt gets a supervisor process (forked, in its own session) that
+// starts the solver with its output in the point directory, waits for it and records its exit status in
+// a file: the solver survives a kill -9 of fsidoe, and a restarted fsidoe adopts it instead of re-running.
+#pragma once
+
+#include <csignal>
+
+#include "executors/executor.hpp"
+
+namespace fsidoe::executors {
+
+class LocalExecutor : public Executor {
+ public:
+  // Blocks SIGCHLD in the calling thread (threads created later inherit it), so that
+  // wait_for_activity wakes as soon as a supervisor exits.
+  LocalExecutor();
+
+  std::string name() const override { return "local"; }
+  std::string host() const override;
+  Job launch(const LaunchSpec& spec) override;
+  std::optional<Job> adopt(const AttemptFiles& files) override;
+  bool was_started(const AttemptFiles& files) const override;
+  std::optional<ExitStatus> poll(const Job& job, bool& gone) override;
+  void terminate(const Job& job) override;
+  void kill(const Job& job) override;
+  void wait_for_activity(double max_seconds) override;
+
+ private:
+  sigset_t sigchld_;
+};
+
+// Start time of a process (clock ticks since boot, /proc/PID/stat field 22): with the pid, its identity.
+std::optional<unsigned long long> process_start_time(std::int64_t pid);
+
+}  // namespace fsidoe::executors

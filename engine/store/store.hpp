@@ -1,0 +1,161 @@
+// The campaign store: one SQLite file, the single source of truth. Every state change is one transaction.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "campaign/campaign.hpp"
+#include "doe/design.hpp"
+#include "store/sqlite.hpp"
+
+namespace fsidoe::store {
+
+using Id = std::int64_t;
+
+// Point states (DESIGN.md): pending -> running -> done | failed | timeout | cancelled.
+enum class PointState { pending, running, done, failed, timeout, cancelled };
+const char* to_string(PointState state);
+PointState point_state_from(const std::string& text);
+
+// How one attempt ended.
+enum class Outcome { running, done, crashed, diverged, invalid, timeout, cancelled, lost };
+const char* to_string(Outcome outcome);
+
+struct CampaignRow {
+  Id id = 0;
+  std::string name;
+  nlohmann::json spec;  // the normalized campaign
+  std::string state;    // "active" | "cancelled"
+  double created_at = 0;
+};
+
+struct PointRow {
+  Id id = 0;
+  Id campaign_id = 0;
+  std::string label;
+  std::string key;
+  std::string role;
+  std::string origin;
+  nlohmann::json scaled, physical, nondim;
+  PointState state = PointState::pending;
+  int attempts = 0;
+};
+
+struct AttemptRow {
+  Id id = 0;
+  Id point_id = 0;
+  int number = 0;
+  std::string executor, host;
+  std::optional<std::int64_t> pid;
+  std::optional<std::string> job_id;
+  Outcome outcome = Outcome::running;
+  double started_at = 0;
+  std::optional<double> ended_at;
+  std::optional<int> exit_code;
+  std::string stderr_tail, message;
+  nlohmann::json progress;
+};
+
+struct ResultRow {
+  Id point_id = 0;
+  Id attempt_id = 0;
+  nlohmann::json objectives, nondim, cost, solver;
+  std::string history_path;
+  double wall_s = 0;
+};
+
+struct EventRow {
+  Id id = 0;
+  std::optional<Id> campaign_id, point_id;
+  std::string kind;
+  nlohmann::json payload;
+  double at = 0;
+};
+
+// How an attempt ended, with what the store keeps about it.
+struct AttemptEnd {
+  Outcome outcome = Outcome::crashed;
+  PointState point_state = PointState::failed;  // pending again when it is retried
+  std::optional<int> exit_code;
+  std::string stderr_tail;
+  std::string message;
+  std::optional<ResultRow> result;
+};
+
+struct Counts {
+  int pending = 0, running = 0, done = 0, failed = 0, timeout = 0, cancelled = 0;
+  int total() const { return pending + running + done + failed + timeout + cancelled; }
+};
+
+class Store {
+ public:
+  static constexpr int kSchemaVersion = 2;
+
+  // Opens (and for read_write creates and migrates) the store at `path`.
+  Store(const std::string& path, Database::Mode mode = Database::Mode::read_write);
+
+  int schema_version();
+  const std::string& path() const { return db_.path(); }
+
+  // The campaign under its name with its points: created on first use; on a later use the stored
+  // normalized spec must equal the new one, else CampaignChanged lists the differing JSON paths.
+  CampaignRow register_campaign(const campaign::Campaign& campaign,
+                                const std::vector<doe::DesignPoint>& design);
+  std::optional<CampaignRow> find_campaign(const std::string& name);
+  std::vector<CampaignRow> campaigns();
+
+  std::vector<PointRow> points(Id campaign_id);
+  std::optional<PointRow> point(Id campaign_id, const std::string& label);
+  std::vector<PointRow> points_in_state(Id campaign_id, PointState state, int limit);
+  Counts counts(Id campaign_id);
+
+  // A new attempt for a pending point: the point becomes running (one transaction).
+  AttemptRow begin_attempt(const PointRow& point, const std::string& executor, const std::string& host);
+  void set_attempt_process(Id attempt_id, std::int64_t pid, const std::optional<std::string>& job_id);
+  void record_progress(Id attempt_id, const nlohmann::json& progress);
+  // Ends an attempt, stores its result if any, and moves the point on (one transaction).
+  void end_attempt(const AttemptRow& attempt, const AttemptEnd& end);
+  std::vector<AttemptRow> attempts(Id point_id);
+  std::vector<std::pair<PointRow, AttemptRow>> running_attempts(Id campaign_id);
+
+  std::optional<ResultRow> result(Id point_id);
+
+  // Cancel: the campaign is marked cancelled and its pending points cancelled; running ones are stopped
+  // by whoever runs them. Returns the number of points cancelled now.
+  int cancel(Id campaign_id);
+  // Failed, timed-out and cancelled points (or the listed ones) back to pending; the campaign active again.
+  int retry(Id campaign_id, const std::vector<std::string>& labels);
+  std::string campaign_state(Id campaign_id);
+
+  std::vector<EventRow> events_after(Id after, int limit);
+  void add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+                 const nlohmann::json& payload);
+
+  Database& database() { return db_; }
+
+ private:
+  void migrate();
+  void insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+                    const nlohmann::json& payload);
+  PointRow read_point(Statement& s);
+  AttemptRow read_attempt(Statement& s, int first_column);
+
+  Database db_;
+};
+
+// Re-using a name with a different campaign: what changed, as JSON paths.
+class CampaignChanged : public std::runtime_error {
+ public:
+  CampaignChanged(const std::string& name, std::vector<std::string> changed_paths);
+  const std::vector<std::string>& changed_paths() const { return changed_paths_; }
+
+ private:
+  std::vector<std::string> changed_paths_;
+};
+
+double now_seconds();
+
+}  // namespace fsidoe::store
