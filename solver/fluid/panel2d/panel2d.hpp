@@ -6,12 +6,13 @@
 
 #include <Eigen/Dense>
 #include <iosfwd>
+#include <optional>
 
 namespace fsidoe::fluid {
 
 struct Panel2dOptions {
   int panels = 40;                   // panels on the camber line (the body has panels + 1 nodes)
-  double core_radius = 0.0;          // wake vortex smoothing core in chords; 0 picks one from U·dt
+  double core_radius = 0.0;          // wake vortex smoothing core in chords; 0: a fifth of a panel
   bool leading_edge_suction = true;  // the suction force of the flat-plate leading-edge singularity
   bool free_wake = true;             // false: wake vortices move with the free stream only
   bool skin_friction = true;         // laminar flat-plate drag offset 2·1.328/√Re on C_T
@@ -52,8 +53,32 @@ class Panel2d {
   void save(std::ostream& out) const;
   void load(std::istream& in);
 
+  // The accepted state at time(): bound circulation per panel (clockwise positive, in U c) and the
+  // wake vortices, oldest first (positions in c, circulations in U c).
+  const Eigen::VectorXd& bound_circulation() const { return bound_gamma_; }
+  const Eigen::VectorXd& wake_x() const { return wake_x_; }
+  const Eigen::VectorXd& wake_y() const { return wake_y_; }
+  const Eigen::VectorXd& wake_circulation() const { return wake_gamma_; }
+
  private:
-  // (implementation state: options, comm, bound and wake vortices, previous circulation, time)
+  // What solve() found, kept until advance() accepts it.
+  struct PendingStep {
+    double dt = 0;
+    Eigen::VectorXd bound_x, bound_y, bound_gamma;  // bound vortices at the new time level
+    Eigen::VectorXd wake_x, wake_y, wake_gamma;     // convected wake plus the newly shed vortex
+  };
+
+  double core_radius() const;
+  void update_wake_velocities(const PendingStep& step);
+
+  Panel2dOptions options_;
+  MPI_Comm comm_;
+  double time_ = 0;
+  Eigen::VectorXd bound_gamma_;
+  Eigen::VectorXd wake_x_, wake_y_, wake_gamma_;
+  // Velocity of each wake vortex at time(): solve() convects the wake with it over its dt.
+  Eigen::VectorXd wake_u_, wake_v_;
+  std::optional<PendingStep> pending_;
 };
 
 }  // namespace fsidoe::fluid

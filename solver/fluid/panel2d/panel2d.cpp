@@ -1,0 +1,345 @@
+// Unsteady lumped-vortex method with a free wake: Katz & Plotkin, "Low-Speed Aerodynamics" (2nd ed.,
+// 2001), sec. 13.8–13.9; leading-edge suction of thin-airfoil theory as in Garrick (NACA Rep. 567).
+#include "fluid/panel2d/panel2d.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace fsidoe::fluid {
+namespace {
+
+using Eigen::Index;
+using Eigen::VectorXd;
+
+constexpr double kPi = 3.14159265358979323846;
+// The newly shed vortex sits this fraction of U·dt behind the trailing edge (K&P: 0.2–0.3).
+constexpr double kShedFraction = 0.25;
+// Default smoothing core of the wake vortices, in panel lengths: small enough to leave the wake's pull
+// on the collocation points next to it intact, large enough to keep the rolled-up wake regular.
+constexpr double kCoreOverPanel = 0.2;
+// Laminar (Blasius) skin friction of one side of a flat plate: C_f = 1.328 / √Re.
+constexpr double kBlasius = 1.328;
+
+constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'p', 'a', 'n', 'e', 'l', '2', 'd', '.', '1'};
+
+// Adds to (u, v) the velocity that vortices (clockwise positive) induce at the targets, with a Krasny
+// blob core of squared radius core2 (0: point vortices). The target loop is innermost so that it
+// vectorizes without reordering any sum: each target's sum runs over the sources in the same order
+// whichever block of targets a rank computes, which keeps 1 and N ranks bit-identical.
+void add_induced_velocity(const double* sx, const double* sy, const double* sg, Index sources,
+                          const double* __restrict tx, const double* __restrict ty, Index targets,
+                          double core2, double* __restrict u, double* __restrict v) {
+  for (Index s = 0; s < sources; ++s) {
+    const double xs = sx[s], ys = sy[s], g = sg[s] / (2 * kPi);
+    for (Index t = 0; t < targets; ++t) {
+      const double dx = tx[t] - xs, dy = ty[t] - ys;
+      const double f = g / (dx * dx + dy * dy + core2);
+      u[t] += f * dy;
+      v[t] -= f * dx;
+    }
+  }
+}
+
+// Panels of the camber line: length, unit tangent (leading → trailing edge), the bound vortex at the
+// quarter point and the collocation point at the three-quarter point, with the body's velocity there.
+struct PanelGeometry {
+  VectorXd length, tx, ty;
+  VectorXd bx, by, bvx, bvy;
+  VectorXd cx, cy, cvx, cvy;
+};
+
+PanelGeometry panel_geometry(const CamberLine& body) {
+  const Index n = body.x.size() - 1;
+  PanelGeometry g;
+  for (VectorXd* v : {&g.length, &g.tx, &g.ty, &g.bx, &g.by, &g.bvx, &g.bvy, &g.cx, &g.cy, &g.cvx, &g.cvy}) {
+    v->resize(n);
+  }
+  for (Index j = 0; j < n; ++j) {
+    const double dx = body.x(j + 1) - body.x(j), dy = body.y(j + 1) - body.y(j);
+    g.length(j) = std::hypot(dx, dy);
+    g.tx(j) = dx / g.length(j);
+    g.ty(j) = dy / g.length(j);
+    g.bx(j) = body.x(j) + 0.25 * dx;
+    g.by(j) = body.y(j) + 0.25 * dy;
+    g.cx(j) = body.x(j) + 0.75 * dx;
+    g.cy(j) = body.y(j) + 0.75 * dy;
+    // Node velocities interpolated linearly along the panel.
+    g.bvx(j) = 0.75 * body.vx(j) + 0.25 * body.vx(j + 1);
+    g.bvy(j) = 0.75 * body.vy(j) + 0.25 * body.vy(j + 1);
+    g.cvx(j) = 0.25 * body.vx(j) + 0.75 * body.vx(j + 1);
+    g.cvy(j) = 0.25 * body.vy(j) + 0.75 * body.vy(j + 1);
+  }
+  return g;
+}
+
+template <class T>
+void write_value(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof value);
+}
+
+template <class T>
+T read_value(std::istream& in) {
+  T value{};
+  in.read(reinterpret_cast<char*>(&value), sizeof value);
+  if (!in) throw std::runtime_error("Panel2d::load: the checkpoint is truncated");
+  return value;
+}
+
+void write_vector(std::ostream& out, const VectorXd& v) {
+  write_value<std::int64_t>(out, v.size());
+  out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(double)));
+}
+
+VectorXd read_vector(std::istream& in) {
+  const auto size = read_value<std::int64_t>(in);
+  if (size < 0 || size > (std::int64_t{1} << 32)) {
+    throw std::runtime_error("Panel2d::load: the checkpoint is corrupt");
+  }
+  VectorXd v(size);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(size * sizeof(double)));
+  if (!in) throw std::runtime_error("Panel2d::load: the checkpoint is truncated");
+  return v;
+}
+
+}  // namespace
+
+Panel2d::Panel2d(const Panel2dOptions& options, MPI_Comm comm) : options_(options), comm_(comm) {
+  if (options.panels < 1) {
+    throw std::invalid_argument("Panel2dOptions: panels must be at least 1, got " +
+                                std::to_string(options.panels));
+  }
+  if (!(options.core_radius >= 0)) {
+    throw std::invalid_argument("Panel2dOptions: core_radius must not be negative");
+  }
+  if (options.skin_friction && !(options.Re > 0)) {
+    throw std::invalid_argument("Panel2dOptions: Re must be positive when skin_friction is on");
+  }
+  bound_gamma_ = VectorXd::Zero(options.panels);
+}
+
+double Panel2d::time() const { return time_; }
+
+int Panel2d::wake_size() const { return static_cast<int>(wake_x_.size()); }
+
+double Panel2d::core_radius() const {
+  return options_.core_radius > 0 ? options_.core_radius : kCoreOverPanel / options_.panels;
+}
+
+Loads Panel2d::solve(const CamberLine& body, double dt) {
+  const Index n = options_.panels;
+  for (const VectorXd* v : {&body.x, &body.y, &body.vx, &body.vy}) {
+    if (v->size() != n + 1) {
+      throw std::invalid_argument("Panel2d::solve: the body needs " + std::to_string(n + 1) +
+                                  " nodes (panels + 1), got " + std::to_string(v->size()));
+    }
+  }
+  if (!(dt > 0)) throw std::invalid_argument("Panel2d::solve: dt must be positive");
+
+  const PanelGeometry g = panel_geometry(body);
+  const double core2 = std::pow(core_radius(), 2);
+
+  // The wake at the new time level: explicit Euler with the velocities of time(), plus the vortex
+  // shed now on the extension of the trailing-edge panel.
+  const Index old_wake = wake_x_.size();
+  PendingStep step;
+  step.dt = dt;
+  step.wake_x.resize(old_wake + 1);
+  step.wake_y.resize(old_wake + 1);
+  step.wake_x.head(old_wake) = wake_x_ + dt * wake_u_;
+  step.wake_y.head(old_wake) = wake_y_ + dt * wake_v_;
+  step.wake_x(old_wake) = body.x(n) + kShedFraction * dt * g.tx(n - 1);
+  step.wake_y(old_wake) = body.y(n) + kShedFraction * dt * g.ty(n - 1);
+
+  // Velocity the old wake induces at the collocation points (first n) and bound vortices (last n).
+  VectorXd px(2 * n), py(2 * n), pu = VectorXd::Zero(2 * n), pv = VectorXd::Zero(2 * n);
+  px << g.cx, g.bx;
+  py << g.cy, g.by;
+  add_induced_velocity(step.wake_x.data(), step.wake_y.data(), wake_gamma_.data(), old_wake, px.data(),
+                       py.data(), 2 * n, core2, pu.data(), pv.data());
+
+  // No flow through the collocation points (rows 0..n−1) and Kelvin's theorem (row n); unknowns are
+  // the bound circulations and the shed one.
+  Eigen::MatrixXd a(n + 1, n + 1);
+  VectorXd rhs(n + 1);
+  const double unit = 1.0;
+  for (Index i = 0; i < n; ++i) {
+    const double nx = -g.ty(i), ny = g.tx(i);
+    for (Index j = 0; j < n; ++j) {
+      double u = 0, v = 0;
+      add_induced_velocity(&g.bx(j), &g.by(j), &unit, 1, &g.cx(i), &g.cy(i), 1, 0.0, &u, &v);
+      a(i, j) = u * nx + v * ny;
+    }
+    double u = 0, v = 0;
+    add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &unit, 1, &g.cx(i), &g.cy(i), 1,
+                         core2, &u, &v);
+    a(i, n) = u * nx + v * ny;
+    rhs(i) = -((1 + pu(i) - g.cvx(i)) * nx + (pv(i) - g.cvy(i)) * ny);
+  }
+  a.row(n).setOnes();
+  rhs(n) = -wake_gamma_.sum();
+  const VectorXd gamma = a.partialPivLu().solve(rhs);
+
+  step.bound_gamma = gamma.head(n);
+  step.bound_x = g.bx;
+  step.bound_y = g.by;
+  step.wake_gamma.resize(old_wake + 1);
+  step.wake_gamma << wake_gamma_, gamma(n);
+
+  // The bound vortices also feel the vortex just shed.
+  add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &gamma(n), 1, g.bx.data(), g.by.data(),
+                       n, core2, pu.data() + n, pv.data() + n);
+
+  // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t], with the potential
+  // jump Φ_j averaged over the panel, Σ_{k<j} Γ_k + ¾ Γ_j, since each Γ_k sits at its quarter point.
+  Loads loads;
+  loads.fx = VectorXd::Zero(n + 1);
+  loads.fy = VectorXd::Zero(n + 1);
+  loads.pressure_jump.resize(n);
+  double upstream_new = 0, upstream_old = 0;
+  for (Index j = 0; j < n; ++j) {
+    const double tangential = (1 + pu(n + j) - g.bvx(j)) * g.tx(j) + (pv(n + j) - g.bvy(j)) * g.ty(j);
+    const double jump_new = upstream_new + 0.75 * gamma(j);
+    const double jump_old = upstream_old + 0.75 * bound_gamma_(j);
+    const double dp = tangential * gamma(j) / g.length(j) + (jump_new - jump_old) / dt;
+    upstream_new += gamma(j);
+    upstream_old += bound_gamma_(j);
+    loads.pressure_jump(j) = 2 * dp;
+    // Δp pushes from the lower to the upper side, along the normal (−t_y, t_x); half to each node.
+    const double fx = -dp * g.length(j) * g.ty(j), fy = dp * g.length(j) * g.tx(j);
+    loads.fx(j) += 0.5 * fx;
+    loads.fx(j + 1) += 0.5 * fx;
+    loads.fy(j) += 0.5 * fy;
+    loads.fy(j + 1) += 0.5 * fy;
+  }
+  if (options_.leading_edge_suction) {
+    // Leading-edge suction, from the Kutta–Joukowski force of the bound vortices along the camber line:
+    // F_s = ρ Σ_j Γ_j V_n,j, V_n,j the flow's normal velocity relative to the body at vortex j (its own
+    // vortex left out). It is the discrete form of the thin-airfoil suction πρC² of the leading-edge
+    // singularity (for the steady flat plate it gives L·α exactly, as it must for zero drag, where an
+    // estimate of C from the first panel's Γ alone misses by 20 % on 40 panels), and it is concentrated
+    // on the first panels, so it acts at the leading edge, along the first panel.
+    VectorXd vortex_u = pu.tail(n), vortex_v = pv.tail(n);
+    for (Index k = 0; k < n; ++k) {
+      for (Index j = 0; j < n; ++j) {
+        if (j == k) continue;
+        add_induced_velocity(&g.bx(k), &g.by(k), &gamma(k), 1, &g.bx(j), &g.by(j), 1, 0.0, &vortex_u(j),
+                             &vortex_v(j));
+      }
+    }
+    double suction = 0;
+    for (Index j = 0; j < n; ++j) {
+      const double normal = -(1 + vortex_u(j) - g.bvx(j)) * g.ty(j) + (vortex_v(j) - g.bvy(j)) * g.tx(j);
+      suction += gamma(j) * normal;
+    }
+    loads.fx(0) -= suction * g.tx(0);
+    loads.fy(0) -= suction * g.ty(0);
+  }
+  loads.thrust_coefficient = -2 * loads.fx.sum();
+  loads.lift_coefficient = 2 * loads.fy.sum();
+  // Friction enters C_T only: the tangential traction hardly loads the plate.
+  if (options_.skin_friction) loads.thrust_coefficient -= 2 * kBlasius / std::sqrt(options_.Re);
+
+  pending_ = std::move(step);
+  return loads;
+}
+
+void Panel2d::advance() {
+  if (!pending_) throw std::logic_error("Panel2d::advance: no solve() to accept");
+  PendingStep& step = *pending_;
+  update_wake_velocities(step);
+  time_ += step.dt;
+  bound_gamma_ = std::move(step.bound_gamma);
+  wake_x_ = std::move(step.wake_x);
+  wake_y_ = std::move(step.wake_y);
+  wake_gamma_ = std::move(step.wake_gamma);
+  pending_.reset();
+}
+
+// The O(N_wake²) hot loop: each rank computes the velocities of a contiguous block of wake vortices
+// induced by every bound and wake vortex, and MPI_Allgatherv assembles them on every rank.
+void Panel2d::update_wake_velocities(const PendingStep& step) {
+  const Index wake = step.wake_x.size();
+  wake_u_ = VectorXd::Ones(wake);
+  wake_v_ = VectorXd::Zero(wake);
+  if (!options_.free_wake) return;
+
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm_, &rank);
+  MPI_Comm_size(comm_, &ranks);
+  std::vector<int> counts(ranks), offsets(ranks);
+  for (int r = 0; r < ranks; ++r) {
+    const Index begin = wake * r / ranks, end = wake * (r + 1) / ranks;
+    counts[r] = static_cast<int>(end - begin);
+    offsets[r] = static_cast<int>(begin);
+  }
+  const Index begin = offsets[rank], size = counts[rank];
+  const double core2 = std::pow(core_radius(), 2);
+  VectorXd u = VectorXd::Zero(size), v = VectorXd::Zero(size);
+  const double* tx = step.wake_x.data() + begin;
+  const double* ty = step.wake_y.data() + begin;
+  add_induced_velocity(step.bound_x.data(), step.bound_y.data(), step.bound_gamma.data(), step.bound_x.size(),
+                       tx, ty, size, core2, u.data(), v.data());
+  add_induced_velocity(step.wake_x.data(), step.wake_y.data(), step.wake_gamma.data(), wake, tx, ty, size,
+                       core2, u.data(), v.data());
+  u.array() += 1.0;  // free stream
+  MPI_Allgatherv(u.data(), counts[rank], MPI_DOUBLE, wake_u_.data(), counts.data(), offsets.data(),
+                 MPI_DOUBLE, comm_);
+  MPI_Allgatherv(v.data(), counts[rank], MPI_DOUBLE, wake_v_.data(), counts.data(), offsets.data(),
+                 MPI_DOUBLE, comm_);
+}
+
+void Panel2d::save(std::ostream& out) const {
+  out.write(kMagic, sizeof kMagic);
+  write_value<std::int32_t>(out, options_.panels);
+  write_value(out, options_.core_radius);
+  write_value<std::uint8_t>(out, options_.leading_edge_suction);
+  write_value<std::uint8_t>(out, options_.free_wake);
+  write_value<std::uint8_t>(out, options_.skin_friction);
+  write_value(out, options_.Re);
+  write_value(out, time_);
+  for (const VectorXd* v : {&bound_gamma_, &wake_x_, &wake_y_, &wake_gamma_, &wake_u_, &wake_v_}) {
+    write_vector(out, *v);
+  }
+}
+
+void Panel2d::load(std::istream& in) {
+  char magic[sizeof kMagic];
+  in.read(magic, sizeof magic);
+  if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
+    throw std::runtime_error("Panel2d::load: not a panel2d checkpoint");
+  }
+  const auto panels = read_value<std::int32_t>(in);
+  const auto core = read_value<double>(in);
+  const auto suction = read_value<std::uint8_t>(in);
+  const auto free_wake = read_value<std::uint8_t>(in);
+  const auto friction = read_value<std::uint8_t>(in);
+  const auto re = read_value<double>(in);
+  if (panels != options_.panels || core != options_.core_radius || suction != options_.leading_edge_suction ||
+      free_wake != options_.free_wake || friction != options_.skin_friction || re != options_.Re) {
+    throw std::runtime_error("Panel2d::load: the checkpoint was written with other options");
+  }
+  const auto time = read_value<double>(in);
+  VectorXd bound = read_vector(in), wx = read_vector(in), wy = read_vector(in), wg = read_vector(in),
+           wu = read_vector(in), wv = read_vector(in);
+  const Index wake = wx.size();
+  if (bound.size() != panels || wy.size() != wake || wg.size() != wake || wu.size() != wake ||
+      wv.size() != wake) {
+    throw std::runtime_error("Panel2d::load: the checkpoint is corrupt");
+  }
+  time_ = time;
+  bound_gamma_ = std::move(bound);
+  wake_x_ = std::move(wx);
+  wake_y_ = std::move(wy);
+  wake_gamma_ = std::move(wg);
+  wake_u_ = std::move(wu);
+  wake_v_ = std::move(wv);
+  pending_.reset();
+}
+
+}  // namespace fsidoe::fluid

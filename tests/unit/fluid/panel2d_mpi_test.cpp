@@ -1,0 +1,42 @@
+// Run under mpirun -np 2: the free-wake update split over the ranks gives the one-rank answer.
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+
+#include "fluid/panel2d/panel2d.hpp"
+#include "plate_motion.hpp"
+
+using fsidoe::fluid::Loads;
+using fsidoe::fluid::Panel2d;
+using fsidoe::fluid::Panel2dOptions;
+using fsidoe::fluid::testing::kPi;
+using fsidoe::fluid::testing::plunging_plate;
+
+TEST(Panel2dMpi, TwoRanksGiveTheOneRankAnswer) {
+  int ranks = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  ASSERT_GE(ranks, 2) << "run this test under mpirun -np 2";
+
+  Panel2dOptions options;
+  options.Re = 9000;
+  Panel2d split(options, MPI_COMM_WORLD), alone(options, MPI_COMM_SELF);
+  // The water-tunnel amplitude, so that the wake rolls up and every interaction matters; the wake
+  // size runs through odd and even counts, so the ranks' blocks differ in size too.
+  const double k = 2.0, dt = kPi / k / 100;
+  double worst = 0;
+  for (int step = 1; step <= 250; ++step) {
+    const auto body = plunging_plate(40, 0.194, k, step * dt);
+    const Loads a = split.solve(body, dt), b = alone.solve(body, dt);
+    split.advance();
+    alone.advance();
+    worst = std::max({worst, (a.fx - b.fx).cwiseAbs().maxCoeff(), (a.fy - b.fy).cwiseAbs().maxCoeff(),
+                      std::abs(a.thrust_coefficient - b.thrust_coefficient)});
+  }
+  std::printf("largest 1- vs 2-rank difference in the loads: %.3g\n", worst);
+  EXPECT_LE(worst, 1e-12);
+  EXPECT_LE((split.wake_x() - alone.wake_x()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((split.wake_y() - alone.wake_y()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(split.wake_size(), 250);
+}

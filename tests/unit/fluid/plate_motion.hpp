@@ -1,0 +1,79 @@
+// Rigid flat-plate motions and reference data shared by the panel2d tests.
+#pragma once
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fluid/panel2d/panel2d.hpp"
+
+namespace fsidoe::fluid::testing {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Unit-chord flat plate, leading edge at (0, h), at incidence alpha (nose up), moving with (0, vy).
+inline CamberLine flat_plate(int panels, double alpha, double h = 0, double vy = 0) {
+  CamberLine body;
+  body.x.resize(panels + 1);
+  body.y.resize(panels + 1);
+  for (int i = 0; i <= panels; ++i) {
+    const double s = static_cast<double>(i) / panels;
+    body.x(i) = s * std::cos(alpha);
+    body.y(i) = h - s * std::sin(alpha);
+  }
+  body.vx = Eigen::VectorXd::Zero(panels + 1);
+  body.vy = Eigen::VectorXd::Constant(panels + 1, vy);
+  return body;
+}
+
+// Pure plunge h = h_a cos ωt with ω = 2k (chord 1, U = 1).
+inline CamberLine plunging_plate(int panels, double h_a, double k, double t) {
+  const double omega = 2 * k;
+  return flat_plate(panels, 0, h_a * std::cos(omega * t), -h_a * omega * std::sin(omega * t));
+}
+
+struct GarrickRow {
+  double h_a, k, thrust;
+};
+
+// garrick_plunge.csv: comment lines (#), a header, then h_a_over_c,k,St,F,G,C_T.
+inline std::vector<GarrickRow> garrick_rows() {
+  const std::string path = std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  std::vector<GarrickRow> rows;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    std::istringstream fields(line);
+    std::vector<double> v;
+    for (std::string field; std::getline(fields, field, ',');) v.push_back(std::stod(field));
+    if (v.size() != 6) throw std::runtime_error("bad row in " + path + ": " + line);
+    rows.push_back({v[0], v[1], v[5]});
+  }
+  return rows;
+}
+
+// Mean C_T over the last `averaged` of `cycles` plunge cycles, `steps_per_cycle` steps each.
+inline double mean_plunge_thrust(Panel2dOptions options, double h_a, double k, int steps_per_cycle,
+                                 int cycles, int averaged) {
+  Panel2d solver(options, MPI_COMM_SELF);
+  const double dt = kPi / k / steps_per_cycle;  // period 2π/ω = π/k
+  double sum = 0;
+  for (int step = 1; step <= steps_per_cycle * cycles; ++step) {
+    const Loads loads = solver.solve(plunging_plate(options.panels, h_a, k, step * dt), dt);
+    solver.advance();
+    if (step > steps_per_cycle * (cycles - averaged)) sum += loads.thrust_coefficient;
+  }
+  return sum / (steps_per_cycle * averaged);
+}
+
+}  // namespace fsidoe::fluid::testing
