@@ -299,6 +299,13 @@ void Scheduler::follow(Running& r) {
   if (auto status = executor_.poll(r.job, gone)) finish(r, *status, gone);
 }
 
+int Scheduler::counted_tries(const Running& r) {
+  // An adopted attempt's count is the point's, as the store keeps it.
+  if (r.attempt.counted > 0) return r.attempt.counted;
+  const auto point = store_.point(row_.id, r.point.label);
+  return point ? point->attempts : r.attempt.number;
+}
+
 void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gone) {
   const auto directory = point_directory(r.point);
   std::string problem;
@@ -327,7 +334,7 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
     end.result->attempt_id = r.attempt.id;
   } else if (c.outcome == Outcome::cancelled) {
     end.point_state = PointState::cancelled;
-  } else if (c.retryable && r.attempt.number <= campaign_.executor.retries) {
+  } else if (c.retryable && counted_tries(r) <= campaign_.executor.retries) {
     end.point_state = PointState::pending;
   } else {
     end.point_state = c.outcome == Outcome::timeout ? PointState::timeout : PointState::failed;

@@ -73,6 +73,7 @@ class Scheduler {
   void follow(Running& r);
   void finish(Running& r, const executors::ExitStatus& status, bool gone);
   void stop(Running& r, bool cancelled, double now);
+  int counted_tries(const Running& r);
   std::filesystem::path point_directory(const store::PointRow& point) const;
   int slots_in_use() const;
 

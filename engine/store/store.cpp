@@ -283,11 +283,14 @@ Counts Store::counts(Id campaign_id) {
 AttemptRow Store::begin_attempt(const PointRow& point, const std::string& executor, const std::string& host) {
   Transaction t(db_);
   const double now = now_seconds();
-  auto s = db_.prepare("SELECT attempts, state FROM points WHERE id = ?");
+  auto s = db_.prepare(
+      "SELECT p.attempts, p.state, (SELECT COUNT(*) FROM attempts a WHERE a.point_id = p.id) FROM points p "
+      "WHERE p.id = ?");
   s.bind(1, point.id);
   if (!s.step() || point_state_from(s.text(1)) != PointState::pending)
     throw SqliteError("point " + point.label + " is not pending");
-  const int number = static_cast<int>(s.integer(0)) + 1;
+  const int counted = static_cast<int>(s.integer(0)) + 1;
+  const int number = static_cast<int>(s.integer(2)) + 1;
   db_.prepare(
          "INSERT INTO attempts (point_id, number, executor, host, outcome, started_at) "
          "VALUES (?, ?, ?, ?, 'running', ?)")
@@ -303,10 +306,11 @@ AttemptRow Store::begin_attempt(const PointRow& point, const std::string& execut
   attempt.number = number;
   attempt.executor = executor;
   attempt.host = host;
+  attempt.counted = counted;
   attempt.started_at = now;
   attempt.progress = json::object();
   db_.prepare("UPDATE points SET state = 'running', attempts = ?, updated_at = ? WHERE id = ?")
-      .bind(1, number)
+      .bind(1, counted)
       .bind(2, now)
       .bind(3, point.id)
       .run();

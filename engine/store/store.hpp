@@ -47,7 +47,8 @@ struct PointRow {
 struct AttemptRow {
   Id id = 0;
   Id point_id = 0;
-  int number = 0;
+  int number = 0;   // sequential per point: names the attempt's files
+  int counted = 0;  // tries that count against retries, this one included (lost attempts do not count)
   std::string executor, host;
   std::optional<std::int64_t> pid;
   std::optional<std::string> job_id;

@@ -1,0 +1,166 @@
+#include "campaign/campaign.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "campaign_fixture.hpp"
+
+using fsidoe::campaign::parse;
+using fsidoe::campaign::ValidationError;
+using nlohmann::json;
+
+namespace {
+
+// The messages of every issue the validator reports for `doc`.
+std::vector<std::string> problems(const json& doc) {
+  try {
+    parse(doc);
+  } catch (const ValidationError& e) {
+    std::vector<std::string> lines;
+    for (const auto& issue : e.issues()) lines.push_back(issue.to_string());
+    return lines;
+  }
+  return {};
+}
+
+::testing::AssertionResult reports(const json& doc, const std::string& expected) {
+  const auto lines = problems(doc);
+  for (const auto& l : lines)
+    if (l == expected) return ::testing::AssertionSuccess();
+  auto failure = ::testing::AssertionFailure() << "expected \"" << expected << "\", got:";
+  for (const auto& l : lines) failure << "\n  " << l;
+  return failure;
+}
+
+}  // namespace
+
+TEST(Campaign, ReferenceCampaignParses) {
+  const auto c = parse(reference_campaign());
+  EXPECT_EQ(c.name, "plunging-airfoil");
+  ASSERT_EQ(c.variables.size(), 2u);
+  EXPECT_EQ(c.variables[1].scale, fsidoe::campaign::Scale::log);
+  EXPECT_NEAR(c.variables[1].scaled_min(), std::log10(5.6e-4), 1e-15);
+  EXPECT_EQ(c.design.explicit_tests.size(), 1u);
+  EXPECT_EQ(c.executor.slots, 2);
+  EXPECT_EQ(c.objectives.size(), 4u);
+}
+
+TEST(Campaign, DefaultsAreFilledInTheNormalizedForm) {
+  auto doc = reference_campaign();
+  doc.erase("objectives");
+  doc.erase("surrogates");
+  doc["executor"].erase("retries");
+  doc["variables"][0].erase("scale");
+  const auto c = parse(doc);
+  EXPECT_EQ(c.normalized, parse(reference_campaign()).normalized);
+}
+
+TEST(Campaign, LogScaleNeedsPositiveBounds) {
+  auto doc = reference_campaign();
+  doc["variables"][1]["min"] = 0;
+  EXPECT_TRUE(reports(doc, "/variables/1/min: must be > 0 for \"scale\": \"log\""));
+}
+
+TEST(Campaign, UnknownKeysAreErrorsWithASuggestion) {
+  auto doc = reference_campaign();
+  doc["desing"] = json::object();
+  doc["executor"]["slot"] = 2;
+  EXPECT_TRUE(reports(doc, "/desing: unknown key (did you mean \"design\"?)"));
+  EXPECT_TRUE(reports(doc, "/executor/slot: unknown key (did you mean \"slots\"?)"));
+}
+
+TEST(Campaign, WrongTypesAndRangesNameTheirPath) {
+  auto doc = reference_campaign();
+  doc["variables"][0]["max"] = "0.4";
+  doc["design"]["training_points"] = 2.5;
+  doc["solver"]["timeout_s"] = -1;
+  doc["objectives"] = {"thrust", "lift"};
+  EXPECT_TRUE(reports(doc, "/variables/0/max: expected a number, got a string"));
+  EXPECT_TRUE(reports(doc, "/design/training_points: expected an integer, got a number"));
+  EXPECT_TRUE(reports(doc, "/solver/timeout_s: must be > 0"));
+  EXPECT_TRUE(reports(
+      doc,
+      "/objectives/1: expected one of \"thrust\", \"bending_deg\", \"twist_deg\", \"n_fsi\", got \"lift\""));
+}
+
+TEST(Campaign, BoundsMustBeOrdered) {
+  auto doc = reference_campaign();
+  doc["variables"][0]["min"] = 0.5;
+  EXPECT_TRUE(reports(doc, "/variables/0/max: must be > min (0.5)"));
+}
+
+TEST(Campaign, MissingAndDoubledParametersAreErrors) {
+  auto missing = reference_campaign();
+  missing["fixed"].erase("Re");
+  EXPECT_TRUE(reports(missing, "/fixed: missing parameter Re (give Re in /fixed or as a design variable)"));
+
+  auto twice = reference_campaign();
+  twice["fixed"]["St"] = 0.2;
+  EXPECT_TRUE(reports(twice, "/variables/0/name: St is also given in /fixed/St"));
+
+  auto alternatives = reference_campaign();
+  alternatives["fixed"]["Pi1"] = 5.0;
+  EXPECT_TRUE(
+      reports(alternatives, "/fixed/E_star: E_star and Pi1 (/fixed/Pi1) are alternatives: give only one"));
+
+  auto unknown = reference_campaign();
+  unknown["fixed"]["rho_str"] = 7.8;
+  EXPECT_TRUE(reports(
+      unknown, "/fixed/rho_str: not a parameter of case plunging_airfoil (did you mean \"rho_star\"?)"));
+}
+
+TEST(Campaign, PhysicalRangeIsCheckedOverTheWholeBox) {
+  auto doc = reference_campaign();
+  doc["fixed"]["nu"] = 0.7;
+  EXPECT_TRUE(reports(doc, "/fixed/nu: must be in [0, 0.5)"));
+}
+
+TEST(Campaign, ConstraintsNameKnownParameters) {
+  auto doc = reference_campaign();
+  doc["constraints"] = json::array(
+      {{{"coefficients", {{"rho_star", 1}, {"gama_fsi", -1}}}, {"max", 0}}, {{"coefficients", {{"St", 1}}}}});
+  EXPECT_TRUE(
+      reports(doc, "/constraints/0/coefficients/gama_fsi: unknown parameter (did you mean \"gamma_fsi\"?)"));
+  EXPECT_TRUE(reports(doc, "/constraints/1: needs \"max\" or \"min\" (or both)"));
+}
+
+TEST(Campaign, TestPointsMustHaveEveryVariableWithinBounds) {
+  auto doc = reference_campaign();
+  doc["design"]["test"] = json::array({{{"St", 0.5}, {"h_s_star", 1e-3}}, {{"St", 0.2}}});
+  EXPECT_TRUE(reports(doc, "/design/test/0/St: must lie within the variable's bounds [0.075, 0.4]"));
+  EXPECT_TRUE(reports(doc, "/design/test/1/h_s_star: missing (required)"));
+}
+
+TEST(Campaign, EveryProblemIsReportedAtOnce) {
+  auto doc = reference_campaign();
+  doc.erase("name");
+  doc["case"] = "flapping";
+  doc["executor"]["slots"] = 0;
+  const auto lines = problems(doc);
+  EXPECT_GE(lines.size(), 3u);
+  EXPECT_TRUE(reports(doc, "/name: missing (required)"));
+  EXPECT_TRUE(reports(doc, "/case: expected one of \"plunging_airfoil\", got \"flapping\""));
+  EXPECT_TRUE(reports(doc, "/executor/slots: expected an integer in [1, 100000000], got 0"));
+}
+
+TEST(Campaign, SlotsMustHoldOnePoint) {
+  auto doc = reference_campaign();
+  doc["solver"]["ranks"] = 4;
+  EXPECT_TRUE(reports(doc, "/executor/slots: must be ≥ /solver/ranks (4): a point needs that many slots"));
+}
+
+TEST(Campaign, MalformedJsonGivesLineAndColumn) {
+  const std::string path = testing::TempDir() + "/broken.json";
+  {
+    std::ofstream out(path);
+    out << "{\n  \"name\": \"x\",\n  \"case\" \"plunging_airfoil\"\n}\n";
+  }
+  try {
+    fsidoe::campaign::load(path);
+    FAIL();
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(e.issues().at(0).to_string(), "/: malformed JSON at line 3, column 27");
+  }
+}

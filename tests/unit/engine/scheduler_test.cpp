@@ -1,0 +1,221 @@
+// The scheduler's state machine against an in-process executor whose jobs end as each test scripts them.
+#include "scheduler/scheduler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <fstream>
+#include <map>
+
+#include "campaign_fixture.hpp"
+
+using namespace fsidoe;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+// How one scripted attempt ends: an exit code, or "hang" until terminated.
+struct Script {
+  std::optional<int> exit_code;
+  bool write_result = false;
+  bool hang = false;
+};
+
+class ScriptedExecutor : public executors::Executor {
+ public:
+  std::map<std::string, std::deque<Script>> scripts;  // by point label
+  std::map<std::string, int> launches;
+  int terminated = 0;
+
+  std::string name() const override { return "scripted"; }
+  std::string host() const override { return "test"; }
+  executors::Job launch(const executors::LaunchSpec& spec) override {
+    const auto label = spec.files.directory.filename().string();
+    ++launches[label];
+    auto& queue = scripts[label];
+    Script s = queue.empty() ? Script{0, true, false} : queue.front();
+    if (!queue.empty()) queue.pop_front();
+    jobs_[next_] = s;
+    if (s.write_result) {
+      std::ofstream(spec.files.directory / "result.json")
+          << json{{"status", "converged"},
+                  {"objectives", {{"thrust", 0.1}, {"bending_deg", 1}, {"twist_deg", 2}, {"n_fsi", 5}}},
+                  {"nondim", json::object()},
+                  {"cost", {{"wall_s", 0.5}}},
+                  {"solver", json::object()}};
+    }
+    return {spec.files, next_++};
+  }
+  std::optional<executors::Job> adopt(const executors::AttemptFiles&) override { return std::nullopt; }
+  bool was_started(const executors::AttemptFiles&) const override { return false; }
+  std::optional<executors::ExitStatus> poll(const executors::Job& job, bool& gone) override {
+    gone = false;
+    auto& s = jobs_.at(job.process);
+    if (s.hang) return std::nullopt;
+    return executors::ExitStatus{s.exit_code, std::nullopt};
+  }
+  void terminate(const executors::Job& job) override {
+    ++terminated;
+    auto& s = jobs_.at(job.process);
+    s.hang = false;
+    s.exit_code = 4;
+  }
+  void kill(const executors::Job&) override {}
+  void wait_for_activity(double) override {}
+
+ private:
+  std::map<std::int64_t, Script> jobs_;
+  std::int64_t next_ = 1;
+};
+
+class SchedulerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory = fs::path(testing::TempDir()) /
+                ("scheduler-" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(directory);
+    fs::create_directories(directory);
+    doc = reference_campaign();
+    doc["design"]["test"] = json::array();
+    doc["design"]["test_points"] = 0;
+  }
+  void TearDown() override { fs::remove_all(directory); }
+
+  store::Counts run() {
+    campaign = campaign::parse(doc);
+    store.emplace((directory / "fsidoe.db").string());
+    row = store->register_campaign(campaign, doe::build(campaign));
+    scheduler::Options options;
+    options.runs_directory = directory / "runs";
+    options.solver = {"/bin/true"};
+    scheduler::Scheduler scheduler(*store, campaign, *row, executor, options);
+    return scheduler.run();
+  }
+  std::vector<store::Outcome> outcomes(const std::string& label) {
+    std::vector<store::Outcome> list;
+    for (const auto& a : store->attempts(store->point(row->id, label)->id)) list.push_back(a.outcome);
+    return list;
+  }
+
+  fs::path directory;
+  json doc;
+  campaign::Campaign campaign;
+  std::optional<store::Store> store;
+  std::optional<store::CampaignRow> row;
+  ScriptedExecutor executor;
+};
+
+}  // namespace
+
+TEST_F(SchedulerTest, EveryPointRunsOnceWhenAllSucceed) {
+  const auto counts = run();
+  EXPECT_EQ(counts.done, 10);
+  for (const auto& [label, n] : executor.launches) EXPECT_EQ(n, 1) << label;
+  EXPECT_EQ(store->result(store->point(row->id, "p0001")->id)->objectives["thrust"], 0.1);
+  // The point file carries the campaign's solver settings and the point's parameters.
+  const auto point = json::parse(std::ifstream(directory / "runs/plunging-airfoil/p0001/point.json"));
+  EXPECT_EQ(point["point"], "p0001");
+  EXPECT_EQ(point["coupling"]["method"], "aitken");
+  EXPECT_EQ(point["parameters"]["Re"], 9000);
+}
+
+TEST_F(SchedulerTest, CrashIsRetriedUpToTheLimitThenFailed) {
+  executor.scripts["p0001"] = {{139}, {0, true}};
+  executor.scripts["p0002"] = {{1}, {1}};
+  const auto counts = run();
+  EXPECT_EQ(outcomes("p0001"), (std::vector{store::Outcome::crashed, store::Outcome::done}));
+  EXPECT_EQ(outcomes("p0002"), (std::vector{store::Outcome::crashed, store::Outcome::crashed}));
+  EXPECT_EQ(store->point(row->id, "p0002")->state, store::PointState::failed);
+  EXPECT_EQ(store->attempts(store->point(row->id, "p0002")->id)[1].message, "crashed (exit code 1)");
+  EXPECT_EQ(counts.done, 9);
+  EXPECT_EQ(counts.failed, 1);
+}
+
+TEST_F(SchedulerTest, InvalidInputAndDivergenceAreNeverRetried) {
+  executor.scripts["p0003"] = {{2}};
+  executor.scripts["p0004"] = {{3}};
+  run();
+  EXPECT_EQ(outcomes("p0003"), std::vector{store::Outcome::invalid});
+  EXPECT_EQ(outcomes("p0004"), std::vector{store::Outcome::diverged});
+  EXPECT_EQ(store->point(row->id, "p0003")->state, store::PointState::failed);
+  EXPECT_EQ(store->point(row->id, "p0004")->state, store::PointState::failed);
+}
+
+TEST_F(SchedulerTest, ExitZeroWithoutAResultIsACrash) {
+  executor.scripts["p0005"] = {{0, false}, {0, true}};
+  run();
+  EXPECT_EQ(outcomes("p0005"), (std::vector{store::Outcome::crashed, store::Outcome::done}));
+  EXPECT_EQ(store->attempts(store->point(row->id, "p0005")->id)[0].message,
+            "exit code 0 but result.json is missing");
+}
+
+TEST_F(SchedulerTest, HangingPointIsStoppedAtItsTimeoutAndRetried) {
+  doc["solver"]["timeout_s"] = 0.05;
+  executor.scripts["p0006"] = {{std::nullopt, false, true}, {std::nullopt, false, true}};
+  const auto counts = run();
+  EXPECT_EQ(executor.terminated, 2);
+  EXPECT_EQ(outcomes("p0006"), (std::vector{store::Outcome::timeout, store::Outcome::timeout}));
+  EXPECT_EQ(store->point(row->id, "p0006")->state, store::PointState::timeout);
+  EXPECT_EQ(counts.timeout, 1);
+  EXPECT_EQ(counts.done, 9);
+}
+
+TEST_F(SchedulerTest, PointFileIsTheContractOfDesignMd) {
+  campaign = campaign::parse(doc);
+  store::PointRow p;
+  p.label = "p0007";
+  p.physical = {{"St", 0.25}};
+  const auto file = scheduler::point_file(campaign, p);
+  EXPECT_EQ(file["campaign"], "plunging-airfoil");
+  EXPECT_EQ(file["case"], "plunging_airfoil");
+  EXPECT_EQ(file["fluid"]["model"], "panel2d");
+  EXPECT_EQ(file["structure"]["elements"], 40);
+  EXPECT_EQ(file["time"]["steps_per_cycle"], 200);
+  EXPECT_EQ(file["parameters"]["St"], 0.25);
+}
+
+TEST(Classify, ExitCodesFollowTheProcessContract) {
+  using store::Outcome;
+  auto c = [](std::optional<int> code, std::optional<int> signal = std::nullopt) {
+    return scheduler::classify({code, signal}, false, false, false);
+  };
+  EXPECT_EQ(c(0).outcome, Outcome::done);
+  EXPECT_EQ(c(2).outcome, Outcome::invalid);
+  EXPECT_FALSE(c(2).retryable);
+  EXPECT_EQ(c(3).outcome, Outcome::diverged);
+  EXPECT_FALSE(c(3).retryable);
+  EXPECT_EQ(c(4).outcome, Outcome::timeout);
+  EXPECT_TRUE(c(4).retryable);
+  EXPECT_EQ(c(1).outcome, Outcome::crashed);
+  EXPECT_EQ(c(std::nullopt, 9).message, "killed by signal 9");
+  EXPECT_EQ(scheduler::classify({4, std::nullopt}, false, false, true).outcome, Outcome::cancelled);
+  EXPECT_EQ(scheduler::classify({}, true, false, false).message,
+            "the solver vanished without recording an exit status");
+}
+
+TEST(ReadResult, RejectsMissingPartialAndIncompleteFiles) {
+  const auto dir = fs::path(testing::TempDir()) / "read-result";
+  fs::create_directories(dir);
+  const std::vector<std::string> objectives = {"thrust"};
+  std::string problem;
+  fs::remove(dir / "result.json");
+  EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
+  EXPECT_EQ(problem, "result.json is missing");
+  std::ofstream(dir / "result.json") << R"({"status": "converged", "objectives": {"thr)";
+  EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
+  EXPECT_EQ(problem, "result.json is incomplete or malformed");
+  std::ofstream(dir / "result.json") << R"({"status": "diverged"})";
+  EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
+  EXPECT_EQ(problem, "result.json does not report a converged run");
+  std::ofstream(dir / "result.json")
+      << R"({"status": "converged", "objectives": {"thrust": null}, "nondim": {}, "cost": {}, "solver": {}})";
+  EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
+  EXPECT_EQ(problem, "result.json lacks a finite value for objective \"thrust\"");
+  std::ofstream(dir / "result.json")
+      << R"({"status": "converged", "objectives": {"thrust": 0.3}, "nondim": {}, "cost": {"wall_s": 2}, "solver": {}})";
+  const auto row = scheduler::read_result(dir, objectives, problem);
+  ASSERT_TRUE(row);
+  EXPECT_EQ(row->wall_s, 2);
+  fs::remove_all(dir);
+}

@@ -1,0 +1,218 @@
+#include "store/store.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "campaign_fixture.hpp"
+#include "store/schema.hpp"
+
+using namespace fsidoe;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory =
+        fs::path(testing::TempDir()) / ("store-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(directory);
+    fs::create_directories(directory);
+    path = (directory / "fsidoe.db").string();
+    campaign = campaign::parse(reference_campaign());
+    design = doe::build(campaign);
+  }
+  void TearDown() override { fs::remove_all(directory); }
+
+  fs::path directory;
+  std::string path;
+  campaign::Campaign campaign;
+  std::vector<doe::DesignPoint> design;
+};
+
+std::string integrity(store::Database& db) {
+  auto s = db.prepare("PRAGMA integrity_check");
+  s.step();
+  return s.text(0);
+}
+
+}  // namespace
+
+TEST_F(StoreTest, FreshStoreIsMigratedToTheCurrentSchemaInWalMode) {
+  store::Store s(path);
+  EXPECT_EQ(s.schema_version(), store::Store::kSchemaVersion);
+  EXPECT_EQ(static_cast<int>(store::migrations().size()), store::Store::kSchemaVersion);
+  auto mode = s.database().prepare("PRAGMA journal_mode");
+  mode.step();
+  EXPECT_EQ(mode.text(0), "wal");
+}
+
+TEST_F(StoreTest, VersionOneStoreIsMigratedKeepingItsData) {
+  {
+    store::Database db(path, store::Database::Mode::read_write);
+    db.execute(store::migrations()[0]);
+    db.execute("PRAGMA user_version = 1");
+    db.execute("INSERT INTO campaigns (name, spec, created_at, updated_at) VALUES ('old', '{}', 1, 1)");
+  }
+  store::Store s(path);
+  EXPECT_EQ(s.schema_version(), 2);
+  ASSERT_TRUE(s.find_campaign("old").has_value());
+  s.database().execute("SELECT COUNT(*) FROM surrogates");  // the table migration 2 adds
+}
+
+TEST_F(StoreTest, NewerSchemaIsRefused) {
+  {
+    store::Database db(path, store::Database::Mode::read_write);
+    db.execute("PRAGMA user_version = 99");
+  }
+  try {
+    store::Store s(path);
+    FAIL();
+  } catch (const store::SqliteError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "store " + path + " has schema version 99, newer than this fsidoe understands (2)");
+  }
+}
+
+TEST_F(StoreTest, RegisteringTwiceResumesAndAChangedCampaignIsRefused) {
+  store::Store s(path);
+  const auto first = s.register_campaign(campaign, design);
+  EXPECT_EQ(s.points(first.id).size(), 12u);
+  const auto again = s.register_campaign(campaign, design);
+  EXPECT_EQ(again.id, first.id);
+  EXPECT_EQ(s.points(first.id).size(), 12u);
+
+  auto changed = reference_campaign();
+  changed["variables"][0]["max"] = 0.5;
+  changed["executor"]["slots"] = 1;
+  const auto c2 = campaign::parse(changed);
+  try {
+    s.register_campaign(c2, doe::build(c2));
+    FAIL();
+  } catch (const store::CampaignChanged& e) {
+    EXPECT_EQ(e.changed_paths(), (std::vector<std::string>{"/executor/slots", "/variables/0/max"}));
+    EXPECT_EQ(std::string(e.what()),
+              "campaign \"plunging-airfoil\" is already in the store with a different definition; changed: "
+              "/executor/slots, /variables/0/max (use another name or another --db)");
+  }
+  EXPECT_EQ(s.points(first.id).size(), 12u);  // nothing stored was touched
+}
+
+TEST_F(StoreTest, AttemptLifecycleIsTransactional) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  auto p = s.points(c.id).front();
+  auto attempt = s.begin_attempt(p, "local", "host");
+  EXPECT_EQ(attempt.number, 1);
+  EXPECT_EQ(s.counts(c.id).running, 1);
+  EXPECT_THROW(s.begin_attempt(p, "local", "host"), store::SqliteError);  // not pending any more
+
+  store::AttemptEnd end;
+  end.outcome = store::Outcome::done;
+  end.point_state = store::PointState::done;
+  end.result = store::ResultRow{
+      p.id, attempt.id, {{"thrust", 0.3}}, json::object(), {{"wall_s", 1.5}}, json::object(), "", 1.5};
+  s.end_attempt(attempt, end);
+  EXPECT_EQ(s.counts(c.id).done, 1);
+  EXPECT_EQ(s.result(p.id)->objectives["thrust"], 0.3);
+  // Ending it again fails and rolls back whole: still one result, still done.
+  EXPECT_THROW(s.end_attempt(attempt, end), store::SqliteError);
+  EXPECT_EQ(s.counts(c.id).done, 1);
+  EXPECT_EQ(s.attempts(p.id).size(), 1u);
+  EXPECT_EQ(integrity(s.database()), "ok");
+}
+
+TEST_F(StoreTest, FailedResultInsertLeavesTheAttemptRunning) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  const auto p = s.points(c.id).front();
+  auto attempt = s.begin_attempt(p, "local", "host");
+  store::AttemptEnd end;
+  end.outcome = store::Outcome::done;
+  end.point_state = store::PointState::done;
+  end.result = store::ResultRow{
+      999999, attempt.id, json::object(), json::object(), json::object(), json::object(), "", 0};
+  // A result row for this point already exists: the insert fails, and the attempt update is rolled back.
+  s.database().execute(
+      "INSERT INTO results (point_id, attempt_id, objectives, nondim, cost, solver, history_path, "
+      "wall_s, created_at) VALUES (" +
+      std::to_string(p.id) + ", " + std::to_string(attempt.id) + ", '{}', '{}', '{}', '{}', '', 0, 0)");
+  EXPECT_THROW(s.end_attempt(attempt, end), store::SqliteError);
+  EXPECT_EQ(s.running_attempts(c.id).size(), 1u);
+  EXPECT_EQ(s.counts(c.id).running, 1);
+}
+
+TEST_F(StoreTest, LostAttemptsDoNotCountAndRetriesAreCounted) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  auto p = s.points(c.id).front();
+  store::AttemptEnd lost;
+  lost.outcome = store::Outcome::lost;
+  lost.point_state = store::PointState::pending;
+  s.end_attempt(s.begin_attempt(p, "local", "h"), lost);
+  EXPECT_EQ(s.point(c.id, p.label)->attempts, 0);
+  store::AttemptEnd crashed;
+  crashed.outcome = store::Outcome::crashed;
+  crashed.point_state = store::PointState::pending;
+  const auto second = s.begin_attempt(p, "local", "h");
+  EXPECT_EQ(second.number, 2);  // numbers name files and stay unique
+  EXPECT_EQ(second.counted, 1);
+  s.end_attempt(second, crashed);
+  EXPECT_EQ(s.point(c.id, p.label)->attempts, 1);
+  EXPECT_EQ(s.begin_attempt(p, "local", "h").counted, 2);
+}
+
+TEST_F(StoreTest, CancelAndRetry) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  auto p = s.points(c.id).front();
+  auto attempt = s.begin_attempt(p, "local", "h");
+  EXPECT_EQ(s.cancel(c.id), 11);  // every pending point; the running one is stopped by its runner
+  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  store::AttemptEnd end;
+  end.outcome = store::Outcome::cancelled;
+  end.point_state = store::PointState::cancelled;
+  s.end_attempt(attempt, end);
+  EXPECT_EQ(s.counts(c.id).cancelled, 12);
+  try {
+    s.retry(c.id, {"p9999"});
+    FAIL();
+  } catch (const store::SqliteError& e) {
+    EXPECT_STREQ(e.what(), "no point p9999 in this campaign");
+  }
+  EXPECT_EQ(s.retry(c.id, {"p0002"}), 1);
+  EXPECT_EQ(s.campaign_state(c.id), "active");
+  EXPECT_EQ(s.retry(c.id, {}), 11);
+  EXPECT_EQ(s.counts(c.id).pending, 12);
+}
+
+TEST_F(StoreTest, EventsRecordEveryStateChangeInOrder) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  auto p = s.points(c.id).front();
+  auto attempt = s.begin_attempt(p, "local", "h");
+  s.record_progress(attempt.id, {{"step", 10}, {"steps", 800}});
+  const auto events = s.events_after(0, 100);
+  ASSERT_EQ(events.size(), 3u);
+  EXPECT_EQ(events[0].kind, "campaign_created");
+  EXPECT_EQ(events[1].kind, "point_state");
+  EXPECT_EQ(events[1].payload["state"], "running");
+  EXPECT_EQ(events[2].kind, "progress");
+  EXPECT_EQ(events[2].payload["point"], p.label);
+  EXPECT_EQ(s.events_after(events[1].id, 100).size(), 1u);
+}
+
+TEST_F(StoreTest, ReadersAreNotBlockedByAnOpenWriteTransaction) {
+  store::Store writer(path);
+  const auto c = writer.register_campaign(campaign, design);
+  store::Store reader(path, store::Database::Mode::read_only);
+  store::Transaction open(writer.database());
+  writer.database().execute("UPDATE points SET state = 'running'");
+  // The reader sees the last committed state at once instead of waiting for the writer.
+  EXPECT_EQ(reader.counts(c.id).pending, 12);
+  open.commit();
+  EXPECT_EQ(reader.counts(c.id).running, 12);
+}
