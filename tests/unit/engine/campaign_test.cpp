@@ -164,3 +164,9 @@ TEST(Campaign, MalformedJsonGivesLineAndColumn) {
     EXPECT_EQ(e.issues().at(0).to_string(), "/: malformed JSON at line 3, column 27");
   }
 }
+
+TEST(Campaign, ShippedReferenceCampaignIsTheIssuesOne) {
+  const auto c = fsidoe::campaign::load(std::string(FSIDOE_SOURCE_DIR) + "/campaigns/plunging-airfoil.json");
+  auto expected = reference_campaign();
+  EXPECT_EQ(c.normalized, parse(expected).normalized);
+}
