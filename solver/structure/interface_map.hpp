@@ -24,6 +24,8 @@ class InterfaceMap {
  private:
   const StructuralModel& model_;
   std::vector<double> points_;
+  // For a linear model the map is one constant matrix, assembled once (the hot path of the coupling).
+  SparseMatrix linear_map_;
 };
 
 }  // namespace fsidoe::structure

@@ -56,15 +56,11 @@ void TimeIntegrator::factorize(const SparseMatrix& tangent) {
 
 const StructuralState& TimeIntegrator::solve(const Eigen::VectorXd& f_ext) {
   const StructuralState& s = state_;
-  const double h2b = beta_ * dt_ * dt_;
   const Eigen::VectorXd f_ext_alpha = (1 - alpha_f_) * f_ext + alpha_f_ * f_ext_;
   // Start Newton from the previous trial of this step (the coupling's last iterate) when there is one.
   Eigen::VectorXd q = trial_.t > s.t ? trial_.q : s.q;
-  auto acceleration = [&](const Eigen::VectorXd& qn) {
-    return Eigen::VectorXd((qn - s.q - dt_ * s.v) / h2b - (0.5 / beta_ - 1) * s.a);
-  };
   for (int it = 0;; ++it) {
-    const Eigen::VectorXd residual = model_.mass() * ((1 - alpha_m_) * acceleration(q) + alpha_m_ * s.a) +
+    const Eigen::VectorXd residual = model_.mass() * ((1 - alpha_m_) * state_for(q).a + alpha_m_ * s.a) +
                                      (1 - alpha_f_) * model_.internal_force(q) + alpha_f_ * f_int_ -
                                      f_ext_alpha;
     if (!model_.linear()) factorize(model_.tangent_stiffness(q));
@@ -79,14 +75,20 @@ const StructuralState& TimeIntegrator::solve(const Eigen::VectorXd& f_ext) {
       throw IntegrationError("structure: Newton did not converge in " +
                              std::to_string(options_.newton_max_iterations) + " iterations");
   }
-  const Eigen::VectorXd a = acceleration(q);
-  trial_.t = s.t + dt_;
-  trial_.q = q;
-  trial_.a = a;
-  trial_.v = s.v + dt_ * ((1 - gamma_) * s.a + gamma_ * a);
+  trial_ = state_for(q);
   trial_f_ext_ = f_ext;
   trial_f_int_ = model_.internal_force(q);
   return trial_;
+}
+
+StructuralState TimeIntegrator::state_for(const Eigen::VectorXd& q) const {
+  const StructuralState& s = state_;
+  StructuralState next;
+  next.t = s.t + dt_;
+  next.q = q;
+  next.a = (q - s.q - dt_ * s.v) / (beta_ * dt_ * dt_) - (0.5 / beta_ - 1) * s.a;
+  next.v = s.v + dt_ * ((1 - gamma_) * s.a + gamma_ * next.a);
+  return next;
 }
 
 void TimeIntegrator::advance() {

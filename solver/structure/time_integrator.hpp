@@ -45,6 +45,13 @@ class TimeIntegrator {
   // Accepts the last solve().
   void advance();
 
+  // The state at time() + dt that the scheme associates with displacement q (its v and a); with
+  // q = q + dt v + ½ dt² a of the accepted state, a second-order predictor.
+  StructuralState state_for(const Eigen::VectorXd& q) const;
+  StructuralState predictor() const {
+    return state_for(state_.q + dt_ * state_.v + 0.5 * dt_ * dt_ * state_.a);
+  }
+
   const StructuralState& state() const { return state_; }
   const StructuralState& trial() const { return trial_; }
   double dt() const { return dt_; }

@@ -1,0 +1,23 @@
+// What the coupling needs of a fluid solver: loads on a trial body without state change, then accept.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "fluid/panel2d/panel2d.hpp"
+
+namespace fsidoe::cases {
+
+class FluidModel {
+ public:
+  virtual ~FluidModel() = default;
+  // Loads on `body` (at the new time level) after a step dt; callable any number of times per step.
+  virtual fluid::Loads solve(const fluid::CamberLine& body, double dt) = 0;
+  // Accepts the last solve().
+  virtual void advance() = 0;
+  virtual std::string name() const = 0;
+  virtual void save(std::ostream& out) const = 0;
+  virtual void load(std::istream& in) = 0;
+};
+
+}  // namespace fsidoe::cases

@@ -1,0 +1,215 @@
+#include "cases/plunging_airfoil.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "coupling/config/coupling_config.hpp"
+#include "coupling/fixed_point.hpp"
+#include "io/binary_io.hpp"
+#include "structure/corotational_beam.hpp"
+#include "structure/linear_beam.hpp"
+
+namespace fsidoe::cases {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDegrees = 180.0 / kPi;
+// An interface displacement this large (in chords) is a blow-up, whatever the coupling says.
+constexpr double kBlowUp = 10.0;
+
+std::unique_ptr<structure::StructuralModel> make_beam(const io::PointSpec& spec) {
+  const nondim::PlungingAirfoilGeometry geometry;
+  structure::BeamSection s;
+  s.x_root = geometry.rigid_fraction;
+  s.length = geometry.elastic_length();
+  s.mass_per_length = spec.scaling.rho_star * spec.scaling.h_s_star;
+  s.bending_stiffness = spec.scaling.Pi1;
+  // Membrane stiffness of the same plate, E h / (1 − ν²) = 12 Π1 / h_s*².
+  s.axial_stiffness = 12.0 * spec.scaling.Pi1 / (spec.scaling.h_s_star * spec.scaling.h_s_star);
+  s.elements = spec.structure.elements;
+  if (spec.structure.model == io::StructureConfig::Model::beam)
+    return std::make_unique<structure::LinearBeam>(s);
+  return std::make_unique<structure::CorotationalBeam>(s);
+}
+
+}  // namespace
+
+PlungingAirfoil::PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<FluidModel> fluid)
+    : spec_(spec), fluid_(std::move(fluid)) {
+  omega_ = 2.0 * spec.scaling.k;
+  dt_ = 2.0 * kPi / omega_ / spec.time.steps_per_cycle;
+  steps_ = spec.time.cycles * spec.time.steps_per_cycle;
+  beam_ = make_beam(spec);
+  integrator_ = std::make_unique<structure::TimeIntegrator>(*beam_, spec.structure.integrator, dt_);
+
+  const int panels = spec.fluid.panel2d.panels;
+  const double x_root = beam_->section().x_root;
+  std::vector<double> points;
+  first_elastic_node_ = panels + 1;
+  for (int i = 0; i <= panels; ++i) {
+    const double X = static_cast<double>(i) / panels;
+    if (X < x_root - 1e-12) continue;
+    first_elastic_node_ = std::min(first_elastic_node_, i);
+    points.push_back(X);
+  }
+  map_ = std::make_unique<structure::InterfaceMap>(*beam_, points);
+
+  // From rest relative to the clamp; before the start the fluid exerts nothing (impulsive start).
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam_->dofs());
+  integrator_->initialize(0.0, zero, zero, -beam_->rigid_translation_inertia() * plunge_acceleration(0.0));
+  acceleration_ = coupling::make_acceleration(spec.coupling);
+  convergence_ = coupling::make_convergence(spec.coupling);
+  acceleration_->initialize(4 * map_->points());
+  history_.reserve(steps_);
+}
+
+double PlungingAirfoil::plunge(double t) const { return spec_.scaling.h_a_star * std::cos(omega_ * t); }
+double PlungingAirfoil::plunge_velocity(double t) const {
+  return -omega_ * spec_.scaling.h_a_star * std::sin(omega_ * t);
+}
+double PlungingAirfoil::plunge_acceleration(double t) const { return -omega_ * omega_ * plunge(t); }
+
+// Interface vector: [displacements (x, y) of the plate's fluid nodes; their velocities], relative to
+// the plunging clamp.
+Eigen::VectorXd PlungingAirfoil::interface_values(const structure::StructuralState& state) const {
+  const Eigen::Index m = 2 * map_->points();
+  Eigen::VectorXd x(2 * m);
+  x.head(m) = map_->displacements(state.q);
+  x.tail(m) = map_->velocities(state.q, state.v);
+  return x;
+}
+
+fluid::CamberLine PlungingAirfoil::body(const Eigen::VectorXd& x, double t) const {
+  const int panels = spec_.fluid.panel2d.panels;
+  const Eigen::Index m = 2 * map_->points();
+  fluid::CamberLine line;
+  line.x.resize(panels + 1);
+  line.y.resize(panels + 1);
+  line.vx.resize(panels + 1);
+  line.vy.resize(panels + 1);
+  const double h = plunge(t), h_dot = plunge_velocity(t);
+  for (int i = 0; i <= panels; ++i) {
+    const double X = static_cast<double>(i) / panels;
+    const int j = i - first_elastic_node_;
+    const bool elastic = j >= 0;
+    line.x[i] = X + (elastic ? x[2 * j] : 0.0);
+    line.y[i] = h + (elastic ? x[2 * j + 1] : 0.0);
+    line.vx[i] = elastic ? x[m + 2 * j] : 0.0;
+    line.vy[i] = h_dot + (elastic ? x[m + 2 * j + 1] : 0.0);
+  }
+  return line;
+}
+
+// One evaluation of S∘F: the fluid's loads on the body `x`, then the plate's response to them.
+Eigen::VectorXd PlungingAirfoil::coupled_operator(const Eigen::VectorXd& x, double t, fluid::Loads& loads) {
+  loads = fluid_->solve(body(x, t), dt_);
+  Eigen::VectorXd forces(2 * map_->points());
+  for (int j = 0; j < map_->points(); ++j) {
+    forces[2 * j] = loads.fx[first_elastic_node_ + j];
+    forces[2 * j + 1] = loads.fy[first_elastic_node_ + j];
+  }
+  // Transfer in the structure's latest configuration (the same for the linear beam).
+  const Eigen::VectorXd f = map_->load(integrator_->trial().q, forces) -
+                            beam_->rigid_translation_inertia() * plunge_acceleration(t);
+  return interface_values(integrator_->solve(f));
+}
+
+std::string PlungingAirfoil::where(double t) const {
+  std::ostringstream s;
+  s << "at step " << step() + 1 << " (t = " << t << ")";
+  return s.str();
+}
+
+const io::HistoryRow& PlungingAirfoil::advance() {
+  const double t = (step() + 1) * dt_;
+  // A predictor that obeys the time scheme's relation between displacement and velocity: relaxation
+  // keeps the iterates on it, so no error component is left that only ω would damp.
+  Eigen::VectorXd x = interface_values(integrator_->predictor());
+  fluid::Loads loads;
+  coupling::StepIterations iterations;
+  try {
+    iterations =
+        coupling::iterate_step(*acceleration_, *convergence_, spec_.coupling.max_iterations, x,
+                               [&](const Eigen::VectorXd& xi) { return coupled_operator(xi, t, loads); });
+  } catch (const structure::IntegrationError& e) {
+    throw DivergenceError(std::string(e.what()) + " " + where(t));
+  }
+  last_residual_ = iterations.residual;
+  if (!std::isfinite(iterations.residual))
+    throw DivergenceError("coupling residual is not finite " + where(t));
+  if (!iterations.converged) {
+    if (spec_.coupling.fail_on_max_iterations) {
+      std::ostringstream s;
+      s << "coupling did not converge in " << spec_.coupling.max_iterations << " iterations " << where(t)
+        << ": residual " << iterations.residual << " > tolerance " << spec_.coupling.tolerance;
+      throw DivergenceError(s.str());
+    }
+    ++unconverged_steps_;
+    acceleration_->iterations_converged();
+  }
+  const double largest = x.head(x.size() / 2).cwiseAbs().maxCoeff();
+  if (!(largest < kBlowUp) || !std::isfinite(loads.thrust_coefficient)) {
+    std::ostringstream s;
+    s << "blow-up: interface displacement " << largest << " chords " << where(t);
+    throw DivergenceError(s.str());
+  }
+  fluid_->advance();
+  integrator_->advance();
+  fsi_iterations_ += iterations.iterations;
+
+  const structure::BeamSection& s = beam_->section();
+  const Eigen::Vector2d tip = beam_->point_displacement(s.x_root + s.length, integrator_->state().q);
+  io::HistoryRow row;
+  row.t = t;
+  row.C_T = loads.thrust_coefficient;
+  row.C_L = loads.lift_coefficient;
+  row.tip_deflection = tip.y();
+  // Tip relative to the clamp's chord line, and the whole chord (leading → trailing edge), vs. x.
+  row.bending_deg = std::atan2(tip.y(), s.length + tip.x()) * kDegrees;
+  row.twist_deg = std::atan2(tip.y(), s.x_root + s.length + tip.x()) * kDegrees;
+  row.n_fsi = iterations.iterations;
+  history_.push_back(row);
+  return history_.back();
+}
+
+Objectives PlungingAirfoil::objectives() const {
+  if (!finished()) throw std::logic_error("objectives before the run has finished");
+  const int averaged = spec_.time.average_last_cycles * spec_.time.steps_per_cycle;
+  Objectives o;
+  for (int i = steps_ - averaged; i < steps_; ++i) {
+    const io::HistoryRow& r = history_[i];
+    o.thrust += r.C_T;
+    o.n_fsi += r.n_fsi;
+    o.bending_deg = std::max(o.bending_deg, std::abs(r.bending_deg));
+    o.twist_deg = std::max(o.twist_deg, std::abs(r.twist_deg));
+  }
+  o.thrust /= averaged;
+  o.n_fsi /= averaged;
+  return o;
+}
+
+void PlungingAirfoil::save(std::ostream& out) const {
+  integrator_->save(out);
+  fluid_->save(out);
+  acceleration_->save(out);
+  io::binary::write(out, fsi_iterations_);
+  io::binary::write(out, unconverged_steps_);
+  io::binary::write(out, static_cast<std::int64_t>(history_.size()));
+  for (const auto& row : history_) io::binary::write(out, row);
+}
+
+void PlungingAirfoil::load(std::istream& in) {
+  integrator_->load(in);
+  fluid_->load(in);
+  acceleration_->load(in);
+  io::binary::read(in, fsi_iterations_);
+  io::binary::read(in, unconverged_steps_);
+  std::int64_t rows;
+  io::binary::read(in, rows);
+  if (rows < 0 || rows > steps_) throw std::runtime_error("checkpoint does not match this point");
+  history_.resize(static_cast<std::size_t>(rows));
+  for (auto& row : history_) io::binary::read(in, row);
+}
+
+}  // namespace fsidoe::cases

@@ -1,0 +1,86 @@
+// The 2D plunging flexible airfoil (DESIGN.md, "cases"): the camber line from the leading edge (x = 0)
+// to the trailing edge (x = 1) in a free stream U = 1 along +x, plunging as a whole with
+// h(t) = h_a* cos(2k t). Its first `rigid_fraction` (0.1, standing for the short rigid teardrop
+// leading edge) moves with the plunge only; the rest is a cantilever plate clamped there, with mass
+// ρ* h_s* and bending stiffness Π1 per length, solved relative to the plunging clamp (the plunge
+// enters as the inertial load −M r ḧ). Strong Dirichlet–Neumann coupling each step on the
+// displacements and velocities of the fluid nodes of the plate.
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "cases/fluid_model.hpp"
+#include "coupling/acceleration.hpp"
+#include "coupling/convergence.hpp"
+#include "io/output.hpp"
+#include "io/point_file.hpp"
+#include "structure/interface_map.hpp"
+#include "structure/time_integrator.hpp"
+
+namespace fsidoe::cases {
+
+// The coupling or a solver diverged: the message says where and how.
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Objectives {
+  double thrust = 0;       // mean C_T over the averaged cycles
+  double bending_deg = 0;  // max |bending angle| over them
+  double twist_deg = 0;    // max |chord angle| over them
+  double n_fsi = 0;        // mean sub-iterations per step over them
+};
+
+class PlungingAirfoil {
+ public:
+  PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<FluidModel> fluid);
+
+  int steps() const { return steps_; }
+  int step() const { return static_cast<int>(history_.size()); }
+  bool finished() const { return step() >= steps_; }
+  double dt() const { return dt_; }
+
+  // One coupled time step; throws DivergenceError.
+  const io::HistoryRow& advance();
+  double last_residual() const { return last_residual_; }
+  long fsi_iterations() const { return fsi_iterations_; }
+  // Steps whose coupling stopped at max_iterations with "on_max_iterations": "continue".
+  int unconverged_steps() const { return unconverged_steps_; }
+
+  const std::vector<io::HistoryRow>& history() const { return history_; }
+  // Over the last `average_last_cycles` cycles; only once finished().
+  Objectives objectives() const;
+
+  // Whole state (structure, fluid, coupling, history); a loaded case continues bit-identically.
+  void save(std::ostream& out) const;
+  void load(std::istream& in);
+
+ private:
+  double plunge(double t) const;
+  double plunge_velocity(double t) const;
+  double plunge_acceleration(double t) const;
+  fluid::CamberLine body(const Eigen::VectorXd& x, double t) const;
+  Eigen::VectorXd interface_values(const structure::StructuralState& state) const;
+  Eigen::VectorXd coupled_operator(const Eigen::VectorXd& x, double t, fluid::Loads& loads);
+  std::string where(double t) const;
+
+  io::PointSpec spec_;
+  double omega_, dt_;
+  int steps_;
+  std::unique_ptr<structure::StructuralModel> beam_;
+  std::unique_ptr<structure::TimeIntegrator> integrator_;
+  std::unique_ptr<structure::InterfaceMap> map_;
+  std::unique_ptr<FluidModel> fluid_;
+  std::unique_ptr<coupling::Acceleration> acceleration_;
+  std::unique_ptr<coupling::ConvergenceMeasure> convergence_;
+  int first_elastic_node_;  // fluid nodes before it are on the rigid part
+  std::vector<io::HistoryRow> history_;
+  long fsi_iterations_ = 0;
+  int unconverged_steps_ = 0;
+  double last_residual_ = 0;
+};
+
+}  // namespace fsidoe::cases

@@ -1,0 +1,129 @@
+#include "cases/runner.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <sstream>
+
+#include "cases/panel2d_fluid.hpp"
+#include "cases/plunging_airfoil.hpp"
+#include "coupling/config/coupling_config.hpp"
+#include "io/binary_io.hpp"
+#include "io/checkpoint.hpp"
+#include "io/output.hpp"
+#include "io/point_file.hpp"
+
+namespace fsidoe::cases {
+namespace {
+
+struct RunContext {
+  const RunRequest& request;
+  const io::PointSpec& spec;
+  int rank, ranks;
+  std::string dir;
+};
+
+nlohmann::json base_result(const RunContext& c, const PlungingAirfoil& airfoil, double wall_s) {
+  nlohmann::json nondim_block = nlohmann::json::object();
+  for (const auto& [name, value] : nondim::to_map(c.spec.scaling)) nondim_block[name] = value;
+  return {{"nondim", nondim_block},
+          {"cost",
+           {{"wall_s", wall_s},
+            {"ranks", c.ranks},
+            {"steps", airfoil.step()},
+            {"fsi_iterations", airfoil.fsi_iterations()}}},
+          {"solver",
+           {{"version", c.request.version},
+            {"fluid", c.spec.fluid.model},
+            {"coupling", coupling::method_name(c.spec.coupling.method)}}}};
+}
+
+void write_outputs(const RunContext& c, const PlungingAirfoil& airfoil, const nlohmann::json& result) {
+  io::write_atomically(c.dir + "/history.csv", io::history_csv(airfoil.history()));
+  io::write_atomically(c.dir + "/result.json", result.dump(2) + "\n");
+}
+
+}  // namespace
+
+int run_point(const RunRequest& request, std::ostream& progress, std::ostream& errors) {
+  const auto start = std::chrono::steady_clock::now();
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(request.comm, &rank);
+  MPI_Comm_size(request.comm, &ranks);
+
+  io::PointSpec spec;
+  std::string point_bytes;
+  try {
+    point_bytes = io::read_file(request.point_file);
+    spec = io::read_point_file(request.point_file);
+  } catch (const io::ConfigError& e) {
+    if (rank == 0) errors << e.what() << "\n";
+    return kInvalidInput;
+  } catch (const std::runtime_error& e) {
+    if (rank == 0) errors << "/: " << e.what() << "\n";
+    return kInvalidInput;
+  }
+  const RunContext context{request, spec, rank, ranks, request.out_dir};
+  if (rank == 0) std::filesystem::create_directories(request.out_dir);
+  MPI_Barrier(request.comm);
+
+  PlungingAirfoil airfoil(spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, request.comm));
+  const std::uint64_t hash = io::fnv1a_hash(point_bytes);
+  const std::string checkpoint_path = request.out_dir + "/checkpoint.bin";
+  double earlier_wall_s = 0;  // time spent before the checkpoint we resume from
+  if (const auto state = io::read_checkpoint(checkpoint_path, hash)) {
+    std::istringstream in(*state);
+    io::binary::read(in, earlier_wall_s);
+    airfoil.load(in);
+    if (rank == 0) errors << "resuming from checkpoint at step " << airfoil.step() << "\n";
+  }
+  auto wall_s = [&] {
+    return earlier_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+
+  io::ProgressReporter reporter(progress, airfoil.steps());
+  while (!airfoil.finished()) {
+    try {
+      const io::HistoryRow& row = airfoil.advance();
+      if (rank == 0) reporter.report(row.t, airfoil.step(), row.n_fsi, airfoil.last_residual());
+    } catch (const DivergenceError& e) {
+      if (rank == 0) {
+        errors << "diverged: " << e.what() << "\n";
+        nlohmann::json result = base_result(context, airfoil, wall_s());
+        result["status"] = "diverged";
+        result["message"] = e.what();
+        write_outputs(context, airfoil, result);
+      }
+      return kDiverged;
+    }
+    int stop = request.stop_requested && request.stop_requested() ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, request.comm);
+    if (stop && !airfoil.finished()) {
+      if (rank == 0) {
+        std::ostringstream state;
+        io::binary::write(state, wall_s());
+        airfoil.save(state);
+        io::write_checkpoint(checkpoint_path, hash, state.str());
+        io::write_atomically(request.out_dir + "/history.csv", io::history_csv(airfoil.history()));
+        errors << "stopped at step " << airfoil.step() << " of " << airfoil.steps()
+               << ": checkpoint written\n";
+      }
+      return kStopped;
+    }
+  }
+
+  if (rank == 0) {
+    const Objectives o = airfoil.objectives();
+    nlohmann::json result = base_result(context, airfoil, wall_s());
+    result["status"] = "converged";
+    result["objectives"] = {
+        {"thrust", o.thrust}, {"bending_deg", o.bending_deg}, {"twist_deg", o.twist_deg}, {"n_fsi", o.n_fsi}};
+    if (airfoil.unconverged_steps() > 0)
+      result["warnings"] = {std::to_string(airfoil.unconverged_steps()) +
+                            " steps stopped at max_iterations unconverged (on_max_iterations: continue)"};
+    write_outputs(context, airfoil, result);
+    std::filesystem::remove(checkpoint_path);
+  }
+  return kDone;
+}
+
+}  // namespace fsidoe::cases

@@ -1,0 +1,51 @@
+// fsi-solve: runs one point of a campaign (DESIGN.md, "The process boundary").
+#include <mpi.h>
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <iostream>
+
+#include "cases/runner.hpp"
+
+namespace {
+
+// Set by SIGTERM (the engine's walltime stop); the run finishes its step and writes a checkpoint.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void on_sigterm(int) { stop_signal = 1; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fsi-solve: partitioned FSI of one design point (plunging flexible airfoil)"};
+  std::string point_file, out_dir;
+  app.add_option("point", point_file, "point file (JSON)")->required();
+  app.add_option("--out", out_dir, "output directory (result.json, history.csv, checkpoint.bin)")->required();
+  app.set_version_flag("--version", std::string(FSIDOE_GIT_DESCRIBE));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return fsidoe::cases::kInvalidInput;
+  }
+
+  MPI_Init(&argc, &argv);
+  // After MPI_Init, so that our handler is the one in place.
+  std::signal(SIGTERM, on_sigterm);
+  fsidoe::cases::RunRequest request;
+  request.point_file = point_file;
+  request.out_dir = out_dir;
+  request.version = FSIDOE_GIT_DESCRIBE;
+  request.stop_requested = [] { return stop_signal != 0; };
+  int code = fsidoe::cases::kInvalidInput;
+  try {
+    code = fsidoe::cases::run_point(request, std::cout, std::cerr);
+  } catch (const std::exception& e) {
+    std::cerr << "fsi-solve: " << e.what() << "\n";
+    code = 1;
+  }
+  MPI_Finalize();
+  return code;
+}
