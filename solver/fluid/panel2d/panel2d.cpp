@@ -26,15 +26,17 @@ constexpr double kCoreOverPanel = 0.2;
 // Laminar (Blasius) skin friction of one side of a flat plate: C_f = 1.328 / √Re.
 constexpr double kBlasius = 1.328;
 
-constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'p', 'a', 'n', 'e', 'l', '2', 'd', '.', '1'};
+constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'p', 'a', 'n', 'e', 'l', '2', 'd', '.', '2'};
 
 // Adds to (u, v) the velocity that vortices (clockwise positive) induce at the targets, with a Krasny
 // blob core of squared radius core2 (0: point vortices). The target loop is innermost so that it
 // vectorizes without reordering any sum: each target's sum runs over the sources in the same order
-// whichever block of targets a rank computes, which keeps 1 and N ranks bit-identical.
-void add_induced_velocity(const double* sx, const double* sy, const double* sg, Index sources,
-                          const double* __restrict tx, const double* __restrict ty, Index targets,
-                          double core2, double* __restrict u, double* __restrict v) {
+// whichever block of targets a rank computes, which keeps 1 and N ranks bit-identical. The loop is
+// bound by its division, so an AVX2 clone (picked at run time where the CPU has it) doubles its speed;
+// it computes the very same IEEE operations lane by lane, so the answer does not change.
+__attribute__((target_clones("avx2", "default"))) void add_induced_velocity(
+    const double* sx, const double* sy, const double* sg, Index sources, const double* __restrict tx,
+    const double* __restrict ty, Index targets, double core2, double* __restrict u, double* __restrict v) {
   for (Index s = 0; s < sources; ++s) {
     const double xs = sx[s], ys = sy[s], g = sg[s] / (2 * kPi);
     for (Index t = 0; t < targets; ++t) {
@@ -121,6 +123,7 @@ Panel2d::Panel2d(const Panel2dOptions& options, MPI_Comm comm) : options_(option
     throw std::invalid_argument("Panel2dOptions: Re must be positive when skin_friction is on");
   }
   bound_gamma_ = VectorXd::Zero(options.panels);
+  previous_gamma_ = VectorXd::Zero(options.panels);
 }
 
 double Panel2d::time() const { return time_; }
@@ -156,44 +159,65 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   step.wake_x(old_wake) = body.x(n) + kShedFraction * dt * g.tx(n - 1);
   step.wake_y(old_wake) = body.y(n) + kShedFraction * dt * g.ty(n - 1);
 
-  // Velocity the old wake induces at the collocation points (first n) and bound vortices (last n).
-  VectorXd px(2 * n), py(2 * n), pu = VectorXd::Zero(2 * n), pv = VectorXd::Zero(2 * n);
+  // Targets: the collocation points (0..n−1) and the bound vortices (n..2n−1), with their panel's
+  // normal (−t_y, t_x).
+  VectorXd px(2 * n), py(2 * n), nx(2 * n), ny(2 * n);
   px << g.cx, g.bx;
   py << g.cy, g.by;
+  nx << -g.ty, -g.ty;
+  ny << g.tx, g.tx;
+
+  // Normal velocity of unit bound vortices (columns) at the targets (rows), a vortex's own left out.
+  Eigen::MatrixXd bound_normal(2 * n, n);
+  for (Index j = 0; j < n; ++j) {
+    const double xs = g.bx(j), ys = g.by(j);
+    const Index self = n + j;
+    double* column = bound_normal.col(j).data();
+    const auto fill = [&](Index begin, Index end) {
+      for (Index t = begin; t < end; ++t) {
+        const double dx = px(t) - xs, dy = py(t) - ys;
+        column[t] = (dy * nx(t) - dx * ny(t)) / (2 * kPi * (dx * dx + dy * dy));
+      }
+    };
+    fill(0, self);
+    column[self] = 0;
+    fill(self + 1, 2 * n);
+  }
+
+  // Velocity of the old wake, and of a unit vortex at the shedding point, at the targets.
+  VectorXd wake_u = VectorXd::Zero(2 * n), wake_v = VectorXd::Zero(2 * n);
   add_induced_velocity(step.wake_x.data(), step.wake_y.data(), wake_gamma_.data(), old_wake, px.data(),
-                       py.data(), 2 * n, core2, pu.data(), pv.data());
+                       py.data(), 2 * n, core2, wake_u.data(), wake_v.data());
+  VectorXd shed_u = VectorXd::Zero(2 * n), shed_v = VectorXd::Zero(2 * n);
+  const double unit = 1.0;
+  add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &unit, 1, px.data(), py.data(), 2 * n,
+                       core2, shed_u.data(), shed_v.data());
+  const VectorXd shed_normal = shed_u.cwiseProduct(nx) + shed_v.cwiseProduct(ny);
+  // Normal velocity of the free stream and the old wake relative to the body.
+  VectorXd body_u(2 * n), body_v(2 * n);
+  body_u << g.cvx, g.bvx;
+  body_v << g.cvy, g.bvy;
+  const VectorXd relative_u = (1 + wake_u.array() - body_u.array()).matrix();
+  const VectorXd relative_v = wake_v - body_v;
+  const VectorXd relative_normal = relative_u.cwiseProduct(nx) + relative_v.cwiseProduct(ny);
 
   // No flow through the collocation points (rows 0..n−1) and Kelvin's theorem (row n); unknowns are
   // the bound circulations and the shed one.
   Eigen::MatrixXd a(n + 1, n + 1);
-  VectorXd rhs(n + 1);
-  const double unit = 1.0;
-  for (Index i = 0; i < n; ++i) {
-    const double nx = -g.ty(i), ny = g.tx(i);
-    for (Index j = 0; j < n; ++j) {
-      double u = 0, v = 0;
-      add_induced_velocity(&g.bx(j), &g.by(j), &unit, 1, &g.cx(i), &g.cy(i), 1, 0.0, &u, &v);
-      a(i, j) = u * nx + v * ny;
-    }
-    double u = 0, v = 0;
-    add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &unit, 1, &g.cx(i), &g.cy(i), 1,
-                         core2, &u, &v);
-    a(i, n) = u * nx + v * ny;
-    rhs(i) = -((1 + pu(i) - g.cvx(i)) * nx + (pv(i) - g.cvy(i)) * ny);
-  }
+  a.topLeftCorner(n, n) = bound_normal.topRows(n);
+  a.col(n).head(n) = shed_normal.head(n);
   a.row(n).setOnes();
+  VectorXd rhs(n + 1);
+  rhs.head(n) = -relative_normal.head(n);
   rhs(n) = -wake_gamma_.sum();
   const VectorXd gamma = a.partialPivLu().solve(rhs);
+  const double shed = gamma(n);
 
   step.bound_gamma = gamma.head(n);
   step.bound_x = g.bx;
   step.bound_y = g.by;
   step.wake_gamma.resize(old_wake + 1);
-  step.wake_gamma << wake_gamma_, gamma(n);
-
-  // The bound vortices also feel the vortex just shed.
-  add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &gamma(n), 1, g.bx.data(), g.by.data(),
-                       n, core2, pu.data() + n, pv.data() + n);
+  step.wake_gamma << wake_gamma_, shed;
 
   // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t], with the potential
   // jump Φ_j averaged over the panel, Σ_{k<j} Γ_k + ¾ Γ_j, since each Γ_k sits at its quarter point.
@@ -201,14 +225,23 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   loads.fx = VectorXd::Zero(n + 1);
   loads.fy = VectorXd::Zero(n + 1);
   loads.pressure_jump.resize(n);
-  double upstream_new = 0, upstream_old = 0;
+  // ∂Φ/∂t by the second-order backward difference on the last three time levels (variable steps); the
+  // first step, with no older level, by the first-order one.
+  const double h0 = previous_dt_, h1 = dt;
+  const double c_new = h0 > 0 ? (2 * h1 + h0) / (h1 * (h1 + h0)) : 1 / h1;
+  const double c_old = h0 > 0 ? -(h1 + h0) / (h1 * h0) : -1 / h1;
+  const double c_older = h0 > 0 ? h1 / (h0 * (h1 + h0)) : 0;
+  double upstream_new = 0, upstream_old = 0, upstream_older = 0;
   for (Index j = 0; j < n; ++j) {
-    const double tangential = (1 + pu(n + j) - g.bvx(j)) * g.tx(j) + (pv(n + j) - g.bvy(j)) * g.ty(j);
-    const double jump_new = upstream_new + 0.75 * gamma(j);
-    const double jump_old = upstream_old + 0.75 * bound_gamma_(j);
-    const double dp = tangential * gamma(j) / g.length(j) + (jump_new - jump_old) / dt;
+    const double tangential = (relative_u(n + j) + shed * shed_u(n + j)) * g.tx(j) +
+                              (relative_v(n + j) + shed * shed_v(n + j)) * g.ty(j);
+    const double jump_rate = c_new * (upstream_new + 0.75 * gamma(j)) +
+                             c_old * (upstream_old + 0.75 * bound_gamma_(j)) +
+                             c_older * (upstream_older + 0.75 * previous_gamma_(j));
+    const double dp = tangential * gamma(j) / g.length(j) + jump_rate;
     upstream_new += gamma(j);
     upstream_old += bound_gamma_(j);
+    upstream_older += previous_gamma_(j);
     loads.pressure_jump(j) = 2 * dp;
     // Δp pushes from the lower to the upper side, along the normal (−t_y, t_x); half to each node.
     const double fx = -dp * g.length(j) * g.ty(j), fy = dp * g.length(j) * g.tx(j);
@@ -224,19 +257,9 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
     // singularity (for the steady flat plate it gives L·α exactly, as it must for zero drag, where an
     // estimate of C from the first panel's Γ alone misses by 20 % on 40 panels), and it is concentrated
     // on the first panels, so it acts at the leading edge, along the first panel.
-    VectorXd vortex_u = pu.tail(n), vortex_v = pv.tail(n);
-    for (Index k = 0; k < n; ++k) {
-      for (Index j = 0; j < n; ++j) {
-        if (j == k) continue;
-        add_induced_velocity(&g.bx(k), &g.by(k), &gamma(k), 1, &g.bx(j), &g.by(j), 1, 0.0, &vortex_u(j),
-                             &vortex_v(j));
-      }
-    }
-    double suction = 0;
-    for (Index j = 0; j < n; ++j) {
-      const double normal = -(1 + vortex_u(j) - g.bvx(j)) * g.ty(j) + (vortex_v(j) - g.bvy(j)) * g.tx(j);
-      suction += gamma(j) * normal;
-    }
+    const VectorXd normal =
+        relative_normal.tail(n) + shed * shed_normal.tail(n) + bound_normal.bottomRows(n) * gamma.head(n);
+    const double suction = gamma.head(n).dot(normal);
     loads.fx(0) -= suction * g.tx(0);
     loads.fy(0) -= suction * g.ty(0);
   }
@@ -254,6 +277,8 @@ void Panel2d::advance() {
   PendingStep& step = *pending_;
   update_wake_velocities(step);
   time_ += step.dt;
+  previous_gamma_ = std::move(bound_gamma_);
+  previous_dt_ = step.dt;
   bound_gamma_ = std::move(step.bound_gamma);
   wake_x_ = std::move(step.wake_x);
   wake_y_ = std::move(step.wake_y);
@@ -303,7 +328,9 @@ void Panel2d::save(std::ostream& out) const {
   write_value<std::uint8_t>(out, options_.skin_friction);
   write_value(out, options_.Re);
   write_value(out, time_);
-  for (const VectorXd* v : {&bound_gamma_, &wake_x_, &wake_y_, &wake_gamma_, &wake_u_, &wake_v_}) {
+  write_value(out, previous_dt_);
+  for (const VectorXd* v :
+       {&bound_gamma_, &previous_gamma_, &wake_x_, &wake_y_, &wake_gamma_, &wake_u_, &wake_v_}) {
     write_vector(out, *v);
   }
 }
@@ -325,15 +352,18 @@ void Panel2d::load(std::istream& in) {
     throw std::runtime_error("Panel2d::load: the checkpoint was written with other options");
   }
   const auto time = read_value<double>(in);
-  VectorXd bound = read_vector(in), wx = read_vector(in), wy = read_vector(in), wg = read_vector(in),
-           wu = read_vector(in), wv = read_vector(in);
+  const auto previous_dt = read_value<double>(in);
+  VectorXd bound = read_vector(in), previous = read_vector(in), wx = read_vector(in), wy = read_vector(in),
+           wg = read_vector(in), wu = read_vector(in), wv = read_vector(in);
   const Index wake = wx.size();
-  if (bound.size() != panels || wy.size() != wake || wg.size() != wake || wu.size() != wake ||
-      wv.size() != wake) {
+  if (bound.size() != panels || previous.size() != panels || wy.size() != wake || wg.size() != wake ||
+      wu.size() != wake || wv.size() != wake) {
     throw std::runtime_error("Panel2d::load: the checkpoint is corrupt");
   }
   time_ = time;
+  previous_dt_ = previous_dt;
   bound_gamma_ = std::move(bound);
+  previous_gamma_ = std::move(previous);
   wake_x_ = std::move(wx);
   wake_y_ = std::move(wy);
   wake_gamma_ = std::move(wg);

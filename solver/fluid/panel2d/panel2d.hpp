@@ -75,6 +75,9 @@ class Panel2d {
   MPI_Comm comm_;
   double time_ = 0;
   Eigen::VectorXd bound_gamma_;
+  // The level before, for the second-order ∂Φ/∂t (previous_dt_ = 0 until there is one).
+  Eigen::VectorXd previous_gamma_;
+  double previous_dt_ = 0;
   Eigen::VectorXd wake_x_, wake_y_, wake_gamma_;
   // Velocity of each wake vortex at time(): solve() convects the wake with it over its dt.
   Eigen::VectorXd wake_u_, wake_v_;

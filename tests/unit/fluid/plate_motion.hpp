@@ -36,7 +36,7 @@ inline CamberLine plunging_plate(int panels, double h_a, double k, double t) {
 }
 
 struct GarrickRow {
-  double h_a, k, thrust;
+  double h_a, k, F, G, thrust;  // Theodorsen's C(k) = F + iG
 };
 
 // garrick_plunge.csv: comment lines (#), a header, then h_a_over_c,k,St,F,G,C_T.
@@ -57,7 +57,7 @@ inline std::vector<GarrickRow> garrick_rows() {
     std::vector<double> v;
     for (std::string field; std::getline(fields, field, ',');) v.push_back(std::stod(field));
     if (v.size() != 6) throw std::runtime_error("bad row in " + path + ": " + line);
-    rows.push_back({v[0], v[1], v[5]});
+    rows.push_back({v[0], v[1], v[3], v[4], v[5]});
   }
   return rows;
 }
