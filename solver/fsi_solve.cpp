@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
     return fsidoe::cases::kInvalidInput;
   }
 
+  // Before MPI_Init (which takes a while) and again after it, in case the MPI library replaced it.
+  std::signal(SIGTERM, on_sigterm);
   MPI_Init(&argc, &argv);
-  // After MPI_Init, so that our handler is the one in place.
   std::signal(SIGTERM, on_sigterm);
   fsidoe::cases::RunRequest request;
   request.point_file = point_file;

@@ -1,0 +1,307 @@
+// fsi-solve end to end, through the executable: the process contract of DESIGN.md.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "nondim/nondim.hpp"
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Finished {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A child process with stdout on a pipe and stderr in a file.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args, const fs::path& err_file) {
+    int fds[2];
+    if (pipe(fds) != 0) throw std::runtime_error("pipe");
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
+    posix_spawn_file_actions_addclose(&actions, fds[0]);
+    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    std::vector<char*> argv;
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0)
+      throw std::runtime_error("spawn " + args[0]);
+    posix_spawn_file_actions_destroy(&actions);
+    close(fds[1]);
+    out_ = fds[0];
+    err_file_ = err_file;
+  }
+
+  // Reads stdout up to and including the next newline; false at end of file.
+  bool read_line(std::string& line) {
+    line.clear();
+    char c;
+    while (read(out_, &c, 1) == 1) {
+      line += c;
+      if (c == '\n') return true;
+    }
+    return false;
+  }
+
+  void signal(int sig) { kill(pid_, sig); }
+
+  Finished wait() {
+    Finished f;
+    std::string line;
+    while (read_line(line)) f.out += line;
+    close(out_);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    f.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    f.err = slurp(err_file_);
+    return f;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  fs::path err_file_;
+};
+
+class FsiSolve : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // mpirun as root (this machine); ctest's environment for tests should carry these already.
+    setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
+    setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
+    setenv("OMPI_MCA_pml", "ob1", 0);
+    dir_ = fs::temp_directory_path() / ("fsi_solve_test_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static nlohmann::json point(double h_s_star = 1.41e-3) {
+    return {{"campaign", "test"},
+            {"point", "p0001"},
+            {"case", "plunging_airfoil"},
+            {"fluid", {{"model", "panel2d"}, {"panels", 40}}},
+            {"structure", {{"model", "beam"}, {"elements", 20}}},
+            {"coupling", {{"method", "iqn-ils"}}},
+            {"time", {{"cycles", 1}, {"steps_per_cycle", 40}, {"average_last_cycles", 1}}},
+            {"parameters",
+             {{"Re", 9000},
+              {"rho_star", 7.8},
+              {"h_s_star", h_s_star},
+              {"St", 0.25},
+              {"h_a_star", 0.194},
+              {"nu", 0.3},
+              {"E_star", 2.1e10}}}};
+  }
+
+  fs::path write_point(const nlohmann::json& p, const std::string& name = "point.json") {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << p.dump(1);
+    return path;
+  }
+
+  Finished run(std::vector<std::string> args, bool two_ranks = false) {
+    if (two_ranks) args.insert(args.begin(), {MPIEXEC, "-np", "2", "--oversubscribe"});
+    args.insert(args.begin() + (two_ranks ? 4 : 0), FSI_SOLVE);
+    return Child(args, dir_ / "stderr.txt").wait();
+  }
+
+  static nlohmann::json result(const fs::path& out) {
+    return nlohmann::json::parse(slurp(out / "result.json"));
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FsiSolve, HelpAndVersion) {
+  const Finished help = run({"--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--out"), std::string::npos);
+  const Finished version = run({"--version"});
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.out, std::string(FSIDOE_GIT_DESCRIBE) + "\n");
+  EXPECT_EQ(run({write_point(point()).string()}).exit_code, 2);  // --out is required
+}
+
+TEST_F(FsiSolve, InvalidPointFileExitsWithTwoAndNamesThePath) {
+  nlohmann::json p = point();
+  p["coupling"]["omega0"] = 1.5;
+  const Finished f = run({write_point(p).string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(f.exit_code, 2);
+  EXPECT_EQ(f.err, "/coupling/omega0: expected a number in (0, 1]\n");
+  EXPECT_EQ(f.out, "");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
+
+  std::ofstream(dir_ / "broken.json") << "{\"campaign\": ";
+  const Finished broken = run({(dir_ / "broken.json").string(), "--out", (dir_ / "out").string()});
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_EQ(broken.err.rfind("/: not valid JSON", 0), 0u) << broken.err;
+}
+
+TEST_F(FsiSolve, ShortRunWritesResultHistoryAndProgress) {
+  const fs::path out = dir_ / "out";
+  const Finished f = run({write_point(point()).string(), "--out", out.string()});
+  ASSERT_EQ(f.exit_code, 0) << f.err;
+
+  // Progress: JSON lines only, the last one for the last step.
+  std::istringstream lines(f.out);
+  std::string line;
+  nlohmann::json last;
+  int count = 0;
+  while (std::getline(lines, line)) {
+    last = nlohmann::json::parse(line);
+    for (const char* key : {"t", "step", "steps", "n_fsi", "residual"})
+      EXPECT_TRUE(last.contains(key)) << line;
+    ++count;
+  }
+  EXPECT_EQ(count, 40);
+  EXPECT_EQ(last["step"], 40);
+  EXPECT_EQ(last["steps"], 40);
+  EXPECT_LT(last["residual"].get<double>(), 1e-6);
+
+  // History: the header, one row per step, the last at one period.
+  std::istringstream history(slurp(out / "history.csv"));
+  std::getline(history, line);
+  EXPECT_EQ(line, "t,C_T,C_L,tip_deflection,bending_deg,twist_deg,n_fsi");
+  std::vector<std::vector<double>> rows;
+  while (std::getline(history, line)) {
+    std::vector<double> row;
+    std::stringstream cells(line);
+    std::string cell;
+    while (std::getline(cells, cell, ',')) row.push_back(std::stod(cell));
+    ASSERT_EQ(row.size(), 7u);
+    rows.push_back(row);
+  }
+  ASSERT_EQ(rows.size(), 40u);
+  const double k = M_PI * 0.25 / 0.194;
+  EXPECT_NEAR(rows.back()[0], M_PI / k, 1e-12);
+
+  const nlohmann::json r = result(out);
+  EXPECT_EQ(r["status"], "converged");
+  double thrust = 0, n_fsi = 0, bending = 0, twist = 0;
+  for (const auto& row : rows) {
+    thrust += row[1] / rows.size();
+    n_fsi += row[6] / rows.size();
+    bending = std::max(bending, std::abs(row[4]));
+    twist = std::max(twist, std::abs(row[5]));
+  }
+  const nlohmann::json& o = r["objectives"];
+  EXPECT_NEAR(o["thrust"].get<double>(), thrust, 1e-12);
+  EXPECT_NEAR(o["n_fsi"].get<double>(), n_fsi, 1e-12);
+  EXPECT_NEAR(o["bending_deg"].get<double>(), bending, 1e-12);
+  EXPECT_NEAR(o["twist_deg"].get<double>(), twist, 1e-12);
+  // Sane physics: a plunging plate at St 0.25 makes thrust, bends by some degrees, and the coupling
+  // needs a few sub-iterations.
+  EXPECT_GT(o["thrust"].get<double>(), 0.1);
+  EXPECT_LT(o["thrust"].get<double>(), 20.0);
+  EXPECT_GT(o["bending_deg"].get<double>(), 0.1);
+  EXPECT_LT(o["bending_deg"].get<double>(), 45.0);
+  EXPECT_GE(o["n_fsi"].get<double>(), 2.0);
+
+  fsidoe::nondim::ParameterValues given = point()["parameters"].get<fsidoe::nondim::ParameterValues>();
+  for (const auto& [name, value] : fsidoe::nondim::to_map(fsidoe::nondim::compute("plunging_airfoil", given)))
+    EXPECT_EQ(r["nondim"][name].get<double>(), value) << name;
+  EXPECT_EQ(r["cost"]["steps"], 40);
+  EXPECT_EQ(r["cost"]["ranks"], 1);
+  EXPECT_NEAR(r["cost"]["fsi_iterations"].get<double>(), n_fsi * 40, 1e-9);
+  EXPECT_GT(r["cost"]["wall_s"].get<double>(), 0.0);
+  EXPECT_EQ(r["solver"]["version"], FSIDOE_GIT_DESCRIBE);
+  EXPECT_EQ(r["solver"]["fluid"], "panel2d");
+  EXPECT_EQ(r["solver"]["coupling"], "iqn-ils");
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+}
+
+TEST_F(FsiSolve, SameResultOnOneAndTwoRanks) {
+  const fs::path p = write_point(point());
+  const Finished one = run({p.string(), "--out", (dir_ / "one").string()});
+  const Finished two = run({p.string(), "--out", (dir_ / "two").string()}, true);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  const nlohmann::json a = result(dir_ / "one"), b = result(dir_ / "two");
+  EXPECT_EQ(b["cost"]["ranks"], 2);
+  for (const char* key : {"thrust", "bending_deg", "twist_deg", "n_fsi"}) {
+    const double x = a["objectives"][key], y = b["objectives"][key];
+    EXPECT_NEAR(x, y, 1e-12 * std::max(1.0, std::abs(x))) << key;
+  }
+  EXPECT_EQ(one.out.size() > 0, two.out.size() > 0);  // rank 0 alone reports
+  EXPECT_EQ(std::count(one.out.begin(), one.out.end(), '\n'),
+            std::count(two.out.begin(), two.out.end(), '\n'));
+}
+
+TEST_F(FsiSolve, SigtermWritesACheckpointAndTheResumedRunEqualsAnUninterruptedOne) {
+  nlohmann::json p = point();
+  p["time"] = {{"cycles", 3}, {"steps_per_cycle", 60}, {"average_last_cycles", 1}};
+  const fs::path file = write_point(p);
+  const Finished whole = run({file.string(), "--out", (dir_ / "whole").string()});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+
+  const fs::path out = dir_ / "stopped";
+  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
+  // Stop it a third of the way through (progress comes every other step).
+  std::string line;
+  for (int i = 0; i < 30; ++i) ASSERT_TRUE(child.read_line(line));
+  child.signal(SIGTERM);
+  const Finished stopped = child.wait();
+  ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
+  EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+  EXPECT_NE(stopped.err.find("checkpoint written"), std::string::npos) << stopped.err;
+  EXPECT_LT(std::count(stopped.out.begin(), stopped.out.end(), '\n'), 60);  // it did stop early
+
+  // A checkpoint of another point file is not used.
+  fs::create_directories(dir_ / "other");
+  fs::copy_file(out / "checkpoint.bin", dir_ / "other" / "checkpoint.bin");
+  nlohmann::json q = p;
+  q["parameters"]["St"] = 0.2;
+  const Finished other = run({write_point(q, "other.json").string(), "--out", (dir_ / "other").string()});
+  EXPECT_EQ(other.exit_code, 0);
+  EXPECT_EQ(other.err.find("resuming"), std::string::npos) << other.err;
+
+  const Finished resumed = run({file.string(), "--out", out.string()});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from checkpoint at step"), std::string::npos) << resumed.err;
+  EXPECT_EQ(slurp(out / "history.csv"), slurp(dir_ / "whole" / "history.csv"));
+  EXPECT_EQ(result(out)["objectives"], result(dir_ / "whole")["objectives"]);
+  EXPECT_EQ(result(out)["cost"]["fsi_iterations"], result(dir_ / "whole")["cost"]["fsi_iterations"]);
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+}
+
+TEST_F(FsiSolve, ConstantRelaxationOnALightPlateDivergesWithExitThree) {
+  nlohmann::json p = point(0.56e-3);
+  p["coupling"] = {
+      {"method", "constant"}, {"omega0", 0.5}, {"max_iterations", 50}, {"on_max_iterations", "fail"}};
+  const fs::path out = dir_ / "out";
+  const Finished f = run({write_point(p).string(), "--out", out.string()});
+  EXPECT_EQ(f.exit_code, 3);
+  EXPECT_EQ(f.err.rfind("diverged: ", 0), 0u) << f.err;
+  const nlohmann::json r = result(out);
+  EXPECT_EQ(r["status"], "diverged");
+  EXPECT_FALSE(r["message"].get<std::string>().empty());
+  EXPECT_FALSE(r.contains("objectives"));
+  EXPECT_EQ(r["cost"]["steps"], 0);  // the very first step fails
+}
+
+}  // namespace
