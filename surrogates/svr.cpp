@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <random>
 #include <stdexcept>
 
 #include "surrogates/json_eigen.hpp"
@@ -65,31 +67,41 @@ double kind_c(bool full, const SvrOptions& options, const Eigen::VectorXd& z,
   return Svr::cherkassky_ma_c(zs);
 }
 
-std::vector<unsigned long> all_but(Eigen::Index n, Eigen::Index left_out) {
-  std::vector<unsigned long> idx;
-  idx.reserve(static_cast<std::size_t>(n));
-  for (Eigen::Index j = 0; j < n; ++j)
-    if (j != left_out) idx.push_back(static_cast<unsigned long>(j));
-  return idx;
+// Cross-validation residuals z_i - f^(-fold(i))(u_i) with the given Gram matrix; fold[i] == i is
+// leave-one-out.
+Eigen::VectorXd cv_residuals(const Eigen::MatrixXd& gram, const Eigen::VectorXd& z,
+                             const std::vector<int>& fold, int num_folds, bool full,
+                             const SvrOptions& options) {
+  const Eigen::Index n = z.size();
+  Eigen::VectorXd residuals(n);
+  for (int f = 0; f < num_folds; ++f) {
+    std::vector<unsigned long> train_idx;
+    for (Eigen::Index j = 0; j < n; ++j)
+      if (fold[static_cast<std::size_t>(j)] != f) train_idx.push_back(static_cast<unsigned long>(j));
+    const DualSolution s = train(gram, train_idx, z, kind_c(full, options, z, train_idx), options);
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (fold[static_cast<std::size_t>(i)] == f)
+        residuals[i] = z[i] - (gram.row(i).dot(s.coefficients) + s.bias);
+  }
+  return residuals;
 }
 
-// Leave-one-out residuals of training with the given Gram matrix.
-Eigen::VectorXd refit_loo_residuals(const Eigen::MatrixXd& gram, const Eigen::VectorXd& z, bool full,
-                                    const SvrOptions& options) {
-  const Eigen::Index n = z.size();
-  Eigen::VectorXd loo(n);
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const std::vector<unsigned long> idx = all_but(n, i);
-    const DualSolution s = train(gram, idx, z, kind_c(full, options, z, idx), options);
-    loo[i] = z[i] - (gram.row(i).dot(s.coefficients) + s.bias);
-  }
-  return loo;
+// Leave-one-out up to options.loo_max_points, else options.folds folds of a seeded shuffle.
+int assign_folds(Eigen::Index n, const SvrOptions& options, std::vector<int>& fold) {
+  fold.resize(static_cast<std::size_t>(n));
+  std::iota(fold.begin(), fold.end(), 0);
+  if (n <= options.loo_max_points) return static_cast<int>(n);
+  std::mt19937 rng(20040101u);
+  std::shuffle(fold.begin(), fold.end(), rng);
+  for (int& f : fold) f %= options.folds;
+  return options.folds;
 }
 
 void check_options(const SvrOptions& o, const std::string& name) {
   if (!(o.epsilon > 0.0)) throw std::invalid_argument(name + ": epsilon must be > 0");
   if (!(o.full_c > 0.0)) throw std::invalid_argument(name + ": full_c must be > 0");
   if (!(o.solver_tolerance > 0.0)) throw std::invalid_argument(name + ": solver_tolerance must be > 0");
+  if (o.folds < 2) throw std::invalid_argument(name + ": folds must be at least 2");
   if (o.sigma_grid.empty()) throw std::invalid_argument(name + ": the sigma grid is empty");
   for (double s : o.sigma_grid)
     if (!(s > 0.0) || !std::isfinite(s))
@@ -146,13 +158,15 @@ Eigen::VectorXd Svr::fit_standardized(const Eigen::MatrixXd& U, const Eigen::Vec
     for (double s : options_.sigma_grid) sigmas.push_back(s * typical);
   }
 
+  std::vector<int> fold;
+  const int num_folds = assign_folds(U.rows(), options_, fold);
   double best_press = std::numeric_limits<double>::infinity();
   double best_sigma = sigmas.front();
   Eigen::VectorXd best_loo;
   Eigen::MatrixXd best_gram;
   for (double sigma : sigmas) {
     Eigen::MatrixXd gram = kernel_matrix(type, U, U, sigma);
-    Eigen::VectorXd loo = refit_loo_residuals(gram, z, full(), options_);
+    Eigen::VectorXd loo = cv_residuals(gram, z, fold, num_folds, full(), options_);
     const double press = loo.squaredNorm();
     if (press < best_press) {
       best_press = press;
@@ -162,7 +176,8 @@ Eigen::VectorXd Svr::fit_standardized(const Eigen::MatrixXd& U, const Eigen::Vec
     }
   }
 
-  const std::vector<unsigned long> idx = all_but(U.rows(), -1);
+  std::vector<unsigned long> idx(static_cast<std::size_t>(U.rows()));
+  std::iota(idx.begin(), idx.end(), 0ul);
   const double c = kind_c(full(), options_, z, idx);
   const DualSolution s = train(best_gram, idx, z, c, options_);
   const Eigen::Index num_sv = (s.coefficients.array() != 0.0).count();

@@ -26,19 +26,27 @@ std::string svr_kind_name(SvrKind kind);
 std::optional<SvrKind> svr_kind_from_name(const std::string& name);
 
 struct SvrOptions {
-  /// Half-width of the insensitive tube on the standardized output (Dlib requires it > 0).
-  double epsilon = 1e-3;
-  /// C of the full variants, on the standardized output (whose values are O(1)).
-  double full_c = 1e4;
-  /// Stopping tolerance of Dlib's SMO solver (on the dual's gradient).
-  double solver_tolerance = 1e-6;
+  /// Half-width of the insensitive tube on the standardized output, 1 % of the outputs' standard
+  /// deviation (Dlib requires it > 0; smaller makes every point a support vector and SMO much slower).
+  double epsilon = 1e-2;
+  /// C of the full variants on the standardized output: ~300 times Cherkassky-Ma's C of 3. Larger C
+  /// changes the fits little and slows Dlib's SMO down by orders of magnitude on smooth kernels.
+  double full_c = 1e3;
+  /// Stopping tolerance of Dlib's SMO solver (its default; on the dual's gradient).
+  double solver_tolerance = 1e-3;
   /// Candidate sigmas, as multiples of the typical distance in the unit cube (sqrt(d) for the Gaussian's
-  /// squared distance, d^(1/4) for the exponential's distance); leave-one-out picks one.
-  std::vector<double> sigma_grid = {0.1, 0.2, 0.4, 0.8, 1.6};
+  /// squared distance, d^(1/4) for the exponential's distance); cross-validation picks one. Wider
+  /// kernels make the Gram matrix ill-conditioned and SMO slow.
+  std::vector<double> sigma_grid = {0.1, 0.2, 0.4};
+  /// Up to this many points sigma and PRESS come from leave-one-out (n refits); above it from `folds`-fold
+  /// cross-validation, which bounds the cost of large designs at `folds` refits per sigma.
+  int loo_max_points = 50;
+  int folds = 10;
 };
 
 /// f(u) = sum_i a_i k(s_i, u) + b over the support vectors s_i in the unit cube, on the standardized
-/// output. PRESS by refitting on the n - 1 other points (the same refits choose sigma). Needs 3 points.
+/// output. PRESS by refitting on the n - 1 other points (the same refits choose sigma; k-fold above
+/// SvrOptions::loo_max_points). Needs 3 points.
 class Svr final : public Surrogate {
  public:
   explicit Svr(SvrKind kind, SvrOptions options = {});
