@@ -1,0 +1,213 @@
+// The fsidoe command line as a user meets it: validation before anything is written, a changed campaign
+// refused, and the machine-readable shapes of `design`, `export` and `status`.
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "harness.hpp"
+
+namespace fsidoe::it {
+namespace {
+
+using Cli = EngineTest;
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  // No field here holds a quoted comma; a trailing empty field counts.
+  std::vector<std::string> fields(1);
+  for (char c : line) {
+    if (c == ',')
+      fields.emplace_back();
+    else
+      fields.back() += c;
+  }
+  return fields;
+}
+
+TEST_F(Cli, AnInvalidCampaignExits2NamingThePathAndCreatesNoStore) {
+  auto c = campaign();
+  c["variables"][1]["min"] = -1e-4;
+  write_campaign(c);
+  const std::string expected =
+      "error: " + campaign_file_.string() + ": /variables/1/min: must be > 0 for \"scale\": \"log\"\n";
+  const auto o = run();
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.err, expected);
+  EXPECT_FALSE(fs::exists(db_));
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+  const auto d = fsidoe({"design", campaign_file_.string()});
+  EXPECT_EQ(d.code, 2);
+  EXPECT_EQ(d.err, expected);
+  EXPECT_EQ(d.out, "");
+
+  // An unknown key, with a did-you-mean.
+  c = campaign();
+  c["executor"]["slot"] = 2;
+  write_campaign(c);
+  const auto u = run();
+  EXPECT_EQ(u.code, 2);
+  EXPECT_EQ(u.err, "error: " + campaign_file_.string() +
+                       ": /executor/slot: unknown key (did you mean \"slots\"?)\n");
+  EXPECT_FALSE(fs::exists(db_));
+}
+
+TEST_F(Cli, AChangedCampaignUnderTheSameNameIsRefusedAndTheSameOneResumes) {
+  const auto first = run();
+  ASSERT_EQ(first.code, 0) << first.err;
+
+  write_campaign(campaign({{"design", {{"seed", 2}}}, {"executor", {{"slots", 1}}}}));
+  const auto changed = run();
+  EXPECT_EQ(changed.code, 2);
+  EXPECT_EQ(
+      changed.err,
+      "error: campaign \"t\" is already in the store with a different definition; changed: /design/seed, "
+      "/executor/slots (use another name or another --db)\n");
+
+  // The original file again: nothing left to do, nothing launched again.
+  write_campaign(campaign());
+  const auto again = run();
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(again.out.find("t: 12 points, 12 done already, 2 slots, 1 rank(s) per point\n"),
+            std::string::npos)
+      << again.out;
+  expect_complete_with_single_launches();
+}
+
+TEST_F(Cli, DesignPrintsEveryPointInEachFormatWithoutStoringAnything) {
+  const auto j = fsidoe({"design", campaign_file_.string(), "--format", "json"});
+  ASSERT_EQ(j.code, 0) << j.err;
+  const auto design = json::parse(j.out);
+  ASSERT_EQ(design.at("points").size(), 12u);
+  std::set<std::string> ids;
+  int train = 0, test = 0;
+  for (const auto& p : design["points"]) {
+    SCOPED_TRACE(p.dump());
+    ids.insert(p.at("id").get<std::string>());
+    (p.at("role") == "train" ? train : test) += 1;
+    EXPECT_TRUE(p.at("role") == "train" || p.at("role") == "test");
+    // physical holds every parameter, design variables included; scaled is log10 for a log variable.
+    for (const char* name : {"Re", "rho_star", "h_a_star", "nu", "E_star", "St", "h_s_star"})
+      EXPECT_TRUE(p.at("physical").contains(name)) << name;
+    EXPECT_EQ(p.at("scaled").size(), 2u);
+    EXPECT_DOUBLE_EQ(p["scaled"].at("St").get<double>(), p["physical"]["St"].get<double>());
+    EXPECT_NEAR(p["scaled"].at("h_s_star").get<double>(), std::log10(p["physical"]["h_s_star"].get<double>()),
+                1e-12);
+    EXPECT_GE(p["physical"]["St"].get<double>(), 0.075);
+    EXPECT_LE(p["physical"]["St"].get<double>(), 0.4);
+    for (const char* name : {"gamma_fsi", "gamma_thrust", "Pi0", "Pi1", "k"})
+      EXPECT_TRUE(p.at("nondim").contains(name)) << name;
+  }
+  EXPECT_EQ(ids, (std::set<std::string>{"p0001", "p0002", "p0003", "p0004", "p0005", "p0006", "p0007",
+                                        "p0008", "p0009", "p0010", "p0011", "p0012"}));
+  EXPECT_EQ(train, 10);
+  EXPECT_EQ(test, 2);
+
+  const auto csv = fsidoe({"design", campaign_file_.string(), "--format", "csv"});
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  const auto rows = lines(csv.out);
+  ASSERT_EQ(rows.size(), 13u);
+  const auto header = split(rows[0]);
+  for (const char* column :
+       {"id", "role", "scaled_St", "scaled_h_s_star", "St", "h_s_star", "Re", "gamma_fsi", "gamma_thrust"})
+    EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+  EXPECT_EQ(header[0], "id");
+  for (size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(split(rows[i]).size(), header.size()) << rows[i];
+  EXPECT_EQ(split(rows[1])[0], "p0001");
+
+  const auto table = fsidoe({"design", campaign_file_.string()});
+  ASSERT_EQ(table.code, 0) << table.err;
+  const auto table_rows = lines(table.out);
+  ASSERT_EQ(table_rows.size(), 14u);  // a title, a header, 12 points
+  EXPECT_EQ(table_rows[0], "t: 12 points (case plunging_airfoil)");
+  EXPECT_EQ(table_rows[2].rfind("p0001", 0), 0u);
+
+  // Reproducible, and nothing stored anywhere (not even ./fsidoe.db in the working directory).
+  EXPECT_EQ(fsidoe({"design", campaign_file_.string(), "--format", "json"}).out, j.out);
+  EXPECT_FALSE(fs::exists(dir_ / "fsidoe.db"));
+  EXPECT_FALSE(fs::exists(db_));
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
+TEST_F(Cli, ExportAndStatusGiveEveryPointWithItsStateAndObjectives) {
+  const auto none = fsidoe({"status", "--db", db_.string()});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_EQ(none.err, "error: no store at " + db_.string() + " (run a campaign first, or give --db)\n");
+
+  write_plan({{"default", {{"do", "succeed"}}}, {"p0005", {{"do", "diverge"}}}});
+  ASSERT_EQ(run().code, 1);
+
+  const auto st = fsidoe({"status", "--db", db_.string(), "--json"});
+  ASSERT_EQ(st.code, 0) << st.err;
+  const auto status = json::parse(st.out).at("campaigns");
+  ASSERT_EQ(status.size(), 1u);
+  EXPECT_EQ(status[0].at("campaign"), "t");
+  EXPECT_EQ(status[0].at("state"), "active");
+  EXPECT_EQ(status[0].at("total"), 12);
+  EXPECT_EQ(status[0].at("done"), 11);
+  EXPECT_EQ(status[0].at("failed"), 1);
+  for (const char* zero : {"pending", "running", "timeout", "cancelled"})
+    EXPECT_EQ(status[0].at(zero), 0) << zero;
+
+  const auto ej = fsidoe({"export", "--db", db_.string(), "--format", "json"});
+  ASSERT_EQ(ej.code, 0) << ej.err;
+  const auto exported = json::parse(ej.out);
+  EXPECT_EQ(exported.at("campaign"), "t");
+  ASSERT_EQ(exported.at("points").size(), 12u);
+  // The design's points are the stored ones, parameter for parameter.
+  const auto design = json::parse(fsidoe({"design", campaign_file_.string(), "--format", "json"}).out);
+  for (size_t i = 0; i < 12; ++i) {
+    const auto& p = exported["points"][i];
+    SCOPED_TRACE(p.dump());
+    EXPECT_EQ(p.at("id"), label(static_cast<int>(i) + 1));
+    EXPECT_EQ(p.at("role"), design["points"][i]["role"]);
+    EXPECT_EQ(p.at("physical"), design["points"][i]["physical"]);
+    EXPECT_EQ(p.at("attempts"), 1);
+    EXPECT_TRUE(p.at("nondim").is_object());
+    if (p["id"] == "p0005") {
+      EXPECT_EQ(p.at("state"), "failed");
+      EXPECT_EQ(p.at("objectives"), json::object());
+      EXPECT_TRUE(p.at("wall_s").is_null());
+      continue;
+    }
+    EXPECT_EQ(p.at("state"), "done");
+    const double St = p["physical"]["St"], h = p["physical"]["h_s_star"];
+    EXPECT_DOUBLE_EQ(p.at("objectives").at("thrust").get<double>(), St * h * 1e3);
+    EXPECT_DOUBLE_EQ(p["objectives"].at("n_fsi").get<double>(), 4 + St);
+    EXPECT_GE(p.at("wall_s").get<double>(), 0.0);
+  }
+
+  const auto ec = fsidoe({"export", "--db", db_.string(), "--format", "csv"});
+  ASSERT_EQ(ec.code, 0) << ec.err;
+  const auto rows = lines(ec.out);
+  ASSERT_EQ(rows.size(), 13u);
+  const auto header = split(rows[0]);
+  ASSERT_GE(header.size(), 4u);
+  EXPECT_EQ(std::vector<std::string>(header.begin(), header.begin() + 4),
+            (std::vector<std::string>{"id", "role", "state", "attempts"}));
+  for (const char* column : {"St", "h_s_star", "thrust", "bending_deg", "twist_deg", "n_fsi", "wall_s"})
+    EXPECT_NE(std::find(header.begin(), header.end(), column), header.end()) << column;
+  const auto column = [&](const char* name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (size_t i = 1; i < rows.size(); ++i) {
+    const auto fields = split(rows[i]);
+    ASSERT_EQ(fields.size(), header.size()) << rows[i];
+    EXPECT_EQ(fields[0], label(static_cast<int>(i)));
+    EXPECT_EQ(fields[column("state")], i == 5 ? "failed" : "done");
+    if (i == 5) {
+      EXPECT_EQ(fields[column("thrust")], "");
+    } else {
+      EXPECT_DOUBLE_EQ(std::stod(fields[column("thrust")]),
+                       std::stod(fields[column("St")]) * std::stod(fields[column("h_s_star")]) * 1e3);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fsidoe::it
