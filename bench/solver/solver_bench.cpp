@@ -59,16 +59,18 @@ Run run(const nlohmann::json& document) {
 }
 
 void bench() {
-  std::printf("bench point: St 0.25, h_s* 1.41e-3, Re 9000, rho* 7.8, h_a* 0.194, E* 2.1e10, 4 cycles x 200 steps, "
-              "40 elements, 40 panels, one core\n");
+  std::printf(
+      "bench point: St 0.25, h_s* 1.41e-3, Re 9000, rho* 7.8, h_a* 0.194, E* 2.1e10, 4 cycles x 200 steps, "
+      "40 elements, 40 panels, one core\n");
   std::printf("%-10s %10s %10s %12s %10s\n", "coupling", "wall [s]", "/ 1.0 s", "<N_FSI>", "C_T");
   for (const char* method : {"constant", "aitken", "iqn-ils"}) {
     const Run r = run(point(0.25, 1.41e-3, method, "beam"));
     if (r.objectives)
-      std::printf("%-10s %10.3f %10.3f %12.2f %10.4f\n", method, r.wall_s, r.wall_s / 1.0, r.objectives->n_fsi,
-                  r.objectives->thrust);
+      std::printf("%-10s %10.3f %10.3f %12.2f %10.4f\n", method, r.wall_s, r.wall_s / 1.0,
+                  r.objectives->n_fsi, r.objectives->thrust);
     else
-      std::printf("%-10s %10.3f %10s %12s %10s  (%s)\n", method, r.wall_s, "-", "diverged", "-", r.message.c_str());
+      std::printf("%-10s %10.3f %10s %12s %10s  (%s)\n", method, r.wall_s, "-", "diverged", "-",
+                  r.message.c_str());
   }
   std::printf("\nvery flexible plate (h_s* 0.56e-3), St 0.25:\n");
   const Run aitken = run(point(0.25, 0.56e-3, "aitken", "beam"));
@@ -95,9 +97,10 @@ void reference_table(const std::string& structure) {
         continue;
       }
       const Objectives& o = *shown.objectives;
-      std::printf("%6.3f %9.2e %9.4f %9.3f %9.3f %9.2f %9.2f %10.3g %10.3g %9.3f %9.3f\n", St, h_s, o.thrust, o.twist_deg,
-                  o.bending_deg, a.objectives ? a.objectives->n_fsi : -1.0, q.objectives ? q.objectives->n_fsi : -1.0,
-                  shown.scaling.gamma_fsi, shown.scaling.gamma_thrust, a.wall_s, q.wall_s);
+      std::printf("%6.3f %9.2e %9.4f %9.3f %9.3f %9.2f %9.2f %10.3g %10.3g %9.3f %9.3f\n", St, h_s, o.thrust,
+                  o.twist_deg, o.bending_deg, a.objectives ? a.objectives->n_fsi : -1.0,
+                  q.objectives ? q.objectives->n_fsi : -1.0, shown.scaling.gamma_fsi,
+                  shown.scaling.gamma_thrust, a.wall_s, q.wall_s);
     }
 }
 

@@ -17,7 +17,7 @@ struct IntegratorOptions {
   Scheme scheme = Scheme::newmark;
   double rho_inf = 0.8;             // spectral radius at infinite frequency (generalized-α only)
   double newton_tolerance = 1e-11;  // on the increment, relative to 1 + ‖q‖∞
-  int newton_max_iterations = 30;
+  int newton_max_iterations = 50;
 };
 
 struct StructuralState {

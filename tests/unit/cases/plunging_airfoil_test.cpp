@@ -1,0 +1,113 @@
+// The plunging-airfoil case in process, with the panel fluid: consistency of the coupled chain.
+#include "cases/plunging_airfoil.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <sstream>
+
+#include "cases/panel2d_fluid.hpp"
+
+namespace fsidoe::cases {
+namespace {
+
+nlohmann::json point(double h_s_star, double E_star, int cycles, int steps_per_cycle) {
+  return {{"campaign", "test"},
+          {"point", "p"},
+          {"case", "plunging_airfoil"},
+          {"fluid", {{"model", "panel2d"}, {"panels", 40}, {"skin_friction", false}}},
+          {"structure", {{"elements", 20}}},
+          {"coupling", {{"method", "iqn-ils"}, {"tolerance", 1e-9}}},
+          {"time", {{"cycles", cycles}, {"steps_per_cycle", steps_per_cycle}, {"average_last_cycles", 1}}},
+          {"parameters",
+           {{"Re", 9000},
+            {"rho_star", 7.8},
+            {"h_s_star", h_s_star},
+            {"St", 0.25},
+            {"h_a_star", 0.194},
+            {"nu", 0.3},
+            {"E_star", E_star}}}};
+}
+
+PlungingAirfoil make_case(const nlohmann::json& document) {
+  const io::PointSpec spec = io::parse_point(document);
+  return PlungingAirfoil(spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, MPI_COMM_SELF));
+}
+
+Objectives run(PlungingAirfoil& airfoil) {
+  while (!airfoil.finished()) airfoil.advance();
+  return airfoil.objectives();
+}
+
+TEST(PlungingAirfoil, AVeryStiffPlateMakesTheThrustOfTheRigidPlate) {
+  const nlohmann::json document = point(1.41e-3, 2.1e19, 2, 60);
+  PlungingAirfoil airfoil = make_case(document);
+  const Objectives flexible = run(airfoil);
+  EXPECT_LT(flexible.bending_deg, 1e-3);
+
+  // The same motion imposed on the fluid alone.
+  const io::PointSpec spec = io::parse_point(document);
+  fluid::Panel2d rigid(spec.fluid.panel2d, MPI_COMM_SELF);
+  const double omega = 2 * spec.scaling.k, h_a = spec.scaling.h_a_star, dt = airfoil.dt();
+  const int panels = spec.fluid.panel2d.panels;
+  double thrust = 0;
+  for (int n = 1; n <= airfoil.steps(); ++n) {
+    const double t = n * dt;
+    fluid::CamberLine body{Eigen::VectorXd::LinSpaced(panels + 1, 0.0, 1.0),
+                           Eigen::VectorXd::Constant(panels + 1, h_a * std::cos(omega * t)),
+                           Eigen::VectorXd::Zero(panels + 1),
+                           Eigen::VectorXd::Constant(panels + 1, -omega * h_a * std::sin(omega * t))};
+    const fluid::Loads loads = rigid.solve(body, dt);
+    rigid.advance();
+    if (n > airfoil.steps() - spec.time.steps_per_cycle)
+      thrust += loads.thrust_coefficient / spec.time.steps_per_cycle;
+  }
+  EXPECT_NEAR(flexible.thrust / thrust, 1.0, 1e-6);
+}
+
+TEST(PlungingAirfoil, CorotationalBeamAgreesWithTheLinearOneAtSmallDeflection) {
+  nlohmann::json document = point(4.23e-3, 2.1e10, 1, 60);
+  PlungingAirfoil linear = make_case(document);
+  document["structure"]["model"] = "corotational";
+  PlungingAirfoil corotational = make_case(document);
+  const Objectives a = run(linear), b = run(corotational);
+  EXPECT_GT(a.bending_deg, 0.01);
+  EXPECT_NEAR(b.bending_deg / a.bending_deg, 1.0, 5e-3);
+  EXPECT_NEAR(b.thrust / a.thrust, 1.0, 1e-3);
+}
+
+TEST(PlungingAirfoil, GeneralizedAlphaAgreesWithNewmark) {
+  nlohmann::json document = point(1.41e-3, 2.1e10, 1, 100);
+  PlungingAirfoil newmark = make_case(document);
+  document["structure"]["integrator"] = "generalized_alpha";
+  document["structure"]["rho_inf"] = 0.9;
+  PlungingAirfoil alpha = make_case(document);
+  const Objectives a = run(newmark), b = run(alpha);
+  EXPECT_GT(a.bending_deg, 1.0);
+  EXPECT_NEAR(b.bending_deg / a.bending_deg, 1.0, 0.02);
+  EXPECT_NEAR(b.thrust / a.thrust, 1.0, 0.02);
+}
+
+TEST(PlungingAirfoil, SaveAndLoadContinueBitIdentically) {
+  nlohmann::json document = point(0.56e-3, 2.1e10, 1, 40);
+  document["structure"] = {{"model", "corotational"}, {"elements", 10}, {"integrator", "generalized_alpha"}};
+  document["coupling"] = {{"method", "aitken"}};
+  PlungingAirfoil a = make_case(document);
+  for (int n = 0; n < 15; ++n) a.advance();
+  std::stringstream buffer;
+  a.save(buffer);
+  PlungingAirfoil b = make_case(document);
+  b.load(buffer);
+  ASSERT_EQ(b.step(), 15);
+  run(a);
+  run(b);
+  for (int n = 0; n < a.steps(); ++n) {
+    EXPECT_EQ(a.history()[n].C_T, b.history()[n].C_T) << n;
+    EXPECT_EQ(a.history()[n].tip_deflection, b.history()[n].tip_deflection) << n;
+    EXPECT_EQ(a.history()[n].n_fsi, b.history()[n].n_fsi) << n;
+  }
+  EXPECT_EQ(a.fsi_iterations(), b.fsi_iterations());
+}
+
+}  // namespace
+}  // namespace fsidoe::cases
