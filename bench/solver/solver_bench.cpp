@@ -1,7 +1,8 @@
 // fsi-solve speed and coupling benchmark (issue 3, "Speed"), and the table of the 12 reference points.
 //   solver_bench              the bench point on one core: wall time against 1.0 s, sub-iterations per
 //                             step with each accelerator, IQN-ILS vs Aitken on the very flexible plate
-//   solver_bench --reference  St ∈ {0.075, 0.15, 0.25, 0.4} × h_s* ∈ {4.23e-3, 1.41e-3, 0.56e-3}
+//   solver_bench --reference [beam|corotational] [newmark|generalized_alpha]
+//                             St ∈ {0.075, 0.15, 0.25, 0.4} × h_s* ∈ {4.23e-3, 1.41e-3, 0.56e-3}
 #include <mpi.h>
 
 #include <chrono>
@@ -23,12 +24,13 @@ struct Run {
   fsidoe::nondim::Scaling scaling;
 };
 
-nlohmann::json point(double St, double h_s_star, const std::string& method, const std::string& structure) {
+nlohmann::json point(double St, double h_s_star, const std::string& method, const std::string& structure,
+                     const std::string& integrator = "newmark") {
   return {{"campaign", "bench"},
           {"point", "bench"},
           {"case", "plunging_airfoil"},
           {"fluid", {{"model", "panel2d"}}},
-          {"structure", {{"model", structure}, {"elements", 40}}},
+          {"structure", {{"model", structure}, {"elements", 40}, {"integrator", integrator}}},
           {"coupling", {{"method", method}, {"omega0", method == "constant" ? 0.5 : 0.05}}},
           {"time", {{"cycles", 4}, {"steps_per_cycle", 200}, {"average_last_cycles", 2}}},
           {"parameters",
@@ -82,15 +84,16 @@ void bench() {
     std::printf("diverged: %s %s\n", aitken.message.c_str(), iqn.message.c_str());
 }
 
-void reference_table(const std::string& structure) {
-  std::printf("12 reference points (Re 9000, rho* 7.8, h_a* 0.194, 4 cycles x 200 steps, %s, 40 elements)\n",
-              structure.c_str());
+void reference_table(const std::string& structure, const std::string& integrator) {
+  std::printf(
+      "12 reference points (Re 9000, rho* 7.8, h_a* 0.194, 4 cycles x 200 steps, %s, %s, 40 elements)\n",
+      structure.c_str(), integrator.c_str());
   std::printf("%6s %9s %9s %9s %9s %9s %9s %10s %10s %9s %9s\n", "St", "h_s*", "C_T", "twist", "bending",
               "N_aitken", "N_iqn", "gamma_fsi", "gamma_T", "wall_a", "wall_i");
   for (double h_s : {4.23e-3, 1.41e-3, 0.56e-3})
     for (double St : {0.075, 0.15, 0.25, 0.4}) {
-      const Run a = run(point(St, h_s, "aitken", structure));
-      const Run q = run(point(St, h_s, "iqn-ils", structure));
+      const Run a = run(point(St, h_s, "aitken", structure, integrator));
+      const Run q = run(point(St, h_s, "iqn-ils", structure, integrator));
       const Run& shown = q.objectives ? q : a;
       if (!shown.objectives) {
         std::printf("%6.3f %9.2e diverged: %s\n", St, h_s, q.message.c_str());
@@ -109,7 +112,7 @@ void reference_table(const std::string& structure) {
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
   if (argc > 1 && std::strcmp(argv[1], "--reference") == 0)
-    reference_table(argc > 2 ? argv[2] : "beam");
+    reference_table(argc > 2 ? argv[2] : "beam", argc > 3 ? argv[3] : "newmark");
   else
     bench();
   MPI_Finalize();

@@ -58,3 +58,22 @@ TEST(CouplingConfig, ErrorsNameThePath) {
 
 }  // namespace
 }  // namespace fsidoe::coupling
+
+namespace fsidoe::coupling {
+namespace {
+
+TEST(Convergence, AbsoluteAndRelativeMeasures) {
+  const Eigen::Vector2d x(100.0, 0.0), x_tilde(100.0, 1e-5);
+  EXPECT_FALSE(AbsoluteConvergence(1e-6).converged(x, x_tilde));
+  EXPECT_TRUE(AbsoluteConvergence(1e-4).converged(x, x_tilde));
+  EXPECT_TRUE(RelativeConvergence(1e-6).converged(x, x_tilde));  // 1e-5 < 1e-6 · 100
+  EXPECT_FALSE(RelativeConvergence(1e-8).converged(x, x_tilde));
+  CouplingConfig relative;
+  relative.convergence = CouplingConfig::Convergence::relative;
+  relative.tolerance = 1e-6;
+  EXPECT_TRUE(make_convergence(relative)->converged(x, x_tilde));
+  EXPECT_FALSE(make_convergence(CouplingConfig{})->converged(x, x_tilde));
+}
+
+}  // namespace
+}  // namespace fsidoe::coupling

@@ -10,6 +10,7 @@
 #include "structure/corotational_beam.hpp"
 #include "structure/linear_beam.hpp"
 #include "structure/modal.hpp"
+#include "structure/static_solver.hpp"
 
 namespace fsidoe::structure {
 namespace {
@@ -90,6 +91,32 @@ TEST(TimeIntegrator, BothSchemesAreSecondOrderInTime) {
     EXPECT_NEAR(std::log2(e1 / e2), 2.0, 0.1);
     EXPECT_NEAR(std::log2(e2 / e3), 2.0, 0.1);
   }
+}
+
+// A slowly plunging clamp: the relative deflection is the static one under the inertial load −m ḧ,
+// q L⁴ / (8 EI), amplified by the first mode's 1 / (1 − (ω/ω1)²) (the higher modes' share is negligible).
+TEST(TimeIntegrator, SlowPlungeOfTheClampBendsThePlateQuasiStatically) {
+  BeamSection s = plate();
+  s.x_root = 0.1;
+  const LinearBeam beam(s);
+  const double omega1 = modal_analysis(beam, 1).omega[0], omega = 0.05 * omega1, h_a = 0.2;
+  const int steps = 4000;
+  const double dt = 2 * M_PI / omega / steps;
+  TimeIntegrator integrator(beam, {}, dt);
+  const Eigen::VectorXd rigid = beam.rigid_translation_inertia();
+  auto hdd = [&](double t) { return -omega * omega * h_a * std::cos(omega * t); };
+  // Start on the quasi-static solution, so that no free vibration is excited.
+  const double static_tip = -s.mass_per_length * hdd(0.0) * std::pow(s.length, 4) / (8 * s.bending_stiffness);
+  const Eigen::VectorXd q0 = solve_static(beam, beam.uniform_transverse_load(-s.mass_per_length * hdd(0.0)));
+  integrator.initialize(0.0, q0 / (1 - 0.0025), Eigen::VectorXd::Zero(beam.dofs()), -rigid * hdd(0.0));
+  double largest = 0;
+  for (int n = 1; n <= steps; ++n) {
+    integrator.solve(-rigid * hdd(n * dt));
+    integrator.advance();
+    largest =
+        std::max(largest, std::abs(beam.point_displacement(s.x_root + s.length, integrator.state().q).y()));
+  }
+  EXPECT_NEAR(largest / (std::abs(static_tip) / (1 - 0.0025)), 1.0, 1e-4);
 }
 
 TEST(TimeIntegrator, NonlinearModelAtSmallAmplitudeFollowsTheLinearOne) {
