@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "fluid/panel2d/frozen_wake.hpp"
+
 namespace fsidoe::fluid {
 namespace {
 
@@ -26,25 +28,16 @@ constexpr double kCoreOverPanel = 0.2;
 // Laminar (Blasius) skin friction of one side of a flat plate: C_f = 1.328 / √Re.
 constexpr double kBlasius = 1.328;
 
-constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'p', 'a', 'n', 'e', 'l', '2', 'd', '.', '2'};
+constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'p', 'a', 'n', 'e', 'l', '2', 'd', '.', '3'};
 
-// Adds to (u, v) the velocity that vortices (clockwise positive) induce at the targets, with a Krasny
-// blob core of squared radius core2 (0: point vortices). The target loop is innermost so that it
-// vectorizes without reordering any sum: each target's sum runs over the sources in the same order
-// whichever block of targets a rank computes, which keeps 1 and N ranks bit-identical. The loop is
-// bound by its division, so an AVX2 clone (picked at run time where the CPU has it) doubles its speed;
-// it computes the very same IEEE operations lane by lane, so the answer does not change.
-__attribute__((target_clones("avx2", "default"))) void add_induced_velocity(
-    const double* sx, const double* sy, const double* sg, Index sources, const double* __restrict tx,
-    const double* __restrict ty, Index targets, double core2, double* __restrict u, double* __restrict v) {
-  for (Index s = 0; s < sources; ++s) {
-    const double xs = sx[s], ys = sy[s], g = sg[s] / (2 * kPi);
-    for (Index t = 0; t < targets; ++t) {
-      const double dx = tx[t] - xs, dy = ty[t] - ys;
-      const double f = g / (dx * dx + dy * dy + core2);
-      u[t] += f * dy;
-      v[t] -= f * dx;
-    }
+// Normal velocity (along (nx, ny)) that a unit point vortex at (xs, ys) induces at targets begin..end−1.
+__attribute__((target_clones("avx2", "default"))) void unit_normal_velocity(
+    double xs, double ys, const double* __restrict px, const double* __restrict py,
+    const double* __restrict nx, const double* __restrict ny, Index begin, Index end,
+    double* __restrict out) {
+  for (Index t = begin; t < end; ++t) {
+    const double dx = px[t] - xs, dy = py[t] - ys;
+    out[t] = (dy * nx[t] - dx * ny[t]) / (2 * kPi * (dx * dx + dy * dy));
   }
 }
 
@@ -149,15 +142,16 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
 
   // The wake at the new time level: explicit Euler with the velocities of time(), plus the vortex
   // shed now on the extension of the trailing-edge panel.
-  const Index old_wake = wake_x_.size();
+  const FrozenWake& old_wake = frozen_wake(dt);
+  const Index old_size = old_wake.x().size();
   PendingStep step;
   step.dt = dt;
-  step.wake_x.resize(old_wake + 1);
-  step.wake_y.resize(old_wake + 1);
-  step.wake_x.head(old_wake) = wake_x_ + dt * wake_u_;
-  step.wake_y.head(old_wake) = wake_y_ + dt * wake_v_;
-  step.wake_x(old_wake) = body.x(n) + kShedFraction * dt * g.tx(n - 1);
-  step.wake_y(old_wake) = body.y(n) + kShedFraction * dt * g.ty(n - 1);
+  step.body_x = body.x;
+  step.body_y = body.y;
+  step.wake_x.resize(old_size + 1);
+  step.wake_y.resize(old_size + 1);
+  step.wake_x << old_wake.x(), body.x(n) + kShedFraction * dt * g.tx(n - 1);
+  step.wake_y << old_wake.y(), body.y(n) + kShedFraction * dt * g.ty(n - 1);
 
   // Targets: the collocation points (0..n−1) and the bound vortices (n..2n−1), with their panel's
   // normal (−t_y, t_x).
@@ -170,27 +164,21 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   // Normal velocity of unit bound vortices (columns) at the targets (rows), a vortex's own left out.
   Eigen::MatrixXd bound_normal(2 * n, n);
   for (Index j = 0; j < n; ++j) {
-    const double xs = g.bx(j), ys = g.by(j);
     const Index self = n + j;
     double* column = bound_normal.col(j).data();
-    const auto fill = [&](Index begin, Index end) {
-      for (Index t = begin; t < end; ++t) {
-        const double dx = px(t) - xs, dy = py(t) - ys;
-        column[t] = (dy * nx(t) - dx * ny(t)) / (2 * kPi * (dx * dx + dy * dy));
-      }
-    };
-    fill(0, self);
+    unit_normal_velocity(g.bx(j), g.by(j), px.data(), py.data(), nx.data(), ny.data(), 0, self, column);
     column[self] = 0;
-    fill(self + 1, 2 * n);
+    unit_normal_velocity(g.bx(j), g.by(j), px.data(), py.data(), nx.data(), ny.data(), self + 1, 2 * n,
+                         column);
   }
 
   // Velocity of the old wake, and of a unit vortex at the shedding point, at the targets.
   VectorXd wake_u = VectorXd::Zero(2 * n), wake_v = VectorXd::Zero(2 * n);
-  add_induced_velocity(step.wake_x.data(), step.wake_y.data(), wake_gamma_.data(), old_wake, px.data(),
-                       py.data(), 2 * n, core2, wake_u.data(), wake_v.data());
+  old_wake.add_velocity(g.cx, g.cy, wake_u.data(), wake_v.data());
+  old_wake.add_velocity(g.bx, g.by, wake_u.data() + n, wake_v.data() + n);
   VectorXd shed_u = VectorXd::Zero(2 * n), shed_v = VectorXd::Zero(2 * n);
   const double unit = 1.0;
-  add_induced_velocity(&step.wake_x(old_wake), &step.wake_y(old_wake), &unit, 1, px.data(), py.data(), 2 * n,
+  add_induced_velocity(&step.wake_x(old_size), &step.wake_y(old_size), &unit, 1, px.data(), py.data(), 2 * n,
                        core2, shed_u.data(), shed_v.data());
   const VectorXd shed_normal = shed_u.cwiseProduct(nx) + shed_v.cwiseProduct(ny);
   // Normal velocity of the free stream and the old wake relative to the body.
@@ -216,7 +204,7 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   step.bound_gamma = gamma.head(n);
   step.bound_x = g.bx;
   step.bound_y = g.by;
-  step.wake_gamma.resize(old_wake + 1);
+  step.wake_gamma.resize(old_size + 1);
   step.wake_gamma << wake_gamma_, shed;
 
   // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t], with the potential
@@ -283,7 +271,22 @@ void Panel2d::advance() {
   wake_x_ = std::move(step.wake_x);
   wake_y_ = std::move(step.wake_y);
   wake_gamma_ = std::move(step.wake_gamma);
+  body_x_ = std::move(step.body_x);
+  body_y_ = std::move(step.body_y);
   pending_.reset();
+  frozen_.reset();
+}
+
+// The old wake convected over dt, built once per step and kept while the coupling iterates. Its
+// expansions hold for a body that stays within a margin of the last accepted one: the body moves about
+// U·dt in a step and flexes little more (beyond that, the direct sum takes over).
+const FrozenWake& Panel2d::frozen_wake(double dt) {
+  if (!frozen_ || frozen_dt_ != dt) {
+    frozen_.emplace(wake_x_ + dt * wake_u_, wake_y_ + dt * wake_v_, wake_gamma_, std::pow(core_radius(), 2),
+                    body_x_, body_y_, 2 * dt + 0.02);
+    frozen_dt_ = dt;
+  }
+  return *frozen_;
 }
 
 // The O(N_wake²) hot loop: each rank computes the velocities of a contiguous block of wake vortices
@@ -308,10 +311,10 @@ void Panel2d::update_wake_velocities(const PendingStep& step) {
   VectorXd u = VectorXd::Zero(size), v = VectorXd::Zero(size);
   const double* tx = step.wake_x.data() + begin;
   const double* ty = step.wake_y.data() + begin;
-  add_induced_velocity(step.bound_x.data(), step.bound_y.data(), step.bound_gamma.data(), step.bound_x.size(),
-                       tx, ty, size, core2, u.data(), v.data());
-  add_induced_velocity(step.wake_x.data(), step.wake_y.data(), step.wake_gamma.data(), wake, tx, ty, size,
-                       core2, u.data(), v.data());
+  add_blob_velocity(step.bound_x.data(), step.bound_y.data(), step.bound_gamma.data(), step.bound_x.size(),
+                    tx, ty, size, core2, u.data(), v.data());
+  add_blob_velocity(step.wake_x.data(), step.wake_y.data(), step.wake_gamma.data(), wake, tx, ty, size, core2,
+                    u.data(), v.data());
   u.array() += 1.0;  // free stream
   MPI_Allgatherv(u.data(), counts[rank], MPI_DOUBLE, wake_u_.data(), counts.data(), offsets.data(),
                  MPI_DOUBLE, comm_);
@@ -329,8 +332,8 @@ void Panel2d::save(std::ostream& out) const {
   write_value(out, options_.Re);
   write_value(out, time_);
   write_value(out, previous_dt_);
-  for (const VectorXd* v :
-       {&bound_gamma_, &previous_gamma_, &wake_x_, &wake_y_, &wake_gamma_, &wake_u_, &wake_v_}) {
+  for (const VectorXd* v : {&body_x_, &body_y_, &bound_gamma_, &previous_gamma_, &wake_x_, &wake_y_,
+                            &wake_gamma_, &wake_u_, &wake_v_}) {
     write_vector(out, *v);
   }
 }
@@ -353,11 +356,14 @@ void Panel2d::load(std::istream& in) {
   }
   const auto time = read_value<double>(in);
   const auto previous_dt = read_value<double>(in);
-  VectorXd bound = read_vector(in), previous = read_vector(in), wx = read_vector(in), wy = read_vector(in),
-           wg = read_vector(in), wu = read_vector(in), wv = read_vector(in);
+  VectorXd bx = read_vector(in), by = read_vector(in), bound = read_vector(in), previous = read_vector(in),
+           wx = read_vector(in), wy = read_vector(in), wg = read_vector(in), wu = read_vector(in),
+           wv = read_vector(in);
   const Index wake = wx.size();
-  if (bound.size() != panels || previous.size() != panels || wy.size() != wake || wg.size() != wake ||
-      wu.size() != wake || wv.size() != wake) {
+  // The accepted body is there once a step has been taken.
+  const bool body_ok = (bx.size() == 0 && wake == 0) || bx.size() == panels + 1;
+  if (!body_ok || by.size() != bx.size() || bound.size() != panels || previous.size() != panels ||
+      wy.size() != wake || wg.size() != wake || wu.size() != wake || wv.size() != wake) {
     throw std::runtime_error("Panel2d::load: the checkpoint is corrupt");
   }
   time_ = time;
@@ -369,7 +375,10 @@ void Panel2d::load(std::istream& in) {
   wake_gamma_ = std::move(wg);
   wake_u_ = std::move(wu);
   wake_v_ = std::move(wv);
+  body_x_ = std::move(bx);
+  body_y_ = std::move(by);
   pending_.reset();
+  frozen_.reset();
 }
 
 }  // namespace fsidoe::fluid

@@ -8,6 +8,8 @@
 #include <iosfwd>
 #include <optional>
 
+#include "fluid/panel2d/frozen_wake.hpp"
+
 namespace fsidoe::fluid {
 
 struct Panel2dOptions {
@@ -64,11 +66,13 @@ class Panel2d {
   // What solve() found, kept until advance() accepts it.
   struct PendingStep {
     double dt = 0;
+    Eigen::VectorXd body_x, body_y;                 // the body's nodes
     Eigen::VectorXd bound_x, bound_y, bound_gamma;  // bound vortices at the new time level
     Eigen::VectorXd wake_x, wake_y, wake_gamma;     // convected wake plus the newly shed vortex
   };
 
   double core_radius() const;
+  const FrozenWake& frozen_wake(double dt);
   void update_wake_velocities(const PendingStep& step);
 
   Panel2dOptions options_;
@@ -81,7 +85,11 @@ class Panel2d {
   Eigen::VectorXd wake_x_, wake_y_, wake_gamma_;
   // Velocity of each wake vortex at time(): solve() convects the wake with it over its dt.
   Eigen::VectorXd wake_u_, wake_v_;
+  Eigen::VectorXd body_x_, body_y_;  // the body's nodes at time(), none before the first step
   std::optional<PendingStep> pending_;
+  // The old wake as solve() sees it over a step of frozen_dt_ (derived from the state, built once a step).
+  std::optional<FrozenWake> frozen_;
+  double frozen_dt_ = 0;
 };
 
 }  // namespace fsidoe::fluid
