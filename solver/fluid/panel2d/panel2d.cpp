@@ -25,6 +25,10 @@ constexpr double kShedFraction = 0.25;
 // Default smoothing core of the wake vortices, in panel lengths: small enough to leave the wake's pull
 // on the collocation points next to it intact, large enough to keep the rolled-up wake regular.
 constexpr double kCoreOverPanel = 0.2;
+// The wake's expansions hold for a body within this margin of the last accepted one: it moves about
+// U·dt a step and flexes little more; beyond the margin, the direct sum takes over.
+constexpr double kMarginSteps = 2.0;   // in U·dt
+constexpr double kMarginChord = 0.02;  // in c
 // Laminar (Blasius) skin friction of one side of a flat plate: C_f = 1.328 / √Re.
 constexpr double kBlasius = 1.328;
 
@@ -138,6 +142,11 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   if (!(dt > 0)) throw std::invalid_argument("Panel2d::solve: dt must be positive");
 
   const PanelGeometry g = panel_geometry(body);
+  for (Index j = 0; j < n; ++j) {
+    if (!(g.length(j) > 0)) {
+      throw std::invalid_argument("Panel2d::solve: panel " + std::to_string(j) + " has no length");
+    }
+  }
   const double core2 = std::pow(core_radius(), 2);
 
   // The wake at the new time level: explicit Euler with the velocities of time(), plus the vortex
@@ -207,8 +216,11 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   step.wake_gamma.resize(old_size + 1);
   step.wake_gamma << wake_gamma_, shed;
 
-  // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t], with the potential
-  // jump Φ_j averaged over the panel, Σ_{k<j} Γ_k + ¾ Γ_j, since each Γ_k sits at its quarter point.
+  // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t]. Q_t is the tangential
+  // velocity of free stream and wake (the vortex just shed included) relative to the panel at its bound
+  // vortex; as in K&P, the other bound vortices are left out (on a flat plate they add none). The
+  // potential jump Φ_j is averaged over the panel, Σ_{k<j} Γ_k + ¾ Γ_j, as each Γ_k sits at its quarter
+  // point.
   Loads loads;
   loads.fx = VectorXd::Zero(n + 1);
   loads.fy = VectorXd::Zero(n + 1);
@@ -277,13 +289,11 @@ void Panel2d::advance() {
   frozen_.reset();
 }
 
-// The old wake convected over dt, built once per step and kept while the coupling iterates. Its
-// expansions hold for a body that stays within a margin of the last accepted one: the body moves about
-// U·dt in a step and flexes little more (beyond that, the direct sum takes over).
+// The old wake convected over dt, built once per step and kept while the coupling iterates.
 const FrozenWake& Panel2d::frozen_wake(double dt) {
   if (!frozen_ || frozen_dt_ != dt) {
     frozen_.emplace(wake_x_ + dt * wake_u_, wake_y_ + dt * wake_v_, wake_gamma_, std::pow(core_radius(), 2),
-                    body_x_, body_y_, 2 * dt + 0.02);
+                    body_x_, body_y_, kMarginSteps * dt + kMarginChord);
     frozen_dt_ = dt;
   }
   return *frozen_;

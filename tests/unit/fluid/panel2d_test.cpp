@@ -81,6 +81,23 @@ TEST(Panel2d, WithoutSuctionTheSteadyPlateHasPressureDrag) {
   EXPECT_NEAR(-loads.thrust_coefficient / (loads.lift_coefficient * std::tan(alpha)), 1.0, 1e-9);
 }
 
+TEST(Panel2d, SteadilyDescendingPlateFeelsKnollerBetzThrust) {
+  // A level plate sinking at w sees the relative wind (U, w): Γ = πcw, and the force ρ Γ (−w, U) is
+  // normal to that wind, so C_L = 2πw and, thanks to the suction, C_T = 2πw² (Knoller–Betz).
+  const double w = 0.05;
+  Panel2d solver(inviscid(), MPI_COMM_SELF);
+  Loads loads;
+  double t = 0;
+  for (int step = 0; step < 500; ++step) {
+    const double dt = step < 100 ? 0.1 : 1.0;
+    t += dt;
+    loads = solver.solve(flat_plate(40, 0, -w * t, -w), dt);
+    solver.advance();
+  }
+  EXPECT_NEAR(loads.lift_coefficient / (2 * kPi * w), 1.0, 0.01);
+  EXPECT_NEAR(loads.thrust_coefficient / (2 * kPi * w * w), 1.0, 0.01);
+}
+
 TEST(Panel2d, LiftBuildsUpAsWagnerAfterAnImpulsiveStart) {
   // Jones' approximation of Wagner's function, s = 2 U t / c. A step of two panel lengths resolves
   // the starting vortex as well as the panels can; the first step carries the added-mass impulse.
@@ -275,6 +292,11 @@ TEST(Panel2d, LoadRejectsForeignTruncatedAndMismatchedCheckpoints) {
   std::stringstream mismatched(bytes);
   expect_error([&] { other.load(mismatched); },
                "Panel2d::load: the checkpoint was written with other options");
+  std::string corrupt = bytes;
+  // The first vector's length, after magic (16), options (4 + 8 + 3 + 8) and times (8 + 8), made −1.
+  corrupt.replace(55, 8, 8, '\xff');
+  std::stringstream corrupted(corrupt);
+  expect_error([&] { solver.load(corrupted); }, "Panel2d::load: the checkpoint is corrupt");
   EXPECT_EQ(solver.wake_size(), 5);  // a failed load leaves the state as it was
 }
 
@@ -312,6 +334,10 @@ TEST(Panel2d, RejectsInvalidOptionsAndCalls) {
   expect_error([&] { solver.solve(body, 0.1); },
                "Panel2d::solve: the body needs 41 nodes (panels + 1), got 3");
   expect_error([&] { solver.solve(flat_plate(40, 0.05), 0.0); }, "Panel2d::solve: dt must be positive");
+  body = flat_plate(40, 0.05);
+  body.x(8) = body.x(7);
+  body.y(8) = body.y(7);
+  expect_error([&] { solver.solve(body, 0.1); }, "Panel2d::solve: panel 7 has no length");
   solver.solve(flat_plate(40, 0.05), 0.1);
   solver.advance();
   expect_error([&] { solver.advance(); }, "Panel2d::advance: no solve() to accept");
