@@ -1,0 +1,58 @@
+"""scikit-learn peer for bench/surrogates: the trio GaussianProcessRegressor (with restarts), SVR and a
+quadratic least-squares fit, each with brute-force leave-one-out, on a CSV of unit-cube inputs x0..x{d-1}
+and output y. Prints one JSON object: seconds for the trio and standardized leave-one-out RMS errors."""
+import json
+import sys
+import time
+import warnings
+
+import numpy as np
+from sklearn.exceptions import ConvergenceWarning
+from sklearn.gaussian_process import GaussianProcessRegressor
+from sklearn.gaussian_process.kernels import RBF, ConstantKernel
+from sklearn.linear_model import LinearRegression
+from sklearn.pipeline import make_pipeline
+from sklearn.preprocessing import PolynomialFeatures
+from sklearn.svm import SVR
+
+
+def gpr(d):
+    # Length scales over the box fsidoe's KRG searches: theta = 1 / (2 l^2) in [1e-2, 1e3].
+    kernel = ConstantKernel(1.0, (1e-3, 1e3)) * RBF(np.full(d, 0.5), (0.022, 7.1))
+    return GaussianProcessRegressor(kernel=kernel, normalize_y=True, n_restarts_optimizer=4, random_state=0)
+
+
+def svr(d):
+    return SVR(kernel="rbf", C=1e3, epsilon=0.01, gamma=1.0 / (2 * (0.4 * np.sqrt(d)) ** 2))
+
+
+def quadratic(d):
+    return make_pipeline(PolynomialFeatures(2), LinearRegression())
+
+
+def loo_rms(make, X, z):
+    n, d = X.shape
+    make(d).fit(X, z)  # the fit itself, then n refits
+    e = np.empty(n)
+    for i in range(n):
+        keep = np.arange(n) != i
+        e[i] = z[i] - make(d).fit(X[keep], z[keep]).predict(X[i : i + 1])[0]
+    return float(np.sqrt(np.mean(e**2)))
+
+
+def main():
+    data = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1)
+    repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
+    X, y = data[:, :-1], data[:, -1]
+    z = (y - y.mean()) / y.std()  # standardized as in fsidoe: RMS PRESS / std(y)
+    warnings.simplefilter("ignore", ConvergenceWarning)
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        press = {name: loo_rms(make, X, z) for name, make in (("GPR", gpr), ("SVR", svr), ("PRS", quadratic))}
+        best = min(best, time.perf_counter() - t0)
+    print(json.dumps({"seconds": best, "press": press}))
+
+
+if __name__ == "__main__":
+    main()

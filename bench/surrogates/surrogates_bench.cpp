@@ -1,0 +1,164 @@
+// Surrogate speed and accuracy against bounds and against scikit-learn (issue 4):
+// (a) 8 members + PRESS + WAS on 10 points in 2D: <= 50 ms and >= 20x faster than scikit-learn's trio
+//     (GPR with restarts, SVR, quadratic least squares, each with brute-force leave-one-out);
+// (b) the same on 200 points in 4D: <= 3 s;  (c) WAS prediction >= 2e5 points/s on one core;
+// and KRG's leave-one-out error beside scikit-learn GPR's on the same data (ours should be no worse).
+// Every figure is printed as a ratio; >= 1 meets the target.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "surrogates/ensemble.hpp"
+#include "test_data.hpp"
+
+namespace fs = fsidoe::surrogates;
+namespace ft = fsidoe::surrogates::testing;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class F>
+double median_seconds(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(seconds_since(t0));
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+// Runs the scikit-learn peer on unit-cube data; nothing if python3-sklearn is missing.
+std::optional<nlohmann::json> sklearn_peer(const Eigen::MatrixXd& U, const Eigen::VectorXd& y,
+                                           const std::string& tag) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("fsidoe_bench_" + tag + ".csv");
+  {
+    std::ofstream out(file);
+    for (Eigen::Index k = 0; k < U.cols(); ++k) out << "x" << k << ",";
+    out << "y\n" << std::setprecision(17);
+    for (Eigen::Index i = 0; i < U.rows(); ++i) {
+      for (Eigen::Index k = 0; k < U.cols(); ++k) out << U(i, k) << ",";
+      out << y[i] << "\n";
+    }
+  }
+  // One core for the peer too (BLAS threads off).
+  const std::string cmd = "OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1 /usr/bin/python3 " +
+                          std::string(SKLEARN_PEER) + " " + file.string() + " 3 2>/dev/null";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return std::nullopt;
+  std::string text;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+  const int status = pclose(pipe);
+  std::filesystem::remove(file);
+  if (status != 0 || text.empty()) return std::nullopt;
+  return nlohmann::json::parse(text);
+}
+
+fs::UnitBox unit_box(Eigen::Index d) {
+  return fs::UnitBox(Eigen::VectorXd::Zero(d), Eigen::VectorXd::Ones(d));
+}
+
+// The reference campaign's design: face-centred central composite (9 points) plus one fill point.
+Eigen::MatrixXd fccd_plus_one() {
+  Eigen::MatrixXd U(10, 2);
+  U << 0, 0, 0.5, 0, 1, 0, 0, 0.5, 0.5, 0.5, 1, 0.5, 0, 1, 0.5, 1, 1, 1, 0.25, 0.75;
+  return U;
+}
+
+void ratio_line(const std::string& what, double ratio, const std::string& detail) {
+  std::cout << "  " << std::left << std::setw(58) << what << std::right << std::setw(9)
+            << std::setprecision(3) << ratio << "  " << (ratio >= 1.0 ? "ok  " : "MISS") << "  " << detail
+            << "\n";
+}
+
+std::string fmt(double v, const char* unit) {
+  std::ostringstream s;
+  s << std::setprecision(4) << v << " " << unit;
+  return s.str();
+}
+
+}  // namespace
+
+int main() {
+  std::cout << "surrogates bench (ratios: >= 1 meets the target)\n";
+  fs::EnsembleOptions no_own_press;
+  no_own_press.ensemble_press_max_points = 0;
+
+  // (a) 10 points in 2D, Branin over its box.
+  const Eigen::MatrixXd Ua = fccd_plus_one();
+  const Eigen::VectorXd ya = ft::branin_values(ft::branin_inputs(Ua));
+  fs::Ensemble ea;
+  const double ta = median_seconds(21, [&] { ea = fs::Ensemble::fit(Ua, ya, unit_box(2), no_own_press); });
+  const double ta_own = median_seconds(5, [&] { fs::Ensemble::fit(Ua, ya, unit_box(2)); });
+  ratio_line("(a) 10 pts 2D, 8 members + PRESS + WAS: 50 ms / ours", 0.05 / ta, fmt(ta * 1e3, "ms"));
+  std::cout << "      with the ensemble's own PRESS (10 refits of everything): " << fmt(ta_own * 1e3, "ms")
+            << "\n";
+  const std::optional<nlohmann::json> peer_a = sklearn_peer(Ua, ya, "a");
+  if (peer_a) {
+    const double tp = peer_a->at("seconds").get<double>();
+    ratio_line("(a) scikit-learn trio / ours, divided by 20", tp / ta / 20.0,
+               "trio " + fmt(tp * 1e3, "ms") + ", speed-up " + fmt(tp / ta, "x"));
+  } else {
+    std::cout << "  (a) scikit-learn peer unavailable (apt-get install python3-sklearn)\n";
+  }
+
+  // (b) 200 points in 4D.
+  const Eigen::MatrixXd Ub = ft::maximin_design(200, 4, 7, 20);
+  const Eigen::VectorXd yb = ft::smooth_values(Ub);
+  fs::Ensemble eb;
+  const double tb = median_seconds(3, [&] { eb = fs::Ensemble::fit(Ub, yb, unit_box(4)); });
+  ratio_line("(b) 200 pts 4D, 8 members + PRESS + WAS: 3 s / ours", 3.0 / tb, fmt(tb, "s"));
+  std::cout << "      per member (s):";
+  for (const std::string& name : fs::all_member_names()) {
+    fs::EnsembleOptions one = no_own_press;
+    one.members = {name};
+    std::cout << " " << name << " " << std::setprecision(3)
+              << median_seconds(1, [&] { fs::Ensemble::fit(Ub, yb, unit_box(4), one); });
+  }
+  std::cout << "\n";
+
+  // (c) WAS prediction throughput, one core, batches of 100 000 points.
+  for (const auto& [label, e, d] : {std::tuple<const char*, const fs::Ensemble&, int>{"10-pt 2D", ea, 2},
+                                    std::tuple<const char*, const fs::Ensemble&, int>{"200-pt 4D", eb, 4}}) {
+    const Eigen::MatrixXd P = ft::uniform_points(100000, d, 11);
+    const double tc = median_seconds(5, [&] { e.predict(P); });
+    ratio_line(std::string("(c) WAS predict, ") + label + " model: ours / 2e5 pts/s", 1e5 / tc / 2e5,
+               fmt(1e5 / tc, "pts/s"));
+  }
+
+  // KRG leave-one-out beside scikit-learn GPR's, both standardized (RMS / std(y)).
+  const Eigen::MatrixXd Ub30 = ft::maximin_design(30, 2, 2024);
+  const Eigen::VectorXd yb30 = ft::branin_values(ft::branin_inputs(Ub30));
+  const std::optional<nlohmann::json> peer_b30 = sklearn_peer(Ub30, yb30, "branin30");
+  fs::Kriging krg30;
+  krg30.fit(Ub30, yb30, unit_box(2));
+  for (const auto& [label, ours, peer] :
+       {std::tuple<const char*, double, const std::optional<nlohmann::json>&>{
+            "10 pts 2D", ea.member(1).standardized_press(), peer_a},
+        std::tuple<const char*, double, const std::optional<nlohmann::json>&>{
+            "Branin 30 pts", krg30.standardized_press(), peer_b30}}) {
+    if (!peer) continue;
+    const double theirs = peer->at("press").at("GPR").get<double>();
+    ratio_line(std::string("KRG LOO, ") + label + ": sklearn GPR / ours", theirs / ours,
+               "ours " + fmt(ours, "") + ", GPR " + fmt(theirs, ""));
+  }
+  if (peer_a)
+    std::cout << "  scikit-learn LOO on (a): SVR " << peer_a->at("press").at("SVR") << ", quadratic "
+              << peer_a->at("press").at("PRS") << "; ours: SVR5 " << ea.member(6).standardized_press()
+              << ", PRS " << ea.member(0).standardized_press() << "\n";
+  return 0;
+}
