@@ -152,15 +152,12 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   // The wake at the new time level: explicit Euler with the velocities of time(), plus the vortex
   // shed now on the extension of the trailing-edge panel.
   const FrozenWake& old_wake = frozen_wake(dt);
-  const Index old_size = old_wake.x().size();
   PendingStep step;
   step.dt = dt;
   step.body_x = body.x;
   step.body_y = body.y;
-  step.wake_x.resize(old_size + 1);
-  step.wake_y.resize(old_size + 1);
-  step.wake_x << old_wake.x(), body.x(n) + kShedFraction * dt * g.tx(n - 1);
-  step.wake_y << old_wake.y(), body.y(n) + kShedFraction * dt * g.ty(n - 1);
+  step.shed_x = body.x(n) + kShedFraction * dt * g.tx(n - 1);
+  step.shed_y = body.y(n) + kShedFraction * dt * g.ty(n - 1);
 
   // Targets: the collocation points (0..n−1) and the bound vortices (n..2n−1), with their panel's
   // normal (−t_y, t_x).
@@ -187,8 +184,8 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   old_wake.add_velocity(g.bx, g.by, wake_u.data() + n, wake_v.data() + n);
   VectorXd shed_u = VectorXd::Zero(2 * n), shed_v = VectorXd::Zero(2 * n);
   const double unit = 1.0;
-  add_induced_velocity(&step.wake_x(old_size), &step.wake_y(old_size), &unit, 1, px.data(), py.data(), 2 * n,
-                       core2, shed_u.data(), shed_v.data());
+  add_induced_velocity(&step.shed_x, &step.shed_y, &unit, 1, px.data(), py.data(), 2 * n, core2,
+                       shed_u.data(), shed_v.data());
   const VectorXd shed_normal = shed_u.cwiseProduct(nx) + shed_v.cwiseProduct(ny);
   // Normal velocity of the free stream and the old wake relative to the body.
   VectorXd body_u(2 * n), body_v(2 * n);
@@ -213,8 +210,7 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
   step.bound_gamma = gamma.head(n);
   step.bound_x = g.bx;
   step.bound_y = g.by;
-  step.wake_gamma.resize(old_size + 1);
-  step.wake_gamma << wake_gamma_, shed;
+  step.shed_gamma = shed;
 
   // Unsteady Bernoulli per panel (K&P eq. 13.37): Δp = ρ [Q_t Γ_j/Δl_j + ∂Φ_j/∂t]. Q_t is the tangential
   // velocity of free stream and wake (the vortex just shed included) relative to the panel at its bound
@@ -275,14 +271,20 @@ Loads Panel2d::solve(const CamberLine& body, double dt) {
 void Panel2d::advance() {
   if (!pending_) throw std::logic_error("Panel2d::advance: no solve() to accept");
   PendingStep& step = *pending_;
+  // frozen_ holds the old wake convected over step.dt: the solve that left `step` built it.
+  const Index old_size = frozen_->x().size();
+  VectorXd wake_x(old_size + 1), wake_y(old_size + 1), wake_gamma(old_size + 1);
+  wake_x << frozen_->x(), step.shed_x;
+  wake_y << frozen_->y(), step.shed_y;
+  wake_gamma << frozen_->gamma(), step.shed_gamma;
+  wake_x_ = std::move(wake_x);
+  wake_y_ = std::move(wake_y);
+  wake_gamma_ = std::move(wake_gamma);
   update_wake_velocities(step);
   time_ += step.dt;
   previous_gamma_ = std::move(bound_gamma_);
   previous_dt_ = step.dt;
   bound_gamma_ = std::move(step.bound_gamma);
-  wake_x_ = std::move(step.wake_x);
-  wake_y_ = std::move(step.wake_y);
-  wake_gamma_ = std::move(step.wake_gamma);
   body_x_ = std::move(step.body_x);
   body_y_ = std::move(step.body_y);
   pending_.reset();
@@ -299,10 +301,11 @@ const FrozenWake& Panel2d::frozen_wake(double dt) {
   return *frozen_;
 }
 
-// The O(N_wake²) hot loop: each rank computes the velocities of a contiguous block of wake vortices
-// induced by every bound and wake vortex, and MPI_Allgatherv assembles them on every rank.
+// The O(N_wake²) hot loop: each rank computes the velocities of a contiguous block of the (accepted)
+// wake vortices induced by the step's bound vortices and the whole wake, and MPI_Allgatherv assembles
+// them on every rank.
 void Panel2d::update_wake_velocities(const PendingStep& step) {
-  const Index wake = step.wake_x.size();
+  const Index wake = wake_x_.size();
   wake_u_ = VectorXd::Ones(wake);
   wake_v_ = VectorXd::Zero(wake);
   if (!options_.free_wake) return;
@@ -319,12 +322,12 @@ void Panel2d::update_wake_velocities(const PendingStep& step) {
   const Index begin = offsets[rank], size = counts[rank];
   const double core2 = std::pow(core_radius(), 2);
   VectorXd u = VectorXd::Zero(size), v = VectorXd::Zero(size);
-  const double* tx = step.wake_x.data() + begin;
-  const double* ty = step.wake_y.data() + begin;
+  const double* tx = wake_x_.data() + begin;
+  const double* ty = wake_y_.data() + begin;
   add_blob_velocity(step.bound_x.data(), step.bound_y.data(), step.bound_gamma.data(), step.bound_x.size(),
                     tx, ty, size, core2, u.data(), v.data());
-  add_blob_velocity(step.wake_x.data(), step.wake_y.data(), step.wake_gamma.data(), wake, tx, ty, size, core2,
-                    u.data(), v.data());
+  add_blob_velocity(wake_x_.data(), wake_y_.data(), wake_gamma_.data(), wake, tx, ty, size, core2, u.data(),
+                    v.data());
   u.array() += 1.0;  // free stream
   MPI_Allgatherv(u.data(), counts[rank], MPI_DOUBLE, wake_u_.data(), counts.data(), offsets.data(),
                  MPI_DOUBLE, comm_);

@@ -68,7 +68,7 @@ class Panel2d {
     double dt = 0;
     Eigen::VectorXd body_x, body_y;                 // the body's nodes
     Eigen::VectorXd bound_x, bound_y, bound_gamma;  // bound vortices at the new time level
-    Eigen::VectorXd wake_x, wake_y, wake_gamma;     // convected wake plus the newly shed vortex
+    double shed_x = 0, shed_y = 0, shed_gamma = 0;  // the vortex shed; the old wake is in frozen_
   };
 
   double core_radius() const;
