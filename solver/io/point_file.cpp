@@ -26,9 +26,14 @@ StructureConfig parse_structure(JsonObjectReader reader) {
                 ? StructureConfig::Model::beam
                 : StructureConfig::Model::corotational;
   s.elements = reader.integer("elements", s.elements, 1, 2000);
-  s.integrator.scheme = reader.choice("integrator", "newmark", {"newmark", "generalized_alpha"}) == "newmark"
-                            ? structure::Scheme::newmark
-                            : structure::Scheme::generalized_alpha;
+  // The co-rotational beam's stiff membrane modes need numerical damping: undamped (average
+  // acceleration) they ring from step to step and pollute the loads, so its default is generalized-α.
+  const std::string default_scheme =
+      s.model == StructureConfig::Model::beam ? "newmark" : "generalized_alpha";
+  s.integrator.scheme =
+      reader.choice("integrator", default_scheme, {"newmark", "generalized_alpha"}) == "newmark"
+          ? structure::Scheme::newmark
+          : structure::Scheme::generalized_alpha;
   s.integrator.rho_inf = reader.number(
       "rho_inf", s.integrator.rho_inf, [](double v) { return v >= 0 && v <= 1; }, "a number in [0, 1]");
   reader.reject_unknown_keys();

@@ -22,7 +22,8 @@ struct StructureConfig {
   enum class Model { beam, corotational };
   Model model = Model::beam;
   int elements = 40;
-  structure::IntegratorOptions integrator;  // newmark unless "generalized_alpha"
+  structure::IntegratorOptions
+      integrator;  // default: newmark for the beam, generalized-α (ρ∞ 0.8) co-rotational
 };
 
 struct TimeConfig {

@@ -38,7 +38,6 @@ void TimeIntegrator::initialize(double t, const Eigen::VectorXd& q, const Eigen:
   state_.a = mass_solver.solve(f_ext - f_int_);
   trial_ = state_;
   trial_f_ext_ = f_ext_;
-  trial_f_int_ = f_int_;
   // Linear models keep one factorization of the effective matrix for the whole run.
   if (model_.linear()) factorize(model_.tangent_stiffness(q));
 }
@@ -77,7 +76,6 @@ const StructuralState& TimeIntegrator::solve(const Eigen::VectorXd& f_ext) {
   }
   trial_ = state_for(q);
   trial_f_ext_ = f_ext;
-  trial_f_int_ = model_.internal_force(q);
   return trial_;
 }
 
@@ -94,7 +92,7 @@ StructuralState TimeIntegrator::state_for(const Eigen::VectorXd& q) const {
 void TimeIntegrator::advance() {
   state_ = trial_;
   f_ext_ = trial_f_ext_;
-  f_int_ = trial_f_int_;
+  f_int_ = model_.internal_force(state_.q);  // once per step, not per coupling iteration
 }
 
 void TimeIntegrator::save(std::ostream& out) const {
@@ -119,7 +117,6 @@ void TimeIntegrator::load(std::istream& in) {
   f_int_ = model_.internal_force(q);
   trial_ = state_;
   trial_f_ext_ = f_ext_;
-  trial_f_int_ = f_int_;
 }
 
 }  // namespace fsidoe::structure

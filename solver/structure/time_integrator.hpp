@@ -68,7 +68,7 @@ class TimeIntegrator {
   double dt_, alpha_m_, alpha_f_, beta_, gamma_;
   StructuralState state_, trial_;
   Eigen::VectorXd f_ext_, f_int_;  // at the accepted state
-  Eigen::VectorXd trial_f_ext_, trial_f_int_;
+  Eigen::VectorXd trial_f_ext_;
   Eigen::SimplicialLDLT<SparseMatrix> solver_;
   bool pattern_analyzed_ = false;
 };

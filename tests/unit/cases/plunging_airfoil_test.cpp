@@ -67,6 +67,7 @@ TEST(PlungingAirfoil, AVeryStiffPlateMakesTheThrustOfTheRigidPlate) {
 
 TEST(PlungingAirfoil, CorotationalBeamAgreesWithTheLinearOneAtSmallDeflection) {
   nlohmann::json document = point(4.23e-3, 2.1e10, 1, 60);
+  document["structure"]["integrator"] = "generalized_alpha";
   PlungingAirfoil linear = make_case(document);
   document["structure"]["model"] = "corotational";
   PlungingAirfoil corotational = make_case(document);

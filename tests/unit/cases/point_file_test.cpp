@@ -50,6 +50,14 @@ TEST(PointFile, DefaultsAndResolvedParameters) {
   EXPECT_NEAR(spec.scaling.Pi1, 2.1e10 * std::pow(1.41e-3, 3) / (12 * (1 - 0.09)), 1e-9);
 }
 
+TEST(PointFile, TheCorotationalBeamDefaultsToGeneralizedAlpha) {
+  nlohmann::json point = valid_point();
+  point["structure"] = {{"model", "corotational"}};
+  EXPECT_EQ(parse_point(point).structure.integrator.scheme, structure::Scheme::generalized_alpha);
+  point["structure"]["integrator"] = "newmark";
+  EXPECT_EQ(parse_point(point).structure.integrator.scheme, structure::Scheme::newmark);
+}
+
 TEST(PointFile, ReadsEveryBlock) {
   nlohmann::json point = valid_point();
   point["fluid"] = {{"model", "panel2d"}, {"panels", 50},           {"core_radius", 0.01},
