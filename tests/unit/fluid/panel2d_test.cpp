@@ -19,7 +19,9 @@ using fsidoe::fluid::testing::flat_plate;
 using fsidoe::fluid::testing::garrick_rows;
 using fsidoe::fluid::testing::kPi;
 using fsidoe::fluid::testing::mean_plunge_thrust;
+using fsidoe::fluid::testing::plunge_lift_amplitude;
 using fsidoe::fluid::testing::plunging_plate;
+using fsidoe::fluid::testing::theodorsen_lift_amplitude;
 
 namespace {
 
@@ -133,29 +135,17 @@ TEST(Panel2d, PlungingThrustMatchesGarrickAtSmallAmplitude) {
 }
 
 TEST(Panel2d, PlungingLiftMatchesTheodorsen) {
-  // C_L = −(π/2) ḧ − 2π C(k) ḣ for h = h_a cos ωt (c = U = 1): complex amplitude h_a (2πk² − 4πik C(k)).
-  // The lumped vortices converge slowly (about N^−0.6) near the leading-edge singularity: on 40 panels
-  // the amplitude is up to 4 % high, and the phase lags by up to 0.04 rad at k = 6.5.
-  const int steps_per_cycle = 100;
+  // The lumped vortices converge slowly near the leading-edge singularity (see the long convergence
+  // test): on 40 panels the amplitude is up to 3 % high, and the phase lags by up to 0.04 rad at k = 6.5.
   for (const auto& row : garrick_rows()) {
     if (row.h_a != 0.02 || (row.k != 0.5 && row.k != 1.0 && row.k != 2.0 && row.k != 4.0 && row.k != 6.5))
       continue;
-    Panel2d solver(inviscid(), MPI_COMM_SELF);
-    const double omega = 2 * row.k, dt = kPi / row.k / steps_per_cycle;
-    std::complex<double> amplitude = 0;
-    for (int step = 1; step <= 6 * steps_per_cycle; ++step) {
-      const double t = step * dt;
-      const Loads loads = solver.solve(plunging_plate(40, row.h_a, row.k, t), dt);
-      solver.advance();
-      if (step > 5 * steps_per_cycle)
-        amplitude += loads.lift_coefficient * std::polar(2.0 / steps_per_cycle, -omega * t);
-    }
-    const std::complex<double> c(row.F, row.G), i(0, 1);
-    const std::complex<double> theodorsen = row.h_a * (2 * kPi * row.k * row.k - 4 * kPi * row.k * i * c);
-    std::printf("Theodorsen, k = %.2f: |C_L| ratio %.4f, phase %+.4f rad\n", row.k,
-                std::abs(amplitude) / std::abs(theodorsen), std::arg(amplitude / theodorsen));
-    EXPECT_NEAR(std::abs(amplitude) / std::abs(theodorsen), 1.0, 0.05) << "k = " << row.k;
-    EXPECT_NEAR(std::arg(amplitude / theodorsen), 0.0, 0.06) << "k = " << row.k;
+    const std::complex<double> ratio =
+        plunge_lift_amplitude(inviscid(), row.h_a, row.k, 100, 6) / theodorsen_lift_amplitude(row);
+    std::printf("Theodorsen, k = %.2f: |C_L| ratio %.4f, phase %+.4f rad\n", row.k, std::abs(ratio),
+                std::arg(ratio));
+    EXPECT_NEAR(std::abs(ratio), 1.0, 0.05) << "k = " << row.k;
+    EXPECT_NEAR(std::arg(ratio), 0.0, 0.06) << "k = " << row.k;
   }
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cmath>
+#include <complex>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -74,6 +75,29 @@ inline double mean_plunge_thrust(Panel2dOptions options, double h_a, double k, i
     if (step > steps_per_cycle * (cycles - averaged)) sum += loads.thrust_coefficient;
   }
   return sum / (steps_per_cycle * averaged);
+}
+
+// Complex amplitude of C_L at ω over the last of `cycles` plunge cycles.
+inline std::complex<double> plunge_lift_amplitude(const Panel2dOptions& options, double h_a, double k,
+                                                  int steps_per_cycle, int cycles) {
+  Panel2d solver(options, MPI_COMM_SELF);
+  const double omega = 2 * k, dt = kPi / k / steps_per_cycle;
+  std::complex<double> amplitude = 0;
+  for (int step = 1; step <= steps_per_cycle * cycles; ++step) {
+    const double t = step * dt;
+    const Loads loads = solver.solve(plunging_plate(options.panels, h_a, k, t), dt);
+    solver.advance();
+    if (step > steps_per_cycle * (cycles - 1)) {
+      amplitude += loads.lift_coefficient * std::polar(2.0 / steps_per_cycle, -omega * t);
+    }
+  }
+  return amplitude;
+}
+
+// Theodorsen: C_L = −(π/2) ḧ − 2π C(k) ḣ for h = h_a cos ωt (c = U = 1), amplitude h_a (2πk² − 4πik C(k)).
+inline std::complex<double> theodorsen_lift_amplitude(const GarrickRow& row) {
+  const std::complex<double> c(row.F, row.G), i(0, 1);
+  return row.h_a * (2 * kPi * row.k * row.k - 4 * kPi * row.k * i * c);
 }
 
 }  // namespace fsidoe::fluid::testing
