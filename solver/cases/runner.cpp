@@ -66,16 +66,29 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
   if (rank == 0) std::filesystem::create_directories(request.out_dir);
   MPI_Barrier(request.comm);
 
-  PlungingAirfoil airfoil(spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, request.comm));
+  auto fresh_case = [&] {
+    return std::make_unique<PlungingAirfoil>(
+        spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, request.comm));
+  };
+  std::unique_ptr<PlungingAirfoil> fresh = fresh_case();
   const std::uint64_t hash = io::fnv1a_hash(point_bytes);
   const std::string checkpoint_path = request.out_dir + "/checkpoint.bin";
   double earlier_wall_s = 0;  // time spent before the checkpoint we resume from
   if (const auto state = io::read_checkpoint(checkpoint_path, hash)) {
-    std::istringstream in(*state);
-    io::binary::read(in, earlier_wall_s);
-    airfoil.load(in);
-    if (rank == 0) errors << "resuming from checkpoint at step " << airfoil.step() << "\n";
+    try {
+      std::istringstream in(*state);
+      io::binary::read(in, earlier_wall_s);
+      fresh->load(in);
+      if (rank == 0) errors << "resuming from checkpoint at step " << fresh->step() << "\n";
+    } catch (const std::runtime_error& e) {
+      if (rank == 0) errors << "ignoring unreadable checkpoint.bin (" << e.what() << "): starting afresh\n";
+      earlier_wall_s = 0;
+      fresh = fresh_case();
+    }
+  } else if (std::filesystem::exists(checkpoint_path) && rank == 0) {
+    errors << "ignoring checkpoint.bin: not a checkpoint of this point file\n";
   }
+  PlungingAirfoil& airfoil = *fresh;
   auto wall_s = [&] {
     return earlier_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };

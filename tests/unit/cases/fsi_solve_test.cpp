@@ -278,7 +278,16 @@ TEST_F(FsiSolve, SigtermWritesACheckpointAndTheResumedRunEqualsAnUninterruptedOn
   q["parameters"]["St"] = 0.2;
   const Finished other = run({write_point(q, "other.json").string(), "--out", (dir_ / "other").string()});
   EXPECT_EQ(other.exit_code, 0);
-  EXPECT_EQ(other.err.find("resuming"), std::string::npos) << other.err;
+  EXPECT_EQ(other.err, "ignoring checkpoint.bin: not a checkpoint of this point file\n");
+
+  // A truncated checkpoint is not used either.
+  const std::string bytes = slurp(out / "checkpoint.bin");
+  fs::create_directories(dir_ / "truncated");
+  std::ofstream(dir_ / "truncated" / "checkpoint.bin", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  const Finished truncated = run({file.string(), "--out", (dir_ / "truncated").string()});
+  EXPECT_EQ(truncated.exit_code, 0);
+  EXPECT_EQ(truncated.err, "ignoring checkpoint.bin: not a checkpoint of this point file\n");
+  EXPECT_EQ(slurp(dir_ / "truncated" / "history.csv"), slurp(dir_ / "whole" / "history.csv"));
 
   const Finished resumed = run({file.string(), "--out", out.string()});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;

@@ -89,6 +89,27 @@ TEST(PlungingAirfoil, GeneralizedAlphaAgreesWithNewmark) {
   EXPECT_NEAR(b.thrust / a.thrust, 1.0, 0.02);
 }
 
+TEST(PlungingAirfoil, AitkenAndIqnIlsConvergeToTheSameMotion) {
+  nlohmann::json document = point(1.41e-3, 2.1e10, 1, 80);
+  document["coupling"] = {{"method", "aitken"}, {"tolerance", 1e-8}};
+  PlungingAirfoil aitken = make_case(document);
+  document["coupling"]["method"] = "iqn-ils";
+  PlungingAirfoil iqn = make_case(document);
+  const Objectives a = run(aitken), q = run(iqn);
+  double largest = 0, difference = 0;
+  for (int n = 0; n < aitken.steps(); ++n) {
+    largest = std::max(largest, std::abs(aitken.history()[n].tip_deflection));
+    difference =
+        std::max(difference, std::abs(aitken.history()[n].tip_deflection - iqn.history()[n].tip_deflection));
+  }
+  EXPECT_GT(largest, 0.01);
+  EXPECT_LT(difference, 1e-8);
+  EXPECT_NEAR(a.thrust, q.thrust, 1e-6);
+  EXPECT_LT(q.n_fsi, a.n_fsi / 3);
+  std::cout << "<N_FSI> aitken " << a.n_fsi << ", iqn-ils " << q.n_fsi << "; max tip difference "
+            << difference << "\n";
+}
+
 TEST(PlungingAirfoil, SaveAndLoadContinueBitIdentically) {
   nlohmann::json document = point(0.56e-3, 2.1e10, 1, 40);
   document["structure"] = {{"model", "corotational"}, {"elements", 10}, {"integrator", "generalized_alpha"}};
