@@ -29,8 +29,9 @@ struct CamberLine {
 };
 
 struct Loads {
-  Eigen::VectorXd fx,
-      fy;  // force on each node per unit span, in ρ_f U² c (panel loads split to their end nodes)
+  // Force on each node per unit span, in ρ_f U² c: each panel's pressure load split equally to its end
+  // nodes, the leading-edge suction on node 0 (friction is in C_T only).
+  Eigen::VectorXd fx, fy;
   Eigen::VectorXd pressure_jump;  // per panel, lower minus upper side, in ½ ρ_f U²
   double thrust_coefficient = 0;  // C_T = −F_x / (½ ρ_f U² c), friction offset included when enabled
   double lift_coefficient = 0;    // C_L = F_y / (½ ρ_f U² c)
