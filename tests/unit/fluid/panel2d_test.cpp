@@ -59,6 +59,9 @@ TEST(Panel2d, SteadyFlatPlateHasThinAirfoilLiftAndNoDrag) {
   const double alpha = 0.05;
   Panel2d solver(inviscid(), MPI_COMM_SELF);
   const Loads loads = run_to_steady(solver, alpha);
+  std::printf("Steady plate, alpha = %.2f: C_L / 2pi alpha = %.4f, C_D / (C_L alpha) = %.4f\n", alpha,
+              loads.lift_coefficient / (2 * kPi * alpha),
+              -loads.thrust_coefficient / (loads.lift_coefficient * alpha));
   EXPECT_NEAR(loads.lift_coefficient / (2 * kPi * alpha), 1.0, 0.01);
   EXPECT_NEAR(solver.bound_circulation().sum() / (kPi * std::sin(alpha)), 1.0, 0.01);
   // The leading-edge suction cancels the pressure drag C_L·α (d'Alembert).
@@ -96,6 +99,8 @@ TEST(Panel2d, SteadilyDescendingPlateFeelsKnollerBetzThrust) {
     loads = solver.solve(flat_plate(40, 0, -w * t, -w), dt);
     solver.advance();
   }
+  std::printf("Sinking plate, w = %.2f: C_L / 2pi w = %.4f, C_T / 2pi w^2 = %.4f\n", w,
+              loads.lift_coefficient / (2 * kPi * w), loads.thrust_coefficient / (2 * kPi * w * w));
   EXPECT_NEAR(loads.lift_coefficient / (2 * kPi * w), 1.0, 0.01);
   EXPECT_NEAR(loads.thrust_coefficient / (2 * kPi * w * w), 1.0, 0.01);
 }
