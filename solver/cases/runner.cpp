@@ -53,13 +53,14 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
   io::PointSpec spec;
   std::string point_bytes;
   try {
-    point_bytes = io::read_file(request.point_file);
-    spec = io::read_point_file(request.point_file);
+    try {
+      point_bytes = io::read_file(request.point_file);
+    } catch (const std::runtime_error& e) {
+      throw io::ConfigError("/", e.what());
+    }
+    spec = io::parse_point_text(point_bytes);  // the very bytes that the checkpoint's hash covers
   } catch (const io::ConfigError& e) {
     if (rank == 0) errors << e.what() << "\n";
-    return kInvalidInput;
-  } catch (const std::runtime_error& e) {
-    if (rank == 0) errors << "/: " << e.what() << "\n";
     return kInvalidInput;
   }
   const RunContext context{request, spec, rank, ranks, request.out_dir};
@@ -70,7 +71,7 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     return std::make_unique<PlungingAirfoil>(
         spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, request.comm));
   };
-  std::unique_ptr<PlungingAirfoil> fresh = fresh_case();
+  std::unique_ptr<PlungingAirfoil> owned = fresh_case();
   const std::uint64_t hash = io::fnv1a_hash(point_bytes);
   const std::string checkpoint_path = request.out_dir + "/checkpoint.bin";
   double earlier_wall_s = 0;  // time spent before the checkpoint we resume from
@@ -78,17 +79,17 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     try {
       std::istringstream in(*state);
       io::binary::read(in, earlier_wall_s);
-      fresh->load(in);
-      if (rank == 0) errors << "resuming from checkpoint at step " << fresh->step() << "\n";
+      owned->load(in);
+      if (rank == 0) errors << "resuming from checkpoint at step " << owned->step() << "\n";
     } catch (const std::runtime_error& e) {
       if (rank == 0) errors << "ignoring unreadable checkpoint.bin (" << e.what() << "): starting afresh\n";
       earlier_wall_s = 0;
-      fresh = fresh_case();
+      owned = fresh_case();
     }
   } else if (std::filesystem::exists(checkpoint_path) && rank == 0) {
     errors << "ignoring checkpoint.bin: not a checkpoint of this point file\n";
   }
-  PlungingAirfoil& airfoil = *fresh;
+  PlungingAirfoil& airfoil = *owned;
   auto wall_s = [&] {
     return earlier_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };

@@ -84,18 +84,22 @@ PointSpec parse_point(const nlohmann::json& document) {
   return spec;
 }
 
+PointSpec parse_point_text(const std::string& text) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw ConfigError("/", std::string("not valid JSON: ") + e.what());
+  }
+  return parse_point(document);
+}
+
 PointSpec read_point_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("/", "cannot read point file " + path);
   std::stringstream text;
   text << in.rdbuf();
-  nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("/", std::string("not valid JSON: ") + e.what());
-  }
-  return parse_point(document);
+  return parse_point_text(text.str());
 }
 
 }  // namespace fsidoe::io

@@ -44,6 +44,8 @@ struct PointSpec {
 
 // Throws ConfigError.
 PointSpec parse_point(const nlohmann::json& document);
+// Parses JSON text; syntax errors are ConfigErrors at "/".
+PointSpec parse_point_text(const std::string& text);
 // Reads and parses the file; unreadable files and JSON syntax errors are ConfigErrors too (at "/").
 PointSpec read_point_file(const std::string& path);
 
