@@ -15,7 +15,7 @@ namespace {
 // Below this reciprocal condition number the solves lose more than ~6 of 16 digits: add a nugget.
 constexpr double kMinRcond = 1e-10;
 // Prediction works on blocks of points so that the block-by-training-points matrices stay in cache.
-constexpr Eigen::Index kBlock = 2048;
+constexpr Eigen::Index kBlock = 256;
 
 Eigen::MatrixXd correlation(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                             const Eigen::VectorXd& theta) {

@@ -14,7 +14,7 @@ namespace fsidoe::surrogates {
 
 namespace {
 
-constexpr Eigen::Index kBlock = 2048;
+constexpr Eigen::Index kBlock = 256;
 
 // A Dlib kernel over sample indices into one precomputed Gram matrix of the member's kernel. Dlib's SMO
 // then never evaluates the kernel itself, and the n leave-one-out refits share one Gram matrix.
