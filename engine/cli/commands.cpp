@@ -1,5 +1,6 @@
 #include "cli/commands.hpp"
 
+#include <signal.h>
 #include <sys/file.h>
 #include <unistd.h>
 
@@ -20,6 +21,7 @@
 #include "nondim/nondim.hpp"
 #include "scheduler/scheduler.hpp"
 #include "store/store.hpp"
+#include "web/server.hpp"
 
 namespace fsidoe::cli {
 namespace {
@@ -167,7 +169,19 @@ int run(const RunOptions& options) {
       std::cerr << "campaign \"" << campaign.name << "\" was cancelled; `fsidoe retry " << campaign.name
                 << "` makes its points pending again\n";
     }
+    // The executor blocks SIGCHLD before the server's threads exist, so that they inherit the mask.
     executors::LocalExecutor executor;
+    std::optional<web::Server> server;
+    if (options.serve) {
+      server.emplace(web::ServerOptions{options.db, options.bind, options.port});
+      try {
+        server->start();
+        std::cout << "serving " << server->url() << "\n";
+      } catch (const std::runtime_error& e) {
+        std::cerr << "warning: " << e.what() << "; running without the HTTP server\n";
+        server.reset();
+      }
+    }
     scheduler::Options scheduler_options;
     scheduler_options.runs_directory = runs;
     scheduler_options.solver = solver;
@@ -181,6 +195,30 @@ int run(const RunOptions& options) {
   } catch (const store::CampaignChanged& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int serve(const std::string& db, const std::string& bind, int port) {
+  try {
+    if (!fs::exists(db)) {
+      std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
+      return 2;
+    }
+    store::Store migrate(db);  // a read-only server needs the current schema
+    sigset_t stop_signals;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+    web::Server server({db, bind, port});
+    server.start();
+    std::cout << "serving " << server.url() << " (Ctrl-C stops)" << std::endl;
+    int received = 0;
+    sigwait(&stop_signals, &received);
+    return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 1;

@@ -11,8 +11,14 @@ struct RunOptions {
   std::string campaign_file;
   std::string db = "fsidoe.db";
   std::string solver;  // empty: fsi-solve beside fsidoe (or $FSIDOE_SOLVER)
+  bool serve = true;   // the HTTP server while the campaign runs
+  std::string bind = "127.0.0.1";
+  int port = 8080;
 };
 int run(const RunOptions& options);
+
+// Serves the store over HTTP until SIGINT or SIGTERM.
+int serve(const std::string& db, const std::string& bind, int port);
 
 int design(const std::string& campaign_file, const std::string& format);
 int status(const std::string& db, const std::string& campaign, bool json);

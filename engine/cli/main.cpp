@@ -19,7 +19,14 @@ int main(int argc, char** argv) {
   run_cmd->add_option("campaign", run.campaign_file, "campaign file (JSON)")->required();
   run_cmd->add_option("--db", run.db, db_help)->capture_default_str();
   run_cmd->add_option("--solver", run.solver, "solver executable (default: fsi-solve beside fsidoe)");
-  run_cmd->callback([&] { exit_code = fsidoe::cli::run(run); });
+  bool no_serve = false;
+  run_cmd->add_flag("--no-serve", no_serve, "do not serve the store over HTTP while running");
+  run_cmd->add_option("--port", run.port, "HTTP port")->capture_default_str();
+  run_cmd->add_option("--bind", run.bind, "HTTP address to listen on")->capture_default_str();
+  run_cmd->callback([&] {
+    run.serve = !no_serve;
+    exit_code = fsidoe::cli::run(run);
+  });
 
   std::string campaign_file, format = "table";
   auto* design_cmd =
@@ -37,6 +44,14 @@ int main(int argc, char** argv) {
   status_cmd->add_option("--db", db, db_help)->capture_default_str();
   status_cmd->add_flag("--json", as_json, "machine-readable output");
   status_cmd->callback([&] { exit_code = fsidoe::cli::status(db, campaign, as_json); });
+
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  auto* serve_cmd = app.add_subcommand("serve", "serve an existing store over HTTP (REST) until Ctrl-C");
+  serve_cmd->add_option("--db", db, db_help)->capture_default_str();
+  serve_cmd->add_option("--port", port, "HTTP port")->capture_default_str();
+  serve_cmd->add_option("--bind", bind, "address to listen on")->capture_default_str();
+  serve_cmd->callback([&] { exit_code = fsidoe::cli::serve(db, bind, port); });
 
   auto* cancel_cmd =
       app.add_subcommand("cancel", "cancel a campaign: pending points are dropped, running ones stopped");
