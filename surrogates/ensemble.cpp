@@ -170,7 +170,11 @@ Ensemble Ensemble::from_json(const nlohmann::json& j) {
   Ensemble e;
   if (!j.at("members").is_array() || j.at("members").empty())
     throw std::invalid_argument("ensemble JSON: \"members\" must be a non-empty array");
-  for (const nlohmann::json& m : j.at("members")) e.members_.push_back(Surrogate::from_json(m));
+  for (const nlohmann::json& m : j.at("members")) {
+    e.members_.push_back(Surrogate::from_json(m));
+    if (e.members_.back()->box().dim() != e.members_.front()->box().dim())
+      throw std::invalid_argument("ensemble JSON: the members have different numbers of inputs");
+  }
   e.press_ = detail::vector_from_json(j.at("press"), "ensemble JSON press");
   e.weights_ = detail::vector_from_json(j.at("weights"), "ensemble JSON weights");
   const auto count = static_cast<Eigen::Index>(e.members_.size());

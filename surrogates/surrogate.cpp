@@ -141,6 +141,8 @@ std::unique_ptr<Surrogate> Surrogate::from_json(const nlohmann::json& j) {
   s->box_ = box;
   s->y_mean_ = j.at("y_mean").get<double>();
   s->y_scale_ = j.at("y_scale").get<double>();
+  if (!std::isfinite(s->y_mean_) || !(s->y_scale_ > 0.0) || !std::isfinite(s->y_scale_))
+    throw std::invalid_argument("surrogate JSON: y_mean must be finite and y_scale finite and > 0");
   s->loo_z_ = detail::vector_from_json(j.at("loo_residuals"), "surrogate JSON loo_residuals");
   return s;
 }

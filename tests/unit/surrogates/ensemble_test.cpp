@@ -169,4 +169,18 @@ TEST(Ensemble, Errors) {
               fs::Ensemble::from_json({{"type", "KRG"}});
             }),
             "ensemble JSON: expected an object with \"type\": \"WAS\"");
+  fs::EnsembleOptions prs_only;
+  prs_only.members = {"PRS"};
+  nlohmann::json two = fs::Ensemble::fit(d.X, d.y, d.box, prs_only).to_json();
+  const Eigen::MatrixXd X3 = ft::maximin_design(12, 3, 104);
+  const fs::Ensemble three =
+      fs::Ensemble::fit(X3, ft::smooth_values(X3), fs::UnitBox::bounding(X3), prs_only);
+  two["members"].push_back(three.to_json()["members"][0]);
+  two["press"].push_back(0.1);
+  two["weights"].push_back(0.0);
+  EXPECT_EQ(error_of([&] { fs::Ensemble::from_json(two); }),
+            "ensemble JSON: the members have different numbers of inputs");
+  two["members"].erase(1);
+  EXPECT_EQ(error_of([&] { fs::Ensemble::from_json(two); }),
+            "ensemble JSON: 1 members but 2 PRESS values and 2 weights");
 }

@@ -117,6 +117,10 @@ TEST(Surrogate, FromJsonErrors) {
   j.erase("y_scale");
   EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }), "surrogate JSON: missing \"y_scale\"");
   j = prs.to_json();
+  j["y_scale"] = 0.0;
+  EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
+            "surrogate JSON: y_mean must be finite and y_scale finite and > 0");
+  j = prs.to_json();
   j["model"]["coefficients"].erase(0);
   EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
             "PRS JSON: 5 coefficients, a quadratic in 2 inputs has 6");
