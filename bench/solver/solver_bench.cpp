@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <optional>
 
 #include "cases/panel2d_fluid.hpp"
@@ -20,6 +21,7 @@ using fsidoe::cases::Objectives;
 struct Run {
   std::optional<Objectives> objectives;  // empty when it diverged
   double wall_s = 0;
+  double cpu_s = 0;  // this process's CPU time: the figure to trust on a shared machine
   std::string message;
   fsidoe::nondim::Scaling scaling;
 };
@@ -46,6 +48,7 @@ nlohmann::json point(double St, double h_s_star, const std::string& method, cons
 Run run(const nlohmann::json& document) {
   const fsidoe::io::PointSpec spec = fsidoe::io::parse_point(document);
   const auto start = std::chrono::steady_clock::now();
+  const std::clock_t cpu_start = std::clock();
   fsidoe::cases::PlungingAirfoil airfoil(
       spec, std::make_unique<fsidoe::cases::Panel2dFluid>(spec.fluid.panel2d, MPI_COMM_SELF));
   Run r;
@@ -57,6 +60,7 @@ Run run(const nlohmann::json& document) {
     r.message = e.what();
   }
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   return r;
 }
 
@@ -64,15 +68,16 @@ void bench() {
   std::printf(
       "bench point: St 0.25, h_s* 1.41e-3, Re 9000, rho* 7.8, h_a* 0.194, E* 2.1e10, 4 cycles x 200 steps, "
       "40 elements, 40 panels, one core\n");
-  std::printf("%-10s %10s %10s %12s %10s\n", "coupling", "wall [s]", "/ 1.0 s", "<N_FSI>", "C_T");
+  std::printf("%-10s %10s %10s %10s %12s %10s\n", "coupling", "wall [s]", "/ 1.0 s", "cpu [s]", "<N_FSI>",
+              "C_T");
   for (const char* method : {"constant", "aitken", "iqn-ils"}) {
     const Run r = run(point(0.25, 1.41e-3, method, "beam"));
     if (r.objectives)
-      std::printf("%-10s %10.3f %10.3f %12.2f %10.4f\n", method, r.wall_s, r.wall_s / 1.0,
+      std::printf("%-10s %10.3f %10.3f %10.3f %12.2f %10.4f\n", method, r.wall_s, r.wall_s / 1.0, r.cpu_s,
                   r.objectives->n_fsi, r.objectives->thrust);
     else
-      std::printf("%-10s %10.3f %10s %12s %10s  (%s)\n", method, r.wall_s, "-", "diverged", "-",
-                  r.message.c_str());
+      std::printf("%-10s %10.3f %10s %10.3f %12s %10s  (%s)\n", method, r.wall_s, "-", r.cpu_s, "diverged",
+                  "-", r.message.c_str());
   }
   std::printf("\nvery flexible plate (h_s* 0.56e-3), St 0.25:\n");
   const Run aitken = run(point(0.25, 0.56e-3, "aitken", "beam"));
