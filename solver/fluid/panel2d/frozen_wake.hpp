@@ -1,6 +1,7 @@
 // The wake over one time step, as it acts on the body while the coupling iterates: vortices far from
 // a segment of the body through a local (Taylor) expansion about the segment's centre, the rest
-// directly (the one-level form of Greengard & Rokhlin's fast multipole method, J. Comput. Phys. 73, 1987).
+// directly; those far from the whole body enter once, through an expansion shifted to each segment
+// (a two-level form of Greengard & Rokhlin's fast multipole method, J. Comput. Phys. 73, 1987).
 #pragma once
 
 #include <Eigen/Dense>
@@ -42,11 +43,16 @@ class FrozenWake {
     Eigen::Index first_panel = 0, end_panel = 0;
     double centre_x = 0, centre_y = 0, radius = 0;
     Eigen::VectorXd near_x, near_y, near_gamma;
+    bool expanded = false;
     Eigen::VectorXd a_re, a_im;
   };
 
   Eigen::VectorXd x_, y_, gamma_;
   double core2_;
+  // The disc about the whole body inside which the expansion of the vortices far from it converges
+  // (infinite when there is none).
+  double body_centre_x_ = 0, body_centre_y_ = 0;
+  double body_disc_radius_ = 0;
   std::vector<Segment> segments_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <random>
+#include <utility>
 
 using Eigen::VectorXd;
 using fsidoe::fluid::add_induced_velocity;
@@ -13,12 +14,12 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A rolled-up-looking wake of 600 vortices behind a slightly cambered 40-panel body.
+// A rolled-up-looking wake of 600 vortices from wake_start on behind a slightly cambered 40-panel body.
 struct Scene {
   VectorXd x, y, gamma, body_x, body_y, px, py;
 };
 
-Scene make_scene(double target_offset) {
+Scene make_scene(double target_offset, double wake_start = 1.0) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> jitter(-1, 1);
   Scene s;
@@ -27,7 +28,7 @@ Scene make_scene(double target_offset) {
   s.y.resize(wake);
   s.gamma.resize(wake);
   for (int k = 0; k < wake; ++k) {
-    s.x(k) = 1.0 + 0.004 * (wake - k) + 0.001 * jitter(rng);
+    s.x(k) = wake_start + 0.004 * (wake - k) + 0.001 * jitter(rng);
     s.y(k) = 0.2 * std::sin(3.0 * s.x(k)) + 0.002 * jitter(rng);
     s.gamma(k) = 0.01 * jitter(rng);
   }
@@ -49,8 +50,10 @@ Scene make_scene(double target_offset) {
 }  // namespace
 
 TEST(FrozenWake, ExpansionsMatchTheDirectSumToRoundOff) {
-  for (const double core2 : {0.0, 2.5e-5}) {
-    const Scene s = make_scene(0.01);
+  // Wakes that start at the trailing edge (near, segment-far and body-far vortices) and far downstream
+  // (all through the body's shifted expansion), with point vortices and with blobs.
+  for (const auto& [core2, wake_start] : {std::pair{0.0, 1.0}, {2.5e-5, 1.0}, {2.5e-5, 3.0}}) {
+    const Scene s = make_scene(0.01, wake_start);
     const FrozenWake wake(s.x, s.y, s.gamma, core2, s.body_x, s.body_y, 0.03);
     VectorXd u = VectorXd::Zero(40), v = VectorXd::Zero(40), u_direct = u, v_direct = v;
     wake.add_velocity(s.px, s.py, u.data(), v.data());
@@ -58,8 +61,10 @@ TEST(FrozenWake, ExpansionsMatchTheDirectSumToRoundOff) {
                          core2, u_direct.data(), v_direct.data());
     const double scale = u_direct.cwiseAbs().maxCoeff() + v_direct.cwiseAbs().maxCoeff();
     EXPECT_GT(scale, 1e-3);
-    EXPECT_LT((u - u_direct).cwiseAbs().maxCoeff(), 1e-14 * scale) << "core² " << core2;
-    EXPECT_LT((v - v_direct).cwiseAbs().maxCoeff(), 1e-14 * scale) << "core² " << core2;
+    EXPECT_LT((u - u_direct).cwiseAbs().maxCoeff(), 1e-14 * scale)
+        << "core² " << core2 << ", start " << wake_start;
+    EXPECT_LT((v - v_direct).cwiseAbs().maxCoeff(), 1e-14 * scale)
+        << "core² " << core2 << ", start " << wake_start;
   }
 }
 
