@@ -1,5 +1,5 @@
-// Direct and expanded velocity of 2D vortices; the local expansion is the one-level form of the fast
-// multipole method (Greengard & Rokhlin, J. Comput. Phys. 73, 1987).
+// Direct and expanded velocity of 2D vortices; the local expansions and their shift are a two-level
+// form of the fast multipole method (Greengard & Rokhlin, J. Comput. Phys. 73, 1987).
 #include "fluid/panel2d/frozen_wake.hpp"
 
 #include <algorithm>
@@ -19,8 +19,8 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kReach = 6.0;
 // Body segments with an expansion each: more shrink the near sets, but each costs a pass over the wake.
 constexpr Index kSegments = 4;
-// Far vortices are at least kSeparation segment radii from its centre, so kTerms terms leave
-// 1.5·3^−32 ≈ 1e-15 of their pull.
+// Far vortices are at least kSeparation radii from the centre of the disc (segment or whole body) whose
+// targets they act on, so kTerms terms leave 1.5·3^−32 ≈ 1e-15 of their pull.
 constexpr double kSeparation = 3.0;
 constexpr int kTerms = 32;
 
