@@ -160,4 +160,16 @@ TEST(Kriging, JsonRoundTripPredictsBitIdentically) {
   EXPECT_TRUE((krg.predict(T).array() == back->predict(T).array()).all());
   EXPECT_TRUE((krg.predict_variance(T).array() == back->predict_variance(T).array()).all());
   EXPECT_EQ(back->to_json(), krg.to_json());
+
+  nlohmann::json j = krg.to_json();
+  j["model"].erase("weights");
+  EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }), "KRG JSON: missing \"weights\"");
+  j = krg.to_json();
+  j["model"]["beta"].erase(0);
+  EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
+            "KRG JSON: theta, beta and weights do not match the points and inputs");
+  j = krg.to_json();
+  j["model"]["points"][0].erase(0);
+  EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
+            "KRG JSON points: row 0 has 1 values, expected 2");
 }

@@ -92,3 +92,27 @@ TEST(Prs, JsonRoundTripPredictsBitIdentically) {
   EXPECT_EQ(prs.loo_residuals(), back->loo_residuals());
   EXPECT_EQ(back->to_json().dump(), text);
 }
+
+TEST(Prs, PointsThatAloneDetermineATermHaveNoLeaveOneOut) {
+  // Four points on y = 0 fix 1, x, x^2; only the three points off the line fix y, xy, y^2, so
+  // without any one of them the quadratic is undetermined (leverage 1).
+  Eigen::MatrixXd X(7, 2);
+  X << 0, 0, 1.0 / 3, 0, 2.0 / 3, 0, 1, 0, 0, 1, 1, 1, 0.5, 0.5;
+  const Eigen::VectorXd y =
+      (X.col(0).array() + X.col(1).array().square()).matrix() + Eigen::VectorXd::LinSpaced(7, 0, 1);
+  const fs::UnitBox unit(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
+  try {
+    fs::Prs().fit(X, y, unit);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "PRS: row 4 alone determines a term (leverage 1); leave-one-out is undefined");
+  }
+  try {
+    fs::Prs(fs::PrsOptions{fs::LooMethod::brute_force}).fit(X, y, unit);
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "PRS: without row 4 the points do not determine a full quadratic; leave-one-out is undefined");
+  }
+}

@@ -175,6 +175,17 @@ TEST(Svr, Errors) {
   EXPECT_EQ(error_of([&] { fs::Svr(fs::SvrKind::svr5, o).fit(X, y, kUnit2); }),
             "SVR5: every sigma must be positive and finite");
   o = {};
+  o.full_c = -1.0;
+  EXPECT_EQ(error_of([&] { fs::Svr(fs::SvrKind::svr1, o).fit(X, y, kUnit2); }), "SVR1: full_c must be > 0");
+  o = {};
+  o.solver_tolerance = 0.0;
+  EXPECT_EQ(error_of([&] { fs::Svr(fs::SvrKind::svr1, o).fit(X, y, kUnit2); }),
+            "SVR1: solver_tolerance must be > 0");
+  o = {};
+  o.sigma_grid.clear();
+  EXPECT_EQ(error_of([&] { fs::Svr(fs::SvrKind::svr6, o).fit(X, y, kUnit2); }),
+            "SVR6: the sigma grid is empty");
+  o = {};
   o.folds = 1;
   EXPECT_EQ(error_of([&] { fs::Svr(fs::SvrKind::svr2, o).fit(X, y, kUnit2); }),
             "SVR2: folds must be at least 2");
@@ -183,6 +194,11 @@ TEST(Svr, Errors) {
   nlohmann::json j = svr.to_json();
   j["model"].erase("bias");
   EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }), "SVR4 JSON: missing \"bias\"");
+  j = svr.to_json();
+  j["model"]["coefficients"].push_back(1.0);
+  EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
+            "SVR4 JSON: " + std::to_string(svr.coefficients().size() + 1) + " coefficients for " +
+                std::to_string(svr.support_vectors().rows()) + " support vectors");
 }
 
 TEST(Svr, JsonRoundTripPredictsBitIdentically) {
