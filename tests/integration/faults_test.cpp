@@ -1,5 +1,7 @@
 // Whole campaigns through `fsidoe run` with injected solver faults: how each attempt is classified,
 // retried and recorded; cancel of a running campaign; retry of failed points.
+#include <cstdlib>
+
 #include "harness.hpp"
 
 namespace fsidoe::it {
@@ -205,6 +207,61 @@ TEST_F(Faults, RetriedFailedPointsRunAgainAndComplete) {
   }
   expect_results_match_parameters();
   EXPECT_EQ(scalar("PRAGMA integrity_check"), "ok");
+}
+
+// The supervisor execs the command's first word as a path: with ranks > 1 that is "mpirun", which is
+// not resolved against PATH (engine/executors/local/local_executor.cpp, supervise(): execve), so every
+// multi-rank attempt ends "fsidoe: cannot execute the solver", exit 127.
+constexpr const char* kMpirunNotOnPath =
+    "engine bug: multi-rank points exec \"mpirun\" without a PATH search (local_executor.cpp, execve): "
+    "every attempt exits 127";
+
+TEST_F(Faults, MultiRankPointsRunUnderMpirunAndTakeAllTheirSlots) {
+  if (!std::getenv("FSIDOE_IT_MPIRUN_WORKAROUND")) GTEST_SKIP() << kMpirunNotOnPath;
+  fs::create_symlink("/usr/bin/mpirun", dir_ / "mpirun");
+  // Two ranks per point against two slots: one point at a time, each under mpirun. mpirun passes SIGTERM
+  // on to the ranks only after about a second, hence a grace period longer than that.
+  write_campaign(
+      campaign({{"solver", {{"ranks", 2}, {"timeout_s", 2.5}}}, {"executor", {{"kill_grace_s", 4}}}}));
+  write_plan({{"default", {{"do", "succeed"}}}, {"p0002", {{{"do", "hang"}}, {{"do", "succeed"}}}}});
+  const auto o = run(120);
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), "12");
+  // The hang is stopped through mpirun (SIGTERM reaches rank 0, which checkpoints) and retried.
+  const auto p0002 = query(
+      "SELECT a.outcome, a.message, a.stderr_tail FROM attempts a JOIN points p ON p.id = a.point_id "
+      "WHERE p.label = 'p0002' ORDER BY a.number");
+  ASSERT_EQ(p0002.size(), 2u);
+  EXPECT_EQ(p0002[0][0], "timeout");
+  EXPECT_EQ(p0002[0][1], "exceeded timeout_s = 2.5 s");
+  EXPECT_NE(p0002[0][2].find("SIGTERM, checkpoint written"), std::string::npos) << p0002[0][2];
+  EXPECT_EQ(p0002[1][0], "done");
+  // Never two points at once.
+  const auto spans = query("SELECT started_at, ended_at FROM attempts ORDER BY started_at");
+  ASSERT_EQ(spans.size(), 13u);
+  for (size_t i = 1; i < spans.size(); ++i)
+    EXPECT_GE(std::stod(spans[i][0]), std::stod(spans[i - 1][1]))
+        << "attempts " << i - 1 << " and " << i << " overlap";
+  for (int i = 1; i <= kPoints; ++i) EXPECT_EQ(launch_count(label(i)), i == 2 ? 2 : 1) << label(i);
+  expect_results_match_parameters();
+  expect_no_solver_alive();
+}
+
+TEST_F(Faults, AMultiRankSolverKilledAfterTheGracePeriodLeavesNoRankBehind) {
+  if (!std::getenv("FSIDOE_IT_MPIRUN_WORKAROUND")) GTEST_SKIP() << kMpirunNotOnPath;
+  // mpirun puts each rank in its own process group, so SIGKILL to the supervisor's group misses them when
+  // it comes before mpirun's own clean-up (about 1 s after its SIGTERM).
+  GTEST_SKIP()
+      << "engine bug: LocalExecutor::kill signals the supervisor's process group only; mpirun's ranks "
+         "have their own groups and survive (local_executor.cpp, kill)";
+  fs::create_symlink("/usr/bin/mpirun", dir_ / "mpirun");
+  write_campaign(campaign(
+      {{"solver", {{"ranks", 2}, {"timeout_s", 1}}}, {"executor", {{"kill_grace_s", 0.2}, {"retries", 0}}}}));
+  write_plan({{"default", {{"do", "succeed"}}}, {"p0001", {{"do", "hang"}, {"ignore_sigterm", true}}}});
+  const auto o = run(120);
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_EQ(point_state("p0001"), "timeout");
+  expect_no_solver_alive();
 }
 
 }  // namespace

@@ -23,6 +23,7 @@
 //   ignore_sigterm:    true: SIGTERM is ignored (only SIGKILL stops it); default false
 //   message:           text for diverge/invalid/crash (stderr, and result.json for diverge)
 // On SIGTERM (unless ignored) at any time it writes DIR/checkpoint.json and exits 4, like fsi-solve.
+// Under mpirun only rank 0 does any of this; the other ranks exit 0 at once.
 // Success: objectives thrust = St·h_s_star·1e3, bending_deg = 100·St, twist_deg = 1e4·h_s_star,
 // n_fsi = 4 + St (parameters missing from the point count as 1), so tests can check ingested values.
 #include <fcntl.h>
@@ -222,6 +223,10 @@ int main(int argc, char** argv) {
   sigaddset(&blocked, SIGTERM);
   ::sigprocmask(SIG_BLOCK, &blocked, &unblocked);
   sigdelset(&unblocked, SIGTERM);
+
+  // Under `mpirun -np R` only rank 0 acts and writes files; the others end at once, successfully, so that
+  // mpirun's exit status is rank 0's.
+  if (const char* rank = std::getenv("OMPI_COMM_WORLD_RANK"); rank && std::string(rank) != "0") return 0;
 
   Context c;
   c.out = argv[3];
