@@ -119,11 +119,15 @@ TEST(IqnIls, SaveAndLoadKeepTheReusedColumns) {
 // Light plate in water: ρ* h_s* = 7.8 · 1.41e-3, Π1 = 5.4, 80 steps of a k = 2 plunge.
 constexpr double kMass = 7.8 * 1.41e-3, kStiffness = 5.4, kDt = M_PI / 2 / 40;
 
-TEST(ModelFsi, ConstantRelaxationAtOneHalfDiverges) {
-  ConstantRelaxation constant(0.5);
-  const testing::RunSummary run = testing::run_model_fsi(constant, kMass, kStiffness, 80, kDt, 30);
-  EXPECT_FALSE(run.converged);
-  EXPECT_GT(run.residual_growth, 1e6);  // the residual grows by orders of magnitude
+TEST(ModelFsi, ConstantRelaxationAtOneHalfDivergesForEveryPlateInWater) {
+  // ρ* h_s* = 0.0044, 0.011, 0.033: the three plates of the reference study.
+  for (const auto& [mass, stiffness] :
+       {std::pair{7.8 * 0.56e-3, 0.338}, std::pair{kMass, kStiffness}, std::pair{7.8 * 4.23e-3, 146.0}}) {
+    ConstantRelaxation constant(0.5);
+    const testing::RunSummary run = testing::run_model_fsi(constant, mass, stiffness, 80, kDt, 30);
+    EXPECT_FALSE(run.converged) << "rho* h_s* = " << mass;
+    EXPECT_GT(run.residual_growth, 1e6) << "rho* h_s* = " << mass;  // grows by orders of magnitude
+  }
 }
 
 TEST(ModelFsi, AitkenAndIqnIlsConvergeToTheSameAnswerAndIqnIlsIsFaster) {
