@@ -116,8 +116,9 @@ TEST(IqnIls, SaveAndLoadKeepTheReusedColumns) {
   EXPECT_EQ(a.perform_acceleration(probe, f(probe)), b.perform_acceleration(probe, f(probe)));
 }
 
-// Light plate in water: ρ* h_s* = 7.8 · 1.41e-3, Π1 = 5.4, 80 steps of a k = 2 plunge.
-constexpr double kMass = 7.8 * 1.41e-3, kStiffness = 5.4, kDt = M_PI / 2 / 40;
+// Light plate in water: ρ* h_s* = 7.8 · 1.41e-3, Π1 = 5.4, 80 steps (0.4 cycle) of the k = 4.05 plunge at the
+// study's 200 steps per cycle.
+constexpr double kMass = 7.8 * 1.41e-3, kStiffness = 5.4, kDt = M_PI / (4.05 * 200);  // St 0.25: k = 4.05
 
 TEST(ModelFsi, ConstantRelaxationAtOneHalfDivergesForEveryPlateInWater) {
   // ρ* h_s* = 0.0044, 0.011, 0.033: the three plates of the reference study.

@@ -68,7 +68,7 @@ inline RunSummary run_model_fsi(Acceleration& acceleration, double mass_per_leng
   const structure::InterfaceMap map(beam, points);
   ModelFluid fluid(points, 0.9 / (n - 1));
   structure::TimeIntegrator integrator(beam, {}, dt);
-  const double h_a = 0.194, omega = 2 * 2.0;
+  const double h_a = 0.194, omega = 2 * 4.05;  // the St 0.25 point: k = π St / h_a* = 4.05
   auto plunge_velocity = [&](double t) { return -omega * h_a * std::sin(omega * t); };
   auto plunge_acceleration = [&](double t) { return -omega * omega * h_a * std::cos(omega * t); };
   integrator.initialize(0.0, Eigen::VectorXd::Zero(beam.dofs()), Eigen::VectorXd::Zero(beam.dofs()),
