@@ -313,26 +313,32 @@ void Panel2d::update_wake_velocities(const PendingStep& step) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(comm_, &rank);
   MPI_Comm_size(comm_, &ranks);
+  // Rank r computes vortices begin_r..begin_{r+1}−1 and sends their u then v: one exchange a step.
+  std::vector<Index> begins(ranks + 1);
   std::vector<int> counts(ranks), offsets(ranks);
+  for (int r = 0; r <= ranks; ++r) begins[r] = wake * r / ranks;
   for (int r = 0; r < ranks; ++r) {
-    const Index begin = wake * r / ranks, end = wake * (r + 1) / ranks;
-    counts[r] = static_cast<int>(end - begin);
-    offsets[r] = static_cast<int>(begin);
+    counts[r] = static_cast<int>(2 * (begins[r + 1] - begins[r]));
+    offsets[r] = static_cast<int>(2 * begins[r]);
   }
-  const Index begin = offsets[rank], size = counts[rank];
+  const Index begin = begins[rank], size = begins[rank + 1] - begin;
   const double core2 = std::pow(core_radius(), 2);
-  VectorXd u = VectorXd::Zero(size), v = VectorXd::Zero(size);
+  VectorXd local = VectorXd::Zero(2 * size);
+  double* u = local.data();
+  double* v = local.data() + size;
   const double* tx = wake_x_.data() + begin;
   const double* ty = wake_y_.data() + begin;
   add_blob_velocity(step.bound_x.data(), step.bound_y.data(), step.bound_gamma.data(), step.bound_x.size(),
-                    tx, ty, size, core2, u.data(), v.data());
-  add_blob_velocity(wake_x_.data(), wake_y_.data(), wake_gamma_.data(), wake, tx, ty, size, core2, u.data(),
-                    v.data());
-  u.array() += 1.0;  // free stream
-  MPI_Allgatherv(u.data(), counts[rank], MPI_DOUBLE, wake_u_.data(), counts.data(), offsets.data(),
+                    tx, ty, size, core2, u, v);
+  add_blob_velocity(wake_x_.data(), wake_y_.data(), wake_gamma_.data(), wake, tx, ty, size, core2, u, v);
+  VectorXd all(2 * wake);
+  MPI_Allgatherv(local.data(), counts[rank], MPI_DOUBLE, all.data(), counts.data(), offsets.data(),
                  MPI_DOUBLE, comm_);
-  MPI_Allgatherv(v.data(), counts[rank], MPI_DOUBLE, wake_v_.data(), counts.data(), offsets.data(),
-                 MPI_DOUBLE, comm_);
+  for (int r = 0; r < ranks; ++r) {
+    const Index first = begins[r], count = begins[r + 1] - first;
+    wake_u_.segment(first, count).array() += all.segment(2 * first, count).array();  // plus the free stream
+    wake_v_.segment(first, count) = all.segment(2 * first + count, count);
+  }
 }
 
 void Panel2d::save(std::ostream& out) const {
