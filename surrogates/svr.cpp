@@ -58,6 +58,7 @@ DualSolution train(const Eigen::MatrixXd& gram, const std::vector<unsigned long>
   return out;
 }
 
+// C of the variant trained on the points idx: fixed for the full ones, Cherkassky-Ma for the short ones.
 double kind_c(bool full, const SvrOptions& options, const Eigen::VectorXd& z,
               const std::vector<unsigned long>& idx) {
   if (full) return options.full_c;
