@@ -31,11 +31,10 @@ TEST_F(CrashSafety, KilledRightAfterTheFirstAttemptBeginsThenResumed) {
   EXPECT_EQ(o.code, 0) << o.err;
   expect_complete_with_single_launches();
   // An attempt recorded as lost never reached its solver.
-  for (const auto& row : query("SELECT p.label, a.number FROM attempts a JOIN points p ON p.id = a.point_id "
-                               "WHERE a.outcome = 'lost'")) {
+  for (const auto& row : query("SELECT p.label, a.number, a.message FROM attempts a JOIN points p ON p.id = "
+                               "a.point_id WHERE a.outcome = 'lost'")) {
     EXPECT_FALSE(fs::exists(point_dir(row[0]) / ("attempt-" + row[1] + ".pid"))) << row[0];
-    EXPECT_EQ(scalar("SELECT message FROM attempts WHERE outcome = 'lost' LIMIT 1"),
-              "fsidoe stopped before the solver was launched");
+    EXPECT_EQ(row[2], "fsidoe stopped before the solver was launched");
   }
 }
 

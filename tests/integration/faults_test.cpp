@@ -209,6 +209,27 @@ TEST_F(Faults, RetriedFailedPointsRunAgainAndComplete) {
   EXPECT_EQ(scalar("PRAGMA integrity_check"), "ok");
 }
 
+TEST_F(Faults, ARetryDuringARunIsPickedUpByTheRunningFsidoe) {
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}, {"p0001", {{{"do", "invalid"}}}}});
+  auto runner = start_run();
+  // p0001 fails at once; p0002 and p0003 then hold both slots.
+  ASSERT_TRUE(eventually(
+      [&] { return try_scalar("SELECT state FROM points WHERE label = 'p0001'") == "failed"; }, 20))
+      << runner->err();
+  const auto r = fsidoe({"retry", "t", "--point", "p0001", "--db", db_.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(point_state("p0001"), "pending");
+  release();
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+  EXPECT_NE(runner->out().find("\np0001 started (attempt 2)\n"), std::string::npos) << runner->out();
+  expect_attempts("p0001",
+                  {{"invalid", "2", "the solver rejected the point file (exit code 2)"}, {"done", "0", ""}});
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), "12");
+  expect_results_match_parameters();
+}
+
 // The supervisor execs the command's first word as a path: with ranks > 1 that is "mpirun", which is
 // not resolved against PATH (engine/executors/local/local_executor.cpp, supervise(): execve), so every
 // multi-rank attempt ends "fsidoe: cannot execute the solver", exit 127.

@@ -18,6 +18,13 @@ namespace fsidoe::it {
 
 namespace {
 
+// The fsidoe under test: the one built beside these tests, or $FSIDOE_IT_FSIDOE (another build of it,
+// e.g. one with a deliberate fault, to check that these tests notice).
+std::string fsidoe_binary() {
+  const char* other = std::getenv("FSIDOE_IT_FSIDOE");
+  return other && *other ? other : FSIDOE_BIN;
+}
+
 double seconds_now() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
@@ -163,8 +170,8 @@ std::unique_ptr<Process> EngineTest::start_run() {
   static int runs = 0;
   const std::string n = std::to_string(++runs);
   return std::make_unique<Process>(
-      std::vector<std::string>{FSIDOE_BIN, "run", campaign_file_.string(), "--db", db_.string(), "--solver",
-                               FAULT_SOLVER, "--no-serve"},
+      std::vector<std::string>{fsidoe_binary(), "run", campaign_file_.string(), "--db", db_.string(),
+                               "--solver", FAULT_SOLVER, "--no-serve"},
       dir_, std::vector<std::string>{"FSIDOE_FAULT_PLAN=" + plan_.string()}, dir_ / ("run-" + n + ".out"),
       dir_ / ("run-" + n + ".err"));
 }
@@ -172,7 +179,7 @@ std::unique_ptr<Process> EngineTest::start_run() {
 Output EngineTest::fsidoe(const std::vector<std::string>& args, double timeout_s) {
   static int commands = 0;
   const std::string n = std::to_string(++commands);
-  std::vector<std::string> argv = {FSIDOE_BIN};
+  std::vector<std::string> argv = {fsidoe_binary()};
   argv.insert(argv.end(), args.begin(), args.end());
   Process p(argv, dir_, {"FSIDOE_FAULT_PLAN=" + plan_.string()}, dir_ / ("cmd-" + n + ".out"),
             dir_ / ("cmd-" + n + ".err"));
