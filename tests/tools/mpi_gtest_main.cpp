@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include "test_environment.hpp"
+
 int main(int argc, char** argv) {
+  prepare_test_environment();
   MPI_Init(&argc, &argv);
   ::testing::InitGoogleTest(&argc, argv);
   const int failed = RUN_ALL_TESTS();
