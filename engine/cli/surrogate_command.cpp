@@ -160,7 +160,17 @@ void print_json(const fs::Ensemble& e, const fs::EnsemblePrediction* p) {
   std::cout << out.dump(2) << "\n";
 }
 
-void run_fit(const FitArgs& a) {
+std::vector<std::string> trimmed(std::vector<std::string> names) {
+  for (std::string& n : names) n = trim(n);
+  return names;
+}
+
+void run_fit(FitArgs a) {
+  // "a, b" on the command line names the columns a and b.
+  a.inputs = trimmed(a.inputs);
+  a.log = trimmed(a.log);
+  a.members = trimmed(a.members);
+  a.output = trim(a.output);
   for (const std::string& name : a.log)
     if (std::find(a.inputs.begin(), a.inputs.end(), name) == a.inputs.end())
       throw std::runtime_error("--log " + name + ": not one of the --inputs (" + join(a.inputs) + ")");

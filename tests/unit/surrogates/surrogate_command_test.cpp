@@ -114,7 +114,7 @@ TEST_F(SurrogateCommand, JsonMatchesTheLibraryFit) {
 
 TEST_F(SurrogateCommand, TextTableAndMemberSelection) {
   const Result r = run({"surrogate", "fit", path("data.csv"), "--inputs", "a,b", "--output", "y", "--members",
-                        "PRS,KRG,SVR5", "--best", "1", "--predict", path("points.csv")});
+                        "PRS, KRG ,SVR5", "--best", "1", "--predict", path("points.csv")});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("fitted 3 members"), std::string::npos) << r.out;
   for (const char* name : {"PRS", "KRG", "SVR5", "ensemble RMS PRESS*", "predictions for", "uncertainty"})
