@@ -61,6 +61,7 @@ class Surrogate {
   virtual std::unique_ptr<Surrogate> clone() const = 0;
 
   const UnitBox& box() const;
+  /// Number of training points (0 before fit).
   Eigen::Index num_points() const { return loo_z_.size(); }
 
   nlohmann::json to_json() const;

@@ -35,6 +35,7 @@ TEST(Prs, ExactOnQuadraticData) {
   EXPECT_LT((prs.predict(T) - y).cwiseAbs().maxCoeff(), 1e-9 * y.cwiseAbs().maxCoeff());
   EXPECT_LT(prs.loo_residuals().cwiseAbs().maxCoeff(), 1e-9 * y.cwiseAbs().maxCoeff());
   EXPECT_EQ(prs.coefficients().size(), 6);
+  EXPECT_EQ(prs.num_points(), 12);
   EXPECT_NEAR(prs(T.row(3).transpose()), y[3], 1e-9 * std::abs(y[3]));
 }
 
