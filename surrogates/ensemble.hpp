@@ -31,8 +31,8 @@ struct EnsembleOptions {
   /// Weight only the `best` members with the least PRESS (0: all of them).
   std::size_t best = 0;
   /// The ensemble's own PRESS refits the whole procedure n times (members, their PRESS, the weights),
-  /// so it is computed only up to this many points.
-  Eigen::Index ensemble_press_max_points = 50;
+  /// so it is computed only up to this many points (30 points in 2D: ~2.5 s, against 0.08 s without).
+  Eigen::Index ensemble_press_max_points = 30;
   PrsOptions prs;
   KrigingOptions kriging;
   SvrOptions svr;
