@@ -68,7 +68,8 @@ double kind_c(bool full, const SvrOptions& options, const Eigen::VectorXd& z,
   return Svr::cherkassky_ma_c(zs);
 }
 
-// Cross-validation residuals z_i - f^(-fold(i))(u_i) with the given Gram matrix; fold[i] == i is
+// Cross-validation residuals z_i - f^(-fold(i))(u_i) with the given Gram matrix, on the outputs as
+// standardized over all n points (epsilon keeps its meaning across folds); fold[i] == i is
 // leave-one-out.
 Eigen::VectorXd cv_residuals(const Eigen::MatrixXd& gram, const Eigen::VectorXd& z,
                              const std::vector<int>& fold, int num_folds, bool full,
