@@ -20,7 +20,10 @@ int main(int argc, char** argv) {
   CLI::App app{"fsi-solve: partitioned FSI of one design point (plunging flexible airfoil)"};
   std::string point_file, out_dir;
   app.add_option("point", point_file, "point file (JSON)")->required();
-  app.add_option("--out", out_dir, "output directory (result.json, history.csv, checkpoint.bin)")->required();
+  app.add_option("--out", out_dir, "output directory (result.json, history.csv, checkpoint.bin)");
+  bool check_only = false;
+  app.add_flag("--check", check_only,
+               "validate the point file and exit (0 valid, 2 invalid) without running");
   app.set_version_flag("--version", std::string(FSIDOE_GIT_DESCRIBE));
   try {
     app.parse(argc, argv);
@@ -28,6 +31,12 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    return fsidoe::cases::kInvalidInput;
+  }
+
+  if (check_only) return fsidoe::cases::check_point(point_file, std::cerr);
+  if (out_dir.empty()) {
+    std::cerr << "fsi-solve: --out is required\n";
     return fsidoe::cases::kInvalidInput;
   }
 

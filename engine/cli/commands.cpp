@@ -1,7 +1,10 @@
 #include "cli/commands.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
+#include <spawn.h>
 #include <sys/file.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -9,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <set>
@@ -22,6 +26,8 @@
 #include "scheduler/scheduler.hpp"
 #include "store/store.hpp"
 #include "web/server.hpp"
+
+extern char** environ;
 
 namespace fsidoe::cli {
 namespace {
@@ -41,11 +47,7 @@ std::string format_number(double value) {
 
 std::string csv_field(const json& value) {
   if (value.is_null()) return "";
-  if (value.is_number()) {
-    std::ostringstream s;
-    s << std::setprecision(17) << value.get<double>();
-    return s.str();
-  }
+  if (value.is_number()) return value.dump();  // the shortest text that reads back to the same double
   std::string text = value.is_string() ? value.get<std::string>() : value.dump();
   if (text.find_first_of(",\"\n") == std::string::npos) return text;
   std::string quoted = "\"";
@@ -136,6 +138,49 @@ class RunLock {
   int fd_ = -1;
 };
 
+// The solver validates its own settings (`fsi-solve --check`): one implementation of those rules. Its
+// messages name paths in the point file; in the campaign they sit under /solver.
+std::vector<campaign::Issue> solver_settings_issues(const campaign::Campaign& campaign,
+                                                    const doe::DesignPoint& point,
+                                                    const std::vector<std::string>& solver) {
+  char directory_template[] = "/tmp/fsidoe-check-XXXXXX";
+  const char* directory = ::mkdtemp(directory_template);
+  if (!directory) return {};
+  const fs::path point_path = fs::path(directory) / "point.json", messages = fs::path(directory) / "messages";
+  store::PointRow row;
+  row.label = point.id;
+  row.physical = json(point.physical);
+  std::ofstream(point_path) << scheduler::point_file(campaign, row).dump();
+  std::vector<std::string> arguments = solver;
+  arguments.insert(arguments.end(), {"--check", point_path.string()});
+  std::vector<char*> argv;
+  for (auto& a : arguments) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, messages.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 2, 1);
+  pid_t pid = 0;
+  int status = 0;
+  const bool spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0;
+  posix_spawn_file_actions_destroy(&actions);
+  while (spawned && ::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  std::vector<campaign::Issue> issues;
+  if (spawned && WIFEXITED(status) && WEXITSTATUS(status) == 2) {
+    std::ifstream in(messages);
+    for (std::string line; std::getline(in, line);) {
+      const auto colon = line.find(": ");
+      if (line.rfind("/", 0) == 0 && colon != std::string::npos)
+        issues.push_back({"/solver" + line.substr(0, colon), line.substr(colon + 2)});
+      else if (!line.empty())
+        issues.push_back({"/solver", line});
+    }
+  }
+  fs::remove_all(directory);
+  return issues;
+}
+
 }  // namespace
 
 int run(const RunOptions& options) {
@@ -152,6 +197,10 @@ int run(const RunOptions& options) {
   if (::access(solver.front().c_str(), X_OK) != 0) {
     std::cerr << "error: solver " << solver.front()
               << " is not an executable file (build it, or give --solver)\n";
+    return 2;
+  }
+  if (const auto issues = solver_settings_issues(campaign, design.front(), solver); !issues.empty()) {
+    print_validation_error(options.campaign_file, campaign::ValidationError(issues));
     return 2;
   }
   try {

@@ -3,9 +3,7 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#ifdef FSIDOE_SURROGATE_COMMAND
 #include "cli/surrogate_command.hpp"
-#endif
 
 int main(int argc, char** argv) {
   CLI::App app{"fsidoe: design-of-experiments campaigns over FSI simulations of flapping and plunging wings"};
@@ -75,9 +73,7 @@ int main(int argc, char** argv) {
       ->required();
   export_cmd->callback([&] { exit_code = fsidoe::cli::export_results(db, campaign, export_format); });
 
-#ifdef FSIDOE_SURROGATE_COMMAND
   fsidoe::cli::add_surrogate_command(app);
-#endif
 
   try {
     app.parse(argc, argv);

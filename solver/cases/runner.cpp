@@ -44,6 +44,18 @@ void write_outputs(const RunContext& c, const PlungingAirfoil& airfoil, const nl
 
 }  // namespace
 
+int check_point(const std::string& point_file, std::ostream& errors) {
+  try {
+    io::parse_point_text(io::read_file(point_file));
+    return kDone;
+  } catch (const io::ConfigError& e) {
+    errors << e.what() << "\n";
+  } catch (const std::runtime_error& e) {
+    errors << "/: " << e.what() << "\n";
+  }
+  return kInvalidInput;
+}
+
 int run_point(const RunRequest& request, std::ostream& progress, std::ostream& errors) {
   const auto start = std::chrono::steady_clock::now();
   int rank = 0, ranks = 1;

@@ -23,6 +23,10 @@ struct RunRequest {
   std::function<bool()> stop_requested;
 };
 
+// Validates a point file without running it (`fsi-solve --check`): kDone, or kInvalidInput after writing
+// "JSON-PATH: what is wrong" to `errors`. No MPI needed.
+int check_point(const std::string& point_file, std::ostream& errors);
+
 // Returns the process exit code; progress goes to `progress` (stdout), messages to `errors`.
 int run_point(const RunRequest& request, std::ostream& progress, std::ostream& errors);
 
