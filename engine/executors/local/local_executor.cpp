@@ -4,10 +4,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 extern char** environ;
@@ -72,6 +74,9 @@ struct PreparedLaunch {
 };
 
 [[noreturn]] void supervise(const PreparedLaunch& p) {
+  // Nothing of fsidoe's stays open here: not its terminal, not the store, not the run lock (an flock that
+  // a restarted fsidoe must be able to take at once after a kill -9).
+  ::close_range(0, ~0U, 0);
   ::setsid();  // its own session and process group: fsidoe's terminal and death do not reach it
   struct sigaction action {};
   action.sa_handler = forward_signal;
@@ -110,8 +115,6 @@ struct PreparedLaunch {
   if (child < 0) ::_exit(126);
   solver_pid = child;
   if (terminate_requested) ::kill(child, SIGTERM);
-  // fsidoe's descriptors (the store, sockets) must not stay open in the supervisor.
-  ::close_range(0, ~0U, 0);
 
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
@@ -157,6 +160,43 @@ bool same_process_alive(std::int64_t pid, unsigned long long start_time) {
   return current && *current == start_time;
 }
 
+struct ProcessEntry {
+  pid_t pid, parent;
+};
+
+// Every process of session `sid`. The supervisor starts a session, and launchers such as mpirun give
+// their ranks process groups of their own but keep them in it: the session is the job.
+std::vector<ProcessEntry> session_members(pid_t sid) {
+  std::vector<ProcessEntry> members;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
+    const std::string name = entry.path().filename();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "stat");
+    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream fields(stat.substr(close + 2));
+    char state = 0;
+    long parent = 0, group = 0, session = 0;
+    if (!(fields >> state >> parent >> group >> session) || session != sid || state == 'Z') continue;
+    members.push_back({static_cast<pid_t>(std::stol(name)), static_cast<pid_t>(parent)});
+  }
+  return members;
+}
+
+// An executable named without a directory, found on PATH (execve does not search).
+std::string resolve_executable(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::istringstream directories(path ? path : "/usr/local/bin:/usr/bin:/bin");
+  for (std::string directory; std::getline(directories, directory, ':');) {
+    const auto candidate = std::filesystem::path(directory.empty() ? "." : directory) / name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
+  }
+  return name;
+}
+
 }  // namespace
 
 std::optional<unsigned long long> process_start_time(std::int64_t pid) {
@@ -198,6 +238,7 @@ Job LocalExecutor::launch(const LaunchSpec& spec) {
   p.exit = f.exit();
   p.exit_tmp = p.exit + ".tmp";
   p.argv_storage = spec.command;
+  p.argv_storage.front() = resolve_executable(p.argv_storage.front());
   for (auto& a : p.argv_storage) p.argv.push_back(a.data());
   p.argv.push_back(nullptr);
   // OpenMPI refuses root without these; ob1 halves mpirun's start-up here (DESIGN.md).
@@ -253,9 +294,25 @@ std::optional<ExitStatus> LocalExecutor::poll(const Job& job, bool& gone) {
   return ExitStatus{std::nullopt, WIFSIGNALED(status) ? std::optional<int>(WTERMSIG(status)) : std::nullopt};
 }
 
-void LocalExecutor::terminate(const Job& job) { ::kill(static_cast<pid_t>(job.process), SIGTERM); }
+void LocalExecutor::terminate(const Job& job) {
+  // SIGTERM goes to the processes doing the work, the leaves of the job's tree: under mpirun the ranks
+  // checkpoint and exit 4 and mpirun passes that on, whereas a SIGTERM to mpirun itself ends with 1.
+  const auto supervisor = static_cast<pid_t>(job.process);
+  const auto members = session_members(supervisor);
+  std::vector<pid_t> leaves;
+  for (const auto& m : members) {
+    const bool has_children =
+        std::any_of(members.begin(), members.end(), [&](const ProcessEntry& c) { return c.parent == m.pid; });
+    if (m.pid != supervisor && !has_children) leaves.push_back(m.pid);
+  }
+  if (leaves.empty())
+    leaves.push_back(supervisor);  // the solver has not started yet: the supervisor passes it on
+  for (pid_t pid : leaves) ::kill(pid, SIGTERM);
+}
 
-void LocalExecutor::kill(const Job& job) { ::kill(-static_cast<pid_t>(job.process), SIGKILL); }
+void LocalExecutor::kill(const Job& job) {
+  for (const auto& m : session_members(static_cast<pid_t>(job.process))) ::kill(m.pid, SIGKILL);
+}
 
 void LocalExecutor::wait_for_activity(double max_seconds) {
   timespec timeout{};
