@@ -57,6 +57,17 @@ TEST_F(Cli, AnInvalidCampaignExits2NamingThePathAndCreatesNoStore) {
   EXPECT_FALSE(fs::exists(db_));
 }
 
+TEST_F(Cli, SolverSettingsTheSolverRejectsExit2UnderSolverAndCreateNoStore) {
+  // The solver's settings check (`SOLVER --check POINT.json`) names paths in the point file.
+  write_plan({{"check", {"/coupling/omega0: must be in (0, 1]", "/time/cycles: must be > 0"}}});
+  const auto o = run();
+  EXPECT_EQ(o.code, 2);
+  EXPECT_EQ(o.err, "error: " + campaign_file_.string() + ": /solver/coupling/omega0: must be in (0, 1]\n" +
+                       "error: " + campaign_file_.string() + ": /solver/time/cycles: must be > 0\n");
+  EXPECT_FALSE(fs::exists(db_));
+  EXPECT_FALSE(fs::exists(dir_ / "runs"));
+}
+
 TEST_F(Cli, AChangedCampaignUnderTheSameNameIsRefusedAndTheSameOneResumes) {
   const auto first = run();
   ASSERT_EQ(first.code, 0) << first.err;

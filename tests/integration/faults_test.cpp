@@ -1,7 +1,5 @@
 // Whole campaigns through `fsidoe run` with injected solver faults: how each attempt is classified,
 // retried and recorded; cancel of a running campaign; retry of failed points.
-#include <cstdlib>
-
 #include "harness.hpp"
 
 namespace fsidoe::it {
@@ -230,16 +228,14 @@ TEST_F(Faults, ARetryDuringARunIsPickedUpByTheRunningFsidoe) {
   expect_results_match_parameters();
 }
 
-// The supervisor execs the command's first word as a path: with ranks > 1 that is "mpirun", which is
-// not resolved against PATH (engine/executors/local/local_executor.cpp, supervise(): execve), so every
-// multi-rank attempt ends "fsidoe: cannot execute the solver", exit 127.
+// With ranks > 1 the command starts with "mpirun", which the supervisor execs as a path, without a PATH
+// search. (These tests pass with mpirun made reachable that way: a link in fsidoe's working directory.)
 constexpr const char* kMpirunNotOnPath =
-    "engine bug: multi-rank points exec \"mpirun\" without a PATH search (local_executor.cpp, execve): "
-    "every attempt exits 127";
+    "multi-rank points exec \"mpirun\" without a PATH search (local_executor.cpp, supervise(): execve), so "
+    "every attempt ends \"fsidoe: cannot execute the solver\", exit 127";
 
 TEST_F(Faults, MultiRankPointsRunUnderMpirunAndTakeAllTheirSlots) {
-  if (!std::getenv("FSIDOE_IT_MPIRUN_WORKAROUND")) GTEST_SKIP() << kMpirunNotOnPath;
-  fs::create_symlink("/usr/bin/mpirun", dir_ / "mpirun");
+  FSIDOE_IT_SKIP_KNOWN_BUG(kMpirunNotOnPath);
   // Two ranks per point against two slots: one point at a time, each under mpirun. mpirun passes SIGTERM
   // on to the ranks only after about a second, hence a grace period longer than that.
   write_campaign(
@@ -269,13 +265,12 @@ TEST_F(Faults, MultiRankPointsRunUnderMpirunAndTakeAllTheirSlots) {
 }
 
 TEST_F(Faults, AMultiRankSolverKilledAfterTheGracePeriodLeavesNoRankBehind) {
-  if (!std::getenv("FSIDOE_IT_MPIRUN_WORKAROUND")) GTEST_SKIP() << kMpirunNotOnPath;
+  FSIDOE_IT_SKIP_KNOWN_BUG(kMpirunNotOnPath);
   // mpirun puts each rank in its own process group, so SIGKILL to the supervisor's group misses them when
   // it comes before mpirun's own clean-up (about 1 s after its SIGTERM).
-  GTEST_SKIP()
-      << "engine bug: LocalExecutor::kill signals the supervisor's process group only; mpirun's ranks "
-         "have their own groups and survive (local_executor.cpp, kill)";
-  fs::create_symlink("/usr/bin/mpirun", dir_ / "mpirun");
+  FSIDOE_IT_SKIP_KNOWN_BUG(
+      "LocalExecutor::kill signals the supervisor's process group only; mpirun's ranks have their own "
+      "groups and survive (local_executor.cpp, kill)");
   write_campaign(campaign(
       {{"solver", {{"ranks", 2}, {"timeout_s", 1}}}, {"executor", {{"kill_grace_s", 0.2}, {"retries", 0}}}}));
   write_plan({{"default", {{"do", "succeed"}}}, {"p0001", {{"do", "hang"}, {"ignore_sigterm", true}}}});

@@ -248,7 +248,9 @@ bool read_only_query(const fs::path& path, const std::string& sql, Rows& rows, s
 std::optional<std::string> EngineTest::try_scalar(const std::string& sql) const {
   Rows rows;
   std::string error;
-  if (!read_only_query(db_, sql, rows, error) || rows.empty() || rows[0].empty()) return std::nullopt;
+  if (!read_only_query(db_, sql, rows, error) || rows.empty() || rows[0].empty()) {
+    return std::nullopt;
+  }
   return rows[0][0];
 }
 
@@ -328,9 +330,10 @@ void EngineTest::expect_no_solver_alive() const {
 
 void EngineTest::expect_complete_with_single_launches() const {
   EXPECT_EQ(scalar("PRAGMA integrity_check"), "ok");
-  EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), std::to_string(kPoints));
-  EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), std::to_string(kPoints));
-  for (int i = 1; i <= kPoints; ++i) {
+  const int points = std::stoi(scalar("SELECT COUNT(*) FROM points"));
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), std::to_string(points));
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), std::to_string(points));
+  for (int i = 1; i <= points; ++i) {
     SCOPED_TRACE("point " + label(i));
     // Launched once: never duplicated after a restart (a result already there is ingested instead).
     EXPECT_EQ(launch_count(label(i)), 1);

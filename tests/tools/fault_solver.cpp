@@ -3,6 +3,7 @@
 // runs the real fsi-solve.
 //
 // Usage: fsidoe-fault-solver POINT.json --out DIR
+//        fsidoe-fault-solver --check POINT.json   (the settings check; see check() below)
 //
 // It honours fsi-solve's contract (DESIGN.md, "The process boundary"): progress JSON lines on stdout,
 // DIR/result.json written atomically, DIR/history.csv, exit 0 done, 2 invalid input, 3 diverged,
@@ -208,12 +209,33 @@ std::optional<unsigned long long> own_start_time() {
 
 }  // namespace
 
+// `--check POINT.json`: the engine's validation of the solver settings before anything is stored. It
+// accepts any readable point file, unless the plan lists "check" lines ("JSON-POINTER: message"): then it
+// prints them on stderr and exits 2, as fsi-solve does for bad settings.
+int check(const char* point_path) {
+  try {
+    (void)json::parse(read_text(point_path)).at("parameters");
+  } catch (const std::exception& e) {
+    std::cerr << "/: " << e.what() << std::endl;
+    return 2;
+  }
+  const char* plan_path = std::getenv("FSIDOE_FAULT_PLAN");
+  if (!plan_path || !*plan_path) return 0;
+  try {
+    const json plan = json::parse(read_text(plan_path));
+    if (!plan.contains("check")) return 0;
+    for (const auto& line : plan["check"]) std::cerr << line.get<std::string>() << std::endl;
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fault-solver: bad plan " << plan_path << ": " << e.what() << std::endl;
+    return 64;
+  }
+}
+
 int main(int argc, char** argv) {
-  // `--check POINT.json`: the engine's validation of the solver settings before anything is stored; the
-  // fault solver accepts whatever its plan is given.
-  if (argc == 3 && std::string(argv[1]) == "--check") return 0;
+  if (argc == 3 && std::string(argv[1]) == "--check") return check(argv[2]);
   if (argc != 4 || std::string(argv[2]) != "--out") {
-    std::cerr << "usage: fsidoe-fault-solver POINT.json --out DIR" << std::endl;
+    std::cerr << "usage: fsidoe-fault-solver POINT.json --out DIR | --check POINT.json" << std::endl;
     return 2;
   }
   // SIGTERM stays blocked except while waiting, where ppoll unblocks it atomically.
