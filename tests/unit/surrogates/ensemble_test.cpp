@@ -4,20 +4,12 @@
 
 #include "test_data.hpp"
 
+using fsidoe::surrogates::testing::error_of;
+
 namespace fs = fsidoe::surrogates;
 namespace ft = fsidoe::surrogates::testing;
 
 namespace {
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 // The reference campaign's shape: 10 training points in 2 inputs.
 struct TenPoints {

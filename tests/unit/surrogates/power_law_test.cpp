@@ -2,24 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include "test_data.hpp"
+
+using fsidoe::surrogates::testing::error_of;
+
 #include <cmath>
 #include <limits>
 
 namespace fs = fsidoe::surrogates;
-
-namespace {
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
-}  // namespace
 
 TEST(PowerLaw, RecoversThePublishedThrustLaw) {
   const int n = 12;

@@ -9,19 +9,11 @@
 #include "surrogates/svr.hpp"
 #include "test_data.hpp"
 
+using fsidoe::surrogates::testing::error_of;
+
 namespace fs = fsidoe::surrogates;
 
 namespace {
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 Eigen::MatrixXd points() { return fs::testing::uniform_points(12, 2, 7); }
 

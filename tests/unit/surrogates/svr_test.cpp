@@ -6,20 +6,12 @@
 
 #include "test_data.hpp"
 
+using fsidoe::surrogates::testing::error_of;
+
 namespace fs = fsidoe::surrogates;
 namespace ft = fsidoe::surrogates::testing;
 
 namespace {
-
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
 
 const fs::UnitBox kUnit2(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
 

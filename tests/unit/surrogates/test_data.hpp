@@ -7,9 +7,22 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace fsidoe::surrogates::testing {
+
+// The message of the exception `f` throws, or "no error".
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "no error";
+}
 
 /// The best of `tries` seeded Latin hypercubes of n points in [0, 1]^d by minimum pairwise distance.
 inline Eigen::MatrixXd maximin_design(int n, int d, unsigned seed, int tries = 200) {
