@@ -1,0 +1,98 @@
+#include "fluid/ns2d/fractional_step.hpp"
+
+#include <stdexcept>
+
+#include "fluid/ns2d/operators/operators.hpp"
+
+namespace fsidoe::ns2d {
+
+FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, double dt)
+    : grid_(grid), viscosity_(viscosity), dt_(dt) {
+  if (!(viscosity > 0) || !(dt > 0)) throw std::invalid_argument("ns2d: viscosity and dt must be positive");
+  gradient_ = create_gradient(grid);
+  divergence_ = create_divergence(grid);
+  laplacian_ = create_laplacian(grid, wall_terms_);
+  convection_ = create_convection(grid);
+
+  NS2D_CHECK(MatMatMult(divergence_, gradient_, MAT_INITIAL_MATRIX, PETSC_DEFAULT, poisson_.out()));
+  NS2D_CHECK(MatSetOptionsPrefix(poisson_, "ns2d_P_"));
+  NS2D_CHECK(MatNullSpaceCreate(grid.comm(), PETSC_TRUE, 0, nullptr, constants_.out()));
+  NS2D_CHECK(MatSetNullSpace(poisson_, constants_));
+  NS2D_CHECK(MatViewFromOptions(poisson_, nullptr, "-mat_view"));
+
+  NS2D_CHECK(MatDuplicate(laplacian_, MAT_COPY_VALUES, momentum_.out()));
+  NS2D_CHECK(MatScale(momentum_, -0.5 * viscosity));
+  NS2D_CHECK(MatShift(momentum_, 1 / dt));
+  NS2D_CHECK(MatSetOptionsPrefix(momentum_, "ns2d_velocity_"));
+  NS2D_CHECK(MatViewFromOptions(momentum_, nullptr, "-mat_view"));
+
+  for (OwnedVec* v : {&velocity_, &convected_, &convected_before_, &rhs_, &scratch_})
+    NS2D_CHECK(DMCreateGlobalVector(grid.velocity_dm(), v->out()));
+  for (OwnedVec* v : {&pressure_, &increment_, &poisson_rhs_})
+    NS2D_CHECK(DMCreateGlobalVector(grid.pressure_dm(), v->out()));
+  NS2D_CHECK(VecSet(velocity_, 0));
+  NS2D_CHECK(VecSet(pressure_, 0));
+  NS2D_CHECK(VecSet(increment_, 0));
+
+  PC pc = nullptr;
+  NS2D_CHECK(KSPCreate(grid.comm(), velocity_ksp_.out()));
+  NS2D_CHECK(KSPSetOptionsPrefix(velocity_ksp_, "ns2d_velocity_"));
+  NS2D_CHECK(KSPSetOperators(velocity_ksp_, momentum_, momentum_));
+  NS2D_CHECK(KSPSetType(velocity_ksp_, KSPCG));
+  NS2D_CHECK(KSPGetPC(velocity_ksp_, &pc));
+  NS2D_CHECK(PCSetType(pc, PCJACOBI));
+  NS2D_CHECK(KSPSetTolerances(velocity_ksp_, 1e-10, 1e-14, PETSC_DEFAULT, PETSC_DEFAULT));
+  // u^n is a good first guess of u*.
+  NS2D_CHECK(KSPSetInitialGuessNonzero(velocity_ksp_, PETSC_TRUE));
+  NS2D_CHECK(KSPSetFromOptions(velocity_ksp_));
+
+  NS2D_CHECK(KSPCreate(grid.comm(), poisson_ksp_.out()));
+  NS2D_CHECK(KSPSetOptionsPrefix(poisson_ksp_, "ns2d_"));
+  NS2D_CHECK(KSPSetOperators(poisson_ksp_, poisson_, poisson_));
+  NS2D_CHECK(KSPSetType(poisson_ksp_, KSPGMRES));
+  NS2D_CHECK(KSPGetPC(poisson_ksp_, &pc));
+  NS2D_CHECK(PCSetType(pc, PCJACOBI));
+  NS2D_CHECK(KSPSetTolerances(poisson_ksp_, 1e-8, 1e-14, PETSC_DEFAULT, 100000));
+  NS2D_CHECK(KSPSetFromOptions(poisson_ksp_));
+}
+
+void FractionalStep::step() {
+  // Explicit convection: AB2 from the second step on.
+  NS2D_CHECK(MatMult(convection_, velocity_, convected_));
+  NS2D_CHECK(VecCopy(convected_, scratch_));
+  if (steps_ > 0) NS2D_CHECK(VecAXPBY(scratch_, -0.5, 1.5, convected_before_));
+  std::swap(convected_, convected_before_);
+
+  // rhs = u^n/dt + nu/2 L u^n + nu b_wall - convection - G p^(n-1/2)
+  NS2D_CHECK(MatMult(laplacian_, velocity_, rhs_));
+  NS2D_CHECK(VecAXPBY(rhs_, 1 / dt_, 0.5 * viscosity_, velocity_));
+  NS2D_CHECK(VecAXPBYPCZ(rhs_, viscosity_, -1, 1, wall_terms_, scratch_));
+  NS2D_CHECK(MatMult(gradient_, pressure_, scratch_));
+  NS2D_CHECK(VecAXPY(rhs_, -1, scratch_));
+  NS2D_CHECK(KSPSolve(velocity_ksp_, rhs_, velocity_));
+  KSPConvergedReason reason;
+  NS2D_CHECK(KSPGetConvergedReason(velocity_ksp_, &reason));
+  if (reason < 0)
+    throw std::runtime_error("ns2d: the momentum solve diverged (reason " + std::to_string(reason) + ")");
+
+  // Projection of u* on the divergence-free fields.
+  NS2D_CHECK(MatMult(divergence_, velocity_, poisson_rhs_));
+  NS2D_CHECK(VecScale(poisson_rhs_, 1 / dt_));
+  NS2D_CHECK(MatNullSpaceRemove(constants_, poisson_rhs_));
+  NS2D_CHECK(KSPSolve(poisson_ksp_, poisson_rhs_, increment_));
+  NS2D_CHECK(KSPGetConvergedReason(poisson_ksp_, &reason));
+  if (reason < 0)
+    throw std::runtime_error("ns2d: the pressure solve diverged (reason " + std::to_string(reason) + ")");
+  NS2D_CHECK(MatMult(gradient_, increment_, scratch_));
+  NS2D_CHECK(VecAXPY(velocity_, -dt_, scratch_));
+  NS2D_CHECK(VecAXPY(pressure_, 1, increment_));
+  ++steps_;
+}
+
+PetscInt FractionalStep::poisson_iterations() const {
+  PetscInt iterations = 0;
+  NS2D_CHECK(KSPGetIterationNumber(poisson_ksp_, &iterations));
+  return iterations;
+}
+
+}  // namespace fsidoe::ns2d

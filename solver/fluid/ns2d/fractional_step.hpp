@@ -1,0 +1,48 @@
+// Time stepping of the incompressible Navier-Stokes equations on the staggered grid by the fractional-step
+// projection of Kim & Moin (1985, J. Comput. Phys. 59) in its incremental-pressure form (van Kan 1986,
+// SIAM J. Sci. Stat. Comput. 7): Adams-Bashforth 2 for convection (Euler on the first step),
+// Crank-Nicolson for diffusion, second order in time for the velocity.
+//
+//   (u* - u^n)/dt = -(3/2 N(u^n) - 1/2 N(u^(n-1))) + nu/2 (L u* + L u^n) + nu b_wall - G p^(n-1/2)
+//   D G phi = D u* / dt,    u^(n+1) = u* - dt G phi,    p^(n+1/2) = p^(n-1/2) + phi
+//
+// Two KSPs: the momentum system (I/dt - nu/2 L) under the prefix ns2d_velocity_ (CG + Jacobi by default:
+// it is symmetric positive definite and well conditioned), the pressure Poisson equation under ns2d_
+// (GMRES + Jacobi by default as in the reference study; -ns2d_pc_type hypre or gamg for multigrid). The
+// Poisson matrix D G is singular (walls or periodic boundaries all round): its null space, the constants,
+// is attached and removed from the right-hand side.
+#pragma once
+
+#include "fluid/ns2d/grid.hpp"
+
+namespace fsidoe::ns2d {
+
+class FractionalStep {
+ public:
+  // The grid must outlive the solver. Velocity and pressure start at zero.
+  FractionalStep(const StaggeredGrid& grid, double viscosity, double dt);
+
+  // The state, to be set before the first step: the velocity must be divergence-free and zero on the
+  // pinned wall faces; the pressure is the one at t = -dt/2 (any constant may be added).
+  Vec velocity() const { return velocity_; }
+  Vec pressure() const { return pressure_; }
+
+  void step();
+  int steps() const { return steps_; }
+  double time() const { return steps_ * dt_; }
+  // Iterations of the last pressure solve.
+  PetscInt poisson_iterations() const;
+  KSP poisson_solver() const { return poisson_ksp_; }
+
+ private:
+  const StaggeredGrid& grid_;
+  double viscosity_, dt_;
+  int steps_ = 0;
+  OwnedMat gradient_, divergence_, laplacian_, convection_, poisson_, momentum_;
+  OwnedVec wall_terms_, velocity_, pressure_, increment_, convected_, convected_before_, rhs_, scratch_,
+      poisson_rhs_;
+  OwnedNullSpace constants_;
+  OwnedKSP velocity_ksp_, poisson_ksp_;
+};
+
+}  // namespace fsidoe::ns2d

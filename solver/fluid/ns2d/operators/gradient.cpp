@@ -1,0 +1,31 @@
+// Pressure gradient on the staggered grid (Harlow & Welch 1965): the difference of the two cell-centre
+// pressures on either side of a face, so that it is exactly minus the transpose of the divergence.
+#include "fluid/ns2d/operators/assembly.hpp"
+#include "fluid/ns2d/operators/operators.hpp"
+
+namespace fsidoe::ns2d {
+
+OwnedMat create_gradient(const StaggeredGrid& grid) {
+  OwnedMat G = detail::create_operator_matrix(grid.velocity_dm(), grid.pressure_dm(), 2, "ns2d_G_");
+  DMDALocalInfo v, p;
+  NS2D_CHECK(DMDAGetLocalInfo(grid.velocity_dm(), &v));
+  NS2D_CHECK(DMDAGetLocalInfo(grid.pressure_dm(), &p));
+  const PetscScalar sx[2] = {-1 / grid.hx(), 1 / grid.hx()}, sy[2] = {-1 / grid.hy(), 1 / grid.hy()};
+  for (PetscInt j = v.ys; j < v.ys + v.ym; ++j) {
+    for (PetscInt i = v.xs; i < v.xs + v.xm; ++i) {
+      // A pinned face keeps its wall value: no pressure force on it.
+      if (!grid.is_pinned(0, i, j)) {
+        const PetscInt columns[2] = {detail::local_index(p, i, j, 0), detail::local_index(p, i + 1, j, 0)};
+        detail::add_row(G, detail::local_index(v, i, j, 0), 2, columns, sx);
+      }
+      if (!grid.is_pinned(1, i, j)) {
+        const PetscInt columns[2] = {detail::local_index(p, i, j, 0), detail::local_index(p, i, j + 1, 0)};
+        detail::add_row(G, detail::local_index(v, i, j, 1), 2, columns, sy);
+      }
+    }
+  }
+  detail::finish_operator_matrix(G);
+  return G;
+}
+
+}  // namespace fsidoe::ns2d

@@ -1,0 +1,62 @@
+// Vector Laplacian on the staggered grid: the 5-point stencil on each velocity component (Harlow & Welch
+// 1965). Next to a wall, the tangential component's ghost half a cell outside is the reflection
+// 2 u_wall - u_inside: the -u_inside part folds into the diagonal, the 2 u_wall part goes to the wall
+// terms; the normal component's wall neighbour is zero and drops out. The matrix so stays symmetric.
+#include "fluid/ns2d/operators/assembly.hpp"
+#include "fluid/ns2d/operators/operators.hpp"
+
+namespace fsidoe::ns2d {
+
+OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms) {
+  OwnedMat L = detail::create_operator_matrix(grid.velocity_dm(), grid.velocity_dm(), 5, "ns2d_L_");
+  NS2D_CHECK(DMCreateGlobalVector(grid.velocity_dm(), wall_terms.out()));
+  NS2D_CHECK(VecSet(wall_terms, 0));
+  DMDALocalInfo v;
+  NS2D_CHECK(DMDAGetLocalInfo(grid.velocity_dm(), &v));
+  const GridSpec& s = grid.spec();
+  const double wx = 1 / (grid.hx() * grid.hx()), wy = 1 / (grid.hy() * grid.hy());
+  PetscScalar*** b = nullptr;
+  NS2D_CHECK(DMDAVecGetArrayDOF(grid.velocity_dm(), wall_terms, &b));
+  for (PetscInt j = v.ys; j < v.ys + v.ym; ++j) {
+    for (PetscInt i = v.xs; i < v.xs + v.xm; ++i) {
+      for (int c = 0; c < 2; ++c) {
+        const PetscInt row = detail::local_index(v, i, j, c);
+        if (grid.is_pinned(c, i, j)) {
+          // An explicit zero diagonal, so that shifts of L (the momentum matrix) find their entry.
+          const PetscScalar zero = 0;
+          detail::add_row(L, row, 1, &row, &zero);
+          continue;
+        }
+        PetscInt columns[5] = {row};
+        PetscScalar values[5] = {-2 * wx - 2 * wy};
+        PetscInt count = 1;
+        const struct {
+          PetscInt i, j;
+          double w;
+        } neighbours[4] = {{i - 1, j, wx}, {i + 1, j, wx}, {i, j - 1, wy}, {i, j + 1, wy}};
+        for (const auto& n : neighbours) {
+          if (grid.is_unknown(c, n.i, n.j)) {
+            columns[count] = detail::local_index(v, n.i, n.j, c);
+            values[count++] = n.w;
+            continue;
+          }
+          // Outside the domain or pinned: the neighbour is across a wall. Tangential if the step is
+          // across the component's own direction, in which case it is the reflected ghost.
+          const bool step_in_x = n.i != i;
+          if (step_in_x == (c == 1)) {
+            const double wall = c == 0 ? (n.j < j ? s.walls.south_u : s.walls.north_u)
+                                       : (n.i < i ? s.walls.west_v : s.walls.east_v);
+            values[0] -= n.w;
+            b[j][i][c] += 2 * n.w * wall;
+          }
+        }
+        detail::add_row(L, row, count, columns, values);
+      }
+    }
+  }
+  NS2D_CHECK(DMDAVecRestoreArrayDOF(grid.velocity_dm(), wall_terms, &b));
+  detail::finish_operator_matrix(L);
+  return L;
+}
+
+}  // namespace fsidoe::ns2d

@@ -1,0 +1,29 @@
+// The discrete operators of the staggered grid, one function per operator and file, after PetIBM's
+// src/operators (Chuang, Mesnard, Krishnan & Barba 2018). Each is a PETSc Mat between the grid's velocity
+// (u, v) and pressure vectors, viewable through the options database under its own prefix, e.g.
+// -ns2d_L_mat_view, -ns2d_G_mat_view ::ascii_info. Faces pinned on a wall have zero rows.
+#pragma once
+
+#include "fluid/ns2d/grid.hpp"
+
+namespace fsidoe::ns2d {
+
+// Pressure gradient G: pressure -> velocity, (p(i+1, j) - p(i, j)) / hx on u(i, j), likewise on v.
+// Prefix ns2d_G_.
+OwnedMat create_gradient(const StaggeredGrid& grid);
+
+// Divergence D: velocity -> pressure, the net outflow of cell (i, j) over its area. D = -G^T; the wall
+// faces carry no flux. Prefix ns2d_D_.
+OwnedMat create_divergence(const StaggeredGrid& grid);
+
+// Vector Laplacian L: velocity -> velocity, the 5-point stencil on each component. The walls' tangential
+// velocities, which enter through the ghosts' reflection, are not part of L: they come out in `wall_terms`
+// (a velocity vector created here), so that the viscous term is L u + wall_terms. Prefix ns2d_L_.
+OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms);
+
+// Convection N(u) = div(u u) in conservative form, central (second order) face interpolation: a shell
+// matrix whose MatMult(N, u, y) evaluates the nonlinear N(u) into y; the grid must outlive it.
+// Prefix ns2d_N_ (-ns2d_N_mat_view shows the shell's type).
+OwnedMat create_convection(const StaggeredGrid& grid);
+
+}  // namespace fsidoe::ns2d
