@@ -9,6 +9,7 @@
 // but before it is reaped (waitid WNOWAIT): the solver processes, their supervisors and their start-up are
 // children, so they are not counted; the fork of each supervisor is (it is dispatch).
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -35,6 +36,7 @@ struct Measured {
   double wall_s = 0;
   double user_s = 0, sys_s = 0;                    // the process itself
   double children_user_s = 0, children_sys_s = 0;  // what it reaped (supervisors, solvers)
+  long max_rss_kib = 0;                            // the largest of it and what it reaped
 };
 
 double now_s() {
@@ -79,7 +81,9 @@ Measured run_measured(const std::vector<std::string>& argv, const fs::path& cwd,
   m.children_user_s = cutime * tick;
   m.children_sys_s = cstime * tick;
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  m.max_rss_kib = usage.ru_maxrss;
   m.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return m;
 }
@@ -116,12 +120,13 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// One `mpirun -np 1 true` start, with the environment the local executor gives (DESIGN.md).
-double mpirun_start_s(const fs::path& dir) {
+// One `mpirun -np 1 PROGRAM` start, with the environment the local executor gives (DESIGN.md).
+double mpirun_start_s(const fs::path& dir, const std::string& program) {
   const Measured m =
-      run_measured({"/usr/bin/mpirun", "-np", "1", "/bin/true"}, dir, dir / "mpirun.out", dir / "mpirun.err");
+      run_measured({"/usr/bin/mpirun", "-np", "1", program}, dir, dir / "mpirun.out", dir / "mpirun.err");
   if (m.exit_code != 0)
-    throw std::runtime_error("mpirun -np 1 true failed (see " + (dir / "mpirun.err").string() + ")");
+    throw std::runtime_error("mpirun -np 1 " + program + " failed (see " + (dir / "mpirun.err").string() +
+                             ")");
   return m.wall_s;
 }
 
@@ -160,13 +165,16 @@ int main(int argc, char** argv) {
   }
   const fs::path root = pattern;
 
-  std::vector<double> mpirun;
-  for (int i = 0; i < 5; ++i) mpirun.push_back(mpirun_start_s(root));
-  const double mpirun_s = median(mpirun);
-  std::printf("mpirun -np 1 true: %.3f s (median of 5; min %.3f, max %.3f)\n", mpirun_s,
-              *std::min_element(mpirun.begin(), mpirun.end()),
-              *std::max_element(mpirun.begin(), mpirun.end()));
-
+  // mpirun itself, and an MPI program's MPI_Init + MPI_Finalize under it: the floor of a real point.
+  double mpirun_s = 0;
+  for (const char* program : {"/bin/true", MPI_NOOP}) {
+    std::vector<double> times;
+    for (int i = 0; i < 5; ++i) times.push_back(mpirun_start_s(root, program));
+    mpirun_s = median(times);
+    std::printf("mpirun -np 1 %s: %.3f s (median of 5; min %.3f, max %.3f)\n",
+                fs::path(program).filename().c_str(), mpirun_s, *std::min_element(times.begin(), times.end()),
+                *std::max_element(times.begin(), times.end()));
+  }
   int status = 0;
   for (const int n : sizes) {
     const fs::path dir = root / ("n" + std::to_string(n));
@@ -201,10 +209,11 @@ int main(int argc, char** argv) {
     std::printf("  per point: %.3f ms (bound 2 ms, ratio %.3f)\n", per_point_ms, per_point_ms / 2.0);
     std::printf("  per point without the design: %.3f ms (store + dispatch + ingest)\n",
                 (cpu - design.user_s - design.sys_s) / n * 1e3);
-    std::printf("  against one mpirun -np 1 start: %.3f ms = 1/%.0f of %.3f s\n", per_point_ms,
-                mpirun_s * 1e3 / per_point_ms, mpirun_s);
+    std::printf("  against one mpirun -np 1 start of an MPI program: %.3f ms = 1/%.0f of %.3f s\n",
+                per_point_ms, mpirun_s * 1e3 / per_point_ms, mpirun_s);
     std::printf("  wall per point: %.2f ms at 2 slots (process starts of supervisor + solver included)\n",
                 run.wall_s / n * 1e3);
+    std::printf("  fsidoe's peak resident memory: %.1f MiB\n", run.max_rss_kib / 1024.0);
     std::printf("  store: %ju bytes = %.0f bytes per point\n", static_cast<std::uintmax_t>(store_bytes),
                 static_cast<double>(store_bytes) / n);
     const auto files_bytes = tree_bytes(dir / "runs");
