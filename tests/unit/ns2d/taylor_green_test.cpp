@@ -1,0 +1,123 @@
+// The fractional-step solver on the decaying Taylor-Green vortex in a periodic box: second-order
+// convergence of the velocity with the grid (dt in proportion to h), a divergence-free velocity to the
+// pressure solve's tolerance, and the same flow on one rank and on two.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "fields.hpp"
+#include "fluid/ns2d/fractional_step.hpp"
+#include "fluid/ns2d/operators/operators.hpp"
+
+namespace fsidoe::ns2d {
+namespace {
+
+using testing::kPi;
+using testing::max_error;
+
+constexpr double kViscosity = 0.05;
+
+GridSpec periodic_box(int n) {
+  GridSpec s;
+  s.nx = s.ny = n;
+  s.lx = s.ly = 2 * kPi;
+  s.periodic_x = s.periodic_y = true;
+  return s;
+}
+
+// u = sin x cos y F, v = -cos x sin y F, p = (cos 2x + cos 2y) F^2 / 4, F = exp(-2 nu t).
+testing::VelocityField velocity_at(double t) {
+  const double decay = std::exp(-2 * kViscosity * t);
+  return [=](int c, double x, double y) {
+    return decay * (c == 0 ? std::sin(x) * std::cos(y) : -std::cos(x) * std::sin(y));
+  };
+}
+
+testing::ScalarField pressure_at(double t) {
+  const double decay = std::exp(-4 * kViscosity * t);
+  return [=](double x, double y) { return 0.25 * decay * (std::cos(2 * x) + std::cos(2 * y)); };
+}
+
+// Taylor-Green plus a bump of u that is not divergence-free and no single Fourier mode, so that the
+// first projections have work to do (from a zero pressure).
+void start_perturbed(const StaggeredGrid& grid, FractionalStep& solver) {
+  const auto exact = velocity_at(0);
+  const auto perturbed = [&](int c, double x, double y) {
+    return exact(c, x, y) + (c == 0 ? 0.3 * std::exp(-(x - kPi) * (x - kPi) - (y - 2) * (y - 2)) : 0.0);
+  };
+  NS2D_CHECK(VecCopy(testing::velocity_vector(grid, perturbed), solver.velocity()));
+}
+
+// The solver with the exact state at t = 0 (velocity) and t = -dt/2 (pressure).
+void start_taylor_green(const StaggeredGrid& grid, FractionalStep& solver, double dt) {
+  NS2D_CHECK(VecCopy(testing::velocity_vector(grid, velocity_at(0)), solver.velocity()));
+  NS2D_CHECK(VecCopy(testing::pressure_vector(grid, pressure_at(-0.5 * dt)), solver.pressure()));
+}
+
+TEST(Ns2dTaylorGreen, VelocityIsSecondOrderInSpaceAndTime) {
+  const double end = 1.0;
+  std::vector<double> errors;
+  for (int n : {16, 32, 64}) {
+    const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(n));
+    const int steps = n / 2;  // dt = 2/n, about h/3: the time error shrinks with the space error
+    const double dt = end / steps;
+    FractionalStep solver(grid, kViscosity, dt);
+    start_taylor_green(grid, solver, dt);
+    for (int k = 0; k < steps; ++k) solver.step();
+    errors.push_back(max_error(grid, solver.velocity(), velocity_at(solver.time())));
+    PetscPrintf(PETSC_COMM_WORLD,
+                "Taylor-Green %d^2, %d steps: max velocity error %.3e, last Poisson solve %d its\n", n, steps,
+                errors.back(), static_cast<int>(solver.poisson_iterations()));
+  }
+  for (size_t k = 1; k < errors.size(); ++k) {
+    const double order = std::log2(errors[k - 1] / errors[k]);
+    PetscPrintf(PETSC_COMM_WORLD, "order %.2f\n", order);
+    EXPECT_GE(order, 1.9);
+  }
+  EXPECT_LE(errors.back(), 2e-3);
+}
+
+// u^(n+1) = u* - dt G phi, so D u^(n+1) = -dt (D G phi - D u*/dt): the Poisson residual times dt.
+TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {
+  const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(32));
+  const double dt = 0.1;
+  FractionalStep solver(grid, kViscosity, dt);
+  NS2D_CHECK(KSPSetTolerances(solver.poisson_solver(), 1e-12, 1e-50, PETSC_DEFAULT, PETSC_DEFAULT));
+  start_perturbed(grid, solver);
+  const OwnedMat D = create_divergence(grid);
+  OwnedVec divergence;
+  NS2D_CHECK(DMCreateGlobalVector(grid.pressure_dm(), divergence.out()));
+  for (int k = 0; k < 5; ++k) {
+    solver.step();
+    NS2D_CHECK(MatMult(D, solver.velocity(), divergence));
+    PetscReal largest = 0;
+    NS2D_CHECK(VecNorm(divergence, NORM_INFINITY, &largest));
+    // |D u| ~ 0.3 / h ~ 2 before the first projection; the solve takes that down by its relative tolerance.
+    EXPECT_LE(largest, 1e-10) << "step " << k + 1 << ", " << solver.poisson_iterations() << " iterations";
+    if (k == 0)
+      PetscPrintf(PETSC_COMM_WORLD, "first projection: max |D u| %.2e after %d GMRES+Jacobi iterations\n",
+                  largest, static_cast<int>(solver.poisson_iterations()));
+  }
+}
+
+TEST(Ns2dTaylorGreen, OneAndTwoRanksGiveTheSameFlow) {
+  const GridSpec s = periodic_box(24);
+  const StaggeredGrid split(PETSC_COMM_WORLD, s), whole(PETSC_COMM_SELF, s);
+  const double dt = 0.1;
+  FractionalStep a(split, kViscosity, dt), b(whole, kViscosity, dt);
+  for (FractionalStep* solver : {&a, &b})
+    NS2D_CHECK(KSPSetTolerances(solver->poisson_solver(), 1e-12, 1e-50, PETSC_DEFAULT, PETSC_DEFAULT));
+  start_perturbed(split, a);
+  start_perturbed(whole, b);
+  for (int k = 0; k < 10; ++k) {
+    a.step();
+    b.step();
+  }
+  const double du = testing::max_difference(split, a.velocity(), whole, b.velocity(), true);
+  PetscPrintf(PETSC_COMM_WORLD, "1 vs 2 ranks after 10 steps: velocity differs by %.2e\n", du);
+  EXPECT_LE(du, 1e-10);
+}
+
+}  // namespace
+}  // namespace fsidoe::ns2d
