@@ -2,27 +2,42 @@
 
 #include <httplib.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <fstream>
+#include <map>
+#include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "store/store.hpp"
+#include "web/api.hpp"
+#include "web/static_files.hpp"
 
 namespace fsidoe::web {
 namespace {
 
 using nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
 void reply(httplib::Response& response, int status, const json& body) {
   response.status = status;
-  response.set_content(body.dump(), "application/json");
+  // Messages quote what the client sent, which need not be UTF-8: replace such bytes, never throw.
+  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
-json counts_json(const store::Counts& c) {
-  return {{"total", c.total()}, {"pending", c.pending}, {"running", c.running},    {"done", c.done},
-          {"failed", c.failed}, {"timeout", c.timeout}, {"cancelled", c.cancelled}};
+void serve_file(const std::string& root, const std::string& relative, const httplib::Request& request,
+                httplib::Response& response) {
+  const auto file = resolve_static(root, relative);
+  if (!file) throw ApiError(404, "no such file: " + request.path, request.path);
+  std::ifstream in(*file, std::ios::binary);
+  std::ostringstream content;
+  content << in.rdbuf();
+  response.set_content(content.str(), content_type(*file).c_str());
 }
 
 }  // namespace
@@ -34,66 +49,184 @@ struct Server::Impl {
   std::atomic<bool> listening_ended{false};
   int port = 0;
 
+  // Open event streams: each holds a pool thread, so at most half the pool may stream.
+  std::atomic<int> streams{0};
+  std::mutex stop_mutex;
+  std::condition_variable stop_signal;
+  bool stopping = false;
+
   // One read-only connection per request: cheap next to HTTP, and no connection is shared across threads.
   store::Store open_store() const { return store::Store(options.db, store::Database::Mode::read_only); }
 
-  void routes() {
-    http.Get("/api/campaigns", [this](const httplib::Request&, httplib::Response& response) {
-      auto store = open_store();
-      json list = json::array();
-      for (const auto& c : store.campaigns())
-        list.push_back({{"name", c.name}, {"state", c.state}, {"counts", counts_json(store.counts(c.id))}});
-      reply(response, 200, {{"campaigns", list}});
-    });
-    http.Get(R"(/api/campaigns/([^/]+))", [this](const httplib::Request& request,
-                                                 httplib::Response& response) {
-      auto store = open_store();
-      const auto c = store.find_campaign(request.matches[1]);
-      if (!c)
-        return reply(response, 404, {{"error", "no campaign \"" + std::string(request.matches[1]) + "\""}});
-      reply(response, 200,
-            {{"name", c->name},
-             {"state", c->state},
-             {"spec", c->spec},
-             {"counts", counts_json(store.counts(c->id))}});
-    });
-    http.Get(R"(/api/campaigns/([^/]+)/points)", [this](const httplib::Request& request,
-                                                        httplib::Response& response) {
-      auto store = open_store();
-      const auto c = store.find_campaign(request.matches[1]);
-      if (!c)
-        return reply(response, 404, {{"error", "no campaign \"" + std::string(request.matches[1]) + "\""}});
-      const std::string state = request.get_param_value("state");
-      json points = json::array();
-      for (const auto& p : store.points(c->id)) {
-        if (!state.empty() && state != store::to_string(p.state)) continue;
-        const auto result = store.result(p.id);
-        points.push_back({{"id", p.label},
-                          {"role", p.role},
-                          {"state", store::to_string(p.state)},
-                          {"attempts", p.attempts},
-                          {"physical", p.physical},
-                          {"nondim", p.nondim},
-                          {"objectives", result ? result->objectives : json::object()}});
-      }
-      reply(response, 200, {{"campaign", c->name}, {"points", points}});
-    });
-    http.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
-      if (response.status == 404 && response.body.empty())
-        reply(response, 404, {{"error", "no such endpoint: " + request.method + " " + request.path}});
-    });
-    http.set_exception_handler(
-        [](const httplib::Request&, httplib::Response& response, std::exception_ptr e) {
-          std::string message = "internal error";
-          try {
-            std::rethrow_exception(e);
-          } catch (const std::exception& error) {
-            message = error.what();
-          }
-          reply(response, 500, {{"error", message}});
-        });
+  // Waits up to `seconds` or until stop(); true when stopping.
+  bool wait_or_stop(double seconds) {
+    std::unique_lock<std::mutex> lock(stop_mutex);
+    return stop_signal.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stopping; });
   }
+
+  void events(const httplib::Request& request, httplib::Response& response);
+  void routes();
 };
+
+// Server-sent events from the store's events table in id order, each with its id, so that a reconnecting
+// EventSource resumes exactly after the last one it saw (Last-Event-ID).
+void Server::Impl::events(const httplib::Request& request, httplib::Response& response) {
+  auto store = std::make_shared<store::Store>(options.db, store::Database::Mode::read_only);
+  const store::Id after =
+      api::resume_after(*store, request.get_header_value("Last-Event-ID"), request.get_param_value("after"));
+  std::optional<store::Id> only;
+  if (const std::string name = request.get_param_value("campaign"); !name.empty()) {
+    const auto c = store->find_campaign(name);
+    if (!c) throw ApiError(404, "no campaign \"" + name + "\"", "?campaign");
+    only = c->id;
+  }
+  const int limit = std::max(1, options.threads / 2);
+  if (++streams > limit) {
+    --streams;
+    throw ApiError(503, "too many open event streams (" + std::to_string(limit) + "); retry later",
+                   request.path);
+  }
+  // Gives the stream's place back when httplib drops the provider, however the stream ended.
+  struct Slot {
+    std::atomic<int>& count;
+    ~Slot() { --count; }
+  };
+  auto slot = std::shared_ptr<Slot>(new Slot{streams});  // no temporary Slot: its destructor counts
+  struct Cursor {
+    store::Id after;
+    Clock::time_point end, heartbeat;
+    bool started = false;
+    std::map<store::Id, std::string> names;
+  };
+  const auto now = Clock::now();
+  const auto lifetime =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.event_stream_s));
+  auto cursor = std::make_shared<Cursor>(Cursor{after, now + lifetime, now, false, {}});
+  response.set_header("Cache-Control", "no-cache");
+  response.set_chunked_content_provider("text/event-stream",
+                                        [this, store, slot, cursor, only](size_t, httplib::DataSink& sink) {
+                                          // httplib does not catch what a provider throws: a store error ends
+                                          // this stream, nothing else.
+                                          try {
+                                            if (!cursor->started) {
+                                              cursor->started = true;
+                                              const std::string hello = "retry: 1000\n\n";
+                                              if (!sink.write(hello.data(), hello.size())) return false;
+                                            }
+                                            const auto batch = store->events_after(cursor->after, 200);
+                                            for (const auto& event : batch) {
+                                              cursor->after = event.id;
+                                              if (only && event.campaign_id != only) continue;
+                                              std::string name;
+                                              if (event.campaign_id) {
+                                                auto known = cursor->names.find(*event.campaign_id);
+                                                if (known == cursor->names.end()) {
+                                                  for (const auto& c : store->campaigns())
+                                                    cursor->names[c.id] = c.name;
+                                                  known = cursor->names.find(*event.campaign_id);
+                                                }
+                                                if (known != cursor->names.end()) name = known->second;
+                                              }
+                                              const std::string text = api::sse_event(event, name);
+                                              if (!sink.write(text.data(), text.size())) return false;
+                                            }
+                                            const auto t = Clock::now();
+                                            // A comment now and then finds clients that went away without
+                                            // closing.
+                                            if (t - cursor->heartbeat > std::chrono::seconds(10)) {
+                                              cursor->heartbeat = t;
+                                              const std::string comment = ": keep-alive\n\n";
+                                              if (!sink.write(comment.data(), comment.size())) return false;
+                                            }
+                                            if (t >= cursor->end) {
+                                              sink.done();
+                                              return true;
+                                            }
+                                            if (batch.empty() && wait_or_stop(0.1)) {
+                                              sink.done();
+                                              return true;
+                                            }
+                                            return true;
+                                          } catch (const std::exception&) {
+                                            return false;
+                                          }
+                                        });
+}
+
+void Server::Impl::routes() {
+  // Every handler's ApiError becomes its status with {"error", "path"}; anything else is a 500.
+  const auto handle = [](auto body) {
+    return [body](const httplib::Request& request, httplib::Response& response) {
+      try {
+        body(request, response);
+      } catch (const ApiError& e) {
+        reply(response, e.status(), e.body());
+      }
+    };
+  };
+  http.Get("/api/openapi.json", handle([](const httplib::Request&, httplib::Response& response) {
+             reply(response, 200, api::openapi());
+           }));
+  http.Get("/api/campaigns", handle([this](const httplib::Request&, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, api::campaigns(store));
+           }));
+  http.Get(R"(/api/campaigns/([^/]+))",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, api::campaign(store, request.matches[1]));
+           }));
+  http.Get(R"(/api/campaigns/([^/]+)/points)",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200,
+                   api::points(store, request.matches[1], request.get_param_value("state"),
+                               request.get_param_value("role")));
+           }));
+  http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+))",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, api::point(store, request.matches[1], request.matches[2]));
+           }));
+  http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+)/history)",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, api::history(store, request.matches[1], request.matches[2]));
+           }));
+  http.Get("/api/events", handle([this](const httplib::Request& request, httplib::Response& response) {
+             events(request, response);
+           }));
+  http.Get(R"(/vendor/(.+))", handle([this](const httplib::Request& request, httplib::Response& response) {
+             serve_file(options.vendor_dir, request.matches[1], request, response);
+           }));
+  http.Get(R"(/(.*))", handle([this](const httplib::Request& request, httplib::Response& response) {
+             if (request.path.rfind("/api/", 0) == 0)
+               throw ApiError(404, "no such endpoint: GET " + request.path, request.path);
+             const std::string relative = request.matches[1];
+             serve_file(options.static_dir, relative.empty() ? "index.html" : relative, request, response);
+           }));
+  // What httplib refuses by itself (unknown route or method, 413, malformed requests) is JSON too.
+  http.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
+    if (!response.body.empty()) return;
+    std::string message = "HTTP status " + std::to_string(response.status);
+    if (response.status == 400) message = "malformed request";
+    if (response.status == 404) message = "no such endpoint: " + request.method + " " + request.path;
+    if (response.status == 413) message = "request body too large";
+    if (response.status == 414) message = "request URI too long";
+    reply(response, response.status, {{"error", message}, {"path", request.path}});
+  });
+  http.set_exception_handler(
+      [](const httplib::Request& request, httplib::Response& response, std::exception_ptr e) {
+        std::string message = "internal error";
+        try {
+          std::rethrow_exception(e);
+        } catch (const std::exception& error) {
+          message = error.what();
+        } catch (...) {
+        }
+        reply(response, 500, {{"error", message}, {"path", request.path}});
+      });
+}
 
 Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->options = std::move(options);
@@ -101,6 +234,7 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   // limit of 5 requests makes clients reconnect constantly under load (DESIGN.md).
   impl_->http.set_tcp_nodelay(true);
   impl_->http.set_keep_alive_max_count(100000);
+  impl_->http.set_payload_max_length(impl_->options.max_body_bytes);
   // httplib's default adds SO_REUSEPORT, which lets a second server silently share the port (and split the
   // requests between two stores); SO_REUSEADDR alone still allows a quick restart.
   impl_->http.set_socket_options([](socket_t sock) {
@@ -121,6 +255,10 @@ void Server::start() {
   if (impl_->port <= 0)
     throw std::runtime_error("cannot listen on " + o.bind + ":" + std::to_string(o.port) + " (in use?)");
   impl_->listening_ended = false;
+  {
+    std::lock_guard<std::mutex> lock(impl_->stop_mutex);
+    impl_->stopping = false;
+  }
   impl_->thread = std::thread([this] {
     impl_->http.listen_after_bind();
     impl_->listening_ended = true;
@@ -132,6 +270,12 @@ void Server::start() {
 
 void Server::stop() {
   if (!impl_->thread.joinable()) return;
+  {
+    // Open event streams end first: the pool's threads join only once their handlers return.
+    std::lock_guard<std::mutex> lock(impl_->stop_mutex);
+    impl_->stopping = true;
+  }
+  impl_->stop_signal.notify_all();
   impl_->http.stop();
   impl_->thread.join();
 }

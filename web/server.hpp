@@ -1,7 +1,8 @@
-// The HTTP server: a REST view of the store for the browser and for scripts. Reads only, through
-// read-only SQLite connections in WAL mode, so it never blocks the scheduler's writes.
+// The HTTP server: the REST API over the store, its live event stream, and the dashboard's files. Reads go
+// through read-only SQLite connections in WAL mode, so they never block the scheduler's writes.
 #pragma once
 
+#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -12,6 +13,13 @@ struct ServerOptions {
   std::string bind = "127.0.0.1";
   int port = 8080;  // 0: any free port (see Server::port)
   int threads = 8;
+  // The dashboard (index.html, app.js, style.css) and the plotting library, both served locally.
+  std::string static_dir = FSIDOE_WEB_STATIC_DIR;
+  std::string vendor_dir = FSIDOE_WEB_VENDOR_DIR;
+  // An event stream ends after this long and the browser's EventSource reconnects with Last-Event-ID:
+  // each open stream holds a pool thread, so none may hold one for ever.
+  double event_stream_s = 30;
+  std::size_t max_body_bytes = 32u << 20;  // larger request bodies are refused with 413
 };
 
 class Server {

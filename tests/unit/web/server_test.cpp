@@ -1,13 +1,25 @@
+// REST integration tests: a real server on a loopback port over a real store, driven by httplib's client.
 #include "web/server.hpp"
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
+#include <future>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <regex>
+#include <thread>
 
 #include "../engine/campaign_fixture.hpp"
 #include "store/store.hpp"
+#include "web/api.hpp"
+#include "web/static_files.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;
@@ -23,27 +35,90 @@ class ServerTest : public ::testing::Test {
     writer.emplace(db);
     const auto c = campaign::parse(reference_campaign());
     id = writer->register_campaign(c, doe::build(c)).id;
-    server.emplace(web::ServerOptions{db, "127.0.0.1", 0, 2});
-    server->start();
-    client.emplace("127.0.0.1", server->port());
+    options.db = db;
+    options.port = 0;
+    options.threads = 4;
+    options.event_stream_s = 0.5;
+    options.max_body_bytes = 4096;
+    start();
   }
   void TearDown() override {
     server.reset();
     fs::remove_all(directory);
+  }
+  void start() {
+    server.reset();
+    server.emplace(options);
+    server->start();
+    client.emplace("127.0.0.1", server->port());
+    client->set_read_timeout(10);
   }
 
   json get(const std::string& path, int expected_status) {
     auto response = client->Get(path.c_str());
     EXPECT_TRUE(response) << path;
     if (!response) return {};
-    EXPECT_EQ(response->status, expected_status) << path;
-    EXPECT_EQ(response->get_header_value("Content-Type"), "application/json");
+    EXPECT_EQ(response->status, expected_status) << path << ": " << response->body;
+    EXPECT_EQ(response->get_header_value("Content-Type"), "application/json") << path;
     return json::parse(response->body);
+  }
+
+  // p0001 done: one crashed attempt, then one that converged with a history file.
+  void finish_p0001() {
+    auto point = *writer->point(id, "p0001");
+    auto first = writer->begin_attempt(point, "local", "hostA");
+    store::AttemptEnd crash;
+    crash.outcome = store::Outcome::crashed;
+    crash.point_state = store::PointState::pending;
+    crash.exit_code = 139;
+    crash.stderr_tail = "Segmentation fault\n";
+    crash.message = "crashed";
+    writer->end_attempt(first, crash);
+    auto second = writer->begin_attempt(*writer->point(id, "p0001"), "local", "hostA");
+    const auto history = directory / "history.csv";
+    std::ofstream(history) << "t,C_T,C_L,n_fsi\n0,0.1,0.2,5\n0.01,nan,0.3,6\n0.02,0.12,0.25,4\n";
+    store::AttemptEnd done;
+    done.outcome = store::Outcome::done;
+    done.point_state = store::PointState::done;
+    done.exit_code = 0;
+    store::ResultRow result;
+    result.objectives = {{"thrust", 0.31}, {"bending_deg", 4.2}, {"twist_deg", 7.9}, {"n_fsi", 6.2}};
+    result.nondim = {{"gamma_fsi", 1e-3}, {"gamma_thrust", 0.5}};
+    result.cost = {{"wall_s", 1.5}};
+    result.solver = {{"version", "test"}};
+    result.history_path = history.string();
+    result.wall_s = 1.5;
+    done.result = result;
+    writer->end_attempt(second, done);
+  }
+
+  // Reads an event stream until it ends (the server closes it after event_stream_s).
+  std::string read_stream(const std::string& path, const httplib::Headers& headers = {}) {
+    std::string body;
+    auto response = client->Get(path.c_str(), headers, [&](const char* data, size_t n) {
+      body.append(data, n);
+      return true;
+    });
+    EXPECT_TRUE(response);
+    if (response) {
+      EXPECT_EQ(response->status, 200);
+      EXPECT_EQ(response->get_header_value("Content-Type"), "text/event-stream");
+    }
+    return body;
+  }
+
+  static std::vector<json> event_data(const std::string& stream) {
+    std::vector<json> out;
+    std::istringstream in(stream);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("data: ", 0) == 0) out.push_back(json::parse(line.substr(6)));
+    return out;
   }
 
   fs::path directory;
   std::string db;
   store::Id id = 0;
+  web::ServerOptions options;
   std::optional<store::Store> writer;
   std::optional<web::Server> server;
   std::optional<httplib::Client> client;
@@ -63,17 +138,317 @@ TEST_F(ServerTest, SeesTheWritersCommitsWhileItRuns) {
   EXPECT_EQ(body["spec"]["design"]["training_points"], 10);
 }
 
-TEST_F(ServerTest, PointsFilterByState) {
+TEST_F(ServerTest, CampaignEtaFollowsTheMeanWallTime) {
+  EXPECT_TRUE(get("/api/campaigns/plunging-airfoil", 200)["eta_s"].is_null());
+  finish_p0001();
+  const auto body = get("/api/campaigns/plunging-airfoil", 200);
+  EXPECT_DOUBLE_EQ(body["mean_wall_s"], 1.5);
+  // 11 points left, 2 slots of 1 rank: 6 rounds of 1.5 s.
+  EXPECT_DOUBLE_EQ(body["eta_s"], 9.0);
+  EXPECT_GT(body["last_event"].get<int>(), 0);
+}
+
+TEST_F(ServerTest, PointsFilterByStateAndRole) {
   writer->begin_attempt(*writer->point(id, "p0003"), "local", "h");
   const auto running = get("/api/campaigns/plunging-airfoil/points?state=running", 200);
   ASSERT_EQ(running["points"].size(), 1u);
   EXPECT_EQ(running["points"][0]["id"], "p0003");
+  EXPECT_TRUE(running["points"][0]["progress"].is_object());
   EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points", 200)["points"].size(), 12u);
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=test", 200)["points"].size(), 2u);
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=train&state=pending", 200)["points"].size(), 9u);
 }
 
-TEST_F(ServerTest, UnknownCampaignAndEndpointAreJson404) {
-  EXPECT_EQ(get("/api/campaigns/nope", 404)["error"], "no campaign \"nope\"");
+TEST_F(ServerTest, PointsCarryResultsOnceDone) {
+  finish_p0001();
+  const auto p = get("/api/campaigns/plunging-airfoil/points?state=done", 200)["points"].at(0);
+  EXPECT_EQ(p["objectives"]["thrust"], 0.31);
+  EXPECT_EQ(p["nondim"]["gamma_thrust"], 0.5);
+  EXPECT_EQ(p["wall_s"], 1.5);
+  EXPECT_EQ(p["attempts"], 2);
+}
+
+TEST_F(ServerTest, UnknownFilterValuesAre400NamingTheParameter) {
+  const auto state = get("/api/campaigns/plunging-airfoil/points?state=finished", 400);
+  EXPECT_EQ(state["path"], "?state");
+  EXPECT_NE(state["error"].get<std::string>().find("finished"), std::string::npos);
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=x", 400)["path"], "?role");
+}
+
+TEST_F(ServerTest, PointDetailListsEveryAttemptWithItsStderrTail) {
+  finish_p0001();
+  const auto body = get("/api/campaigns/plunging-airfoil/points/p0001", 200);
+  EXPECT_EQ(body["state"], "done");
+  ASSERT_EQ(body["attempts"].size(), 2u);
+  EXPECT_EQ(body["attempts"][0]["outcome"], "crashed");
+  EXPECT_EQ(body["attempts"][0]["exit_code"], 139);
+  EXPECT_EQ(body["attempts"][0]["stderr_tail"], "Segmentation fault\n");
+  EXPECT_EQ(body["attempts"][1]["outcome"], "done");
+  EXPECT_EQ(body["result"]["objectives"]["n_fsi"], 6.2);
+  EXPECT_EQ(body["result"]["history"], true);
+  EXPECT_TRUE(get("/api/campaigns/plunging-airfoil/points/p0002", 200)["result"].is_null());
+}
+
+TEST_F(ServerTest, HistoryComesAsColumnsWithNonFiniteValuesAsNull) {
+  finish_p0001();
+  const auto body = get("/api/campaigns/plunging-airfoil/points/p0001/history", 200);
+  EXPECT_EQ(body["names"], json({"t", "C_T", "C_L", "n_fsi"}));
+  EXPECT_EQ(body["rows"], 3);
+  EXPECT_EQ(body["columns"]["t"], json({0, 0.01, 0.02}));
+  EXPECT_EQ(body["columns"]["C_T"], json({0.1, nullptr, 0.12}));
+}
+
+TEST_F(ServerTest, HistoryOfAPointThatHasNotRunIs404) {
+  const auto body = get("/api/campaigns/plunging-airfoil/points/p0002/history", 404);
+  EXPECT_EQ(body["error"], "point \"p0002\" has no history yet (it is pending)");
+  EXPECT_EQ(body["path"], "/api/campaigns/plunging-airfoil/points/p0002/history");
+  finish_p0001();
+  fs::remove(directory / "history.csv");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points/p0001/history", 404)["path"],
+            "/api/campaigns/plunging-airfoil/points/p0001/history");
+}
+
+TEST_F(ServerTest, UnknownCampaignPointAndEndpointAreJson404) {
+  const auto campaign = get("/api/campaigns/nope", 404);
+  EXPECT_EQ(campaign["error"], "no campaign \"nope\"");
+  EXPECT_EQ(campaign["path"], "/api/campaigns/nope");
+  EXPECT_EQ(get("/api/campaigns/nope/points", 404)["error"], "no campaign \"nope\"");
+  EXPECT_EQ(get("/api/campaigns/nope/points/p0001", 404)["error"], "no campaign \"nope\"");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points/p9999", 404)["error"],
+            "no point \"p9999\" in campaign \"plunging-airfoil\"");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points/p9999/history", 404)["path"],
+            "/api/campaigns/plunging-airfoil/points/p9999");
   EXPECT_EQ(get("/api/nothing", 404)["error"], "no such endpoint: GET /api/nothing");
+  auto response = client->Delete("/api/campaigns");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->status, 404);
+  EXPECT_EQ(json::parse(response->body)["error"], "no such endpoint: DELETE /api/campaigns");
+}
+
+TEST_F(ServerTest, ABodyTooLargeIs413) {
+  auto response =
+      client->Post("/api/campaigns", std::string(options.max_body_bytes + 1, 'x'), "application/json");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->status, 413);
+  EXPECT_EQ(response->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(json::parse(response->body),
+            json({{"error", "request body too large"}, {"path", "/api/campaigns"}}));
+}
+
+TEST_F(ServerTest, MalformedRequestsAre400AndTheServerGoesOn) {
+  for (const std::string& garbage :
+       {std::string("GARBAGE\r\n\r\n"), std::string("GET\r\n\r\n"), std::string("GET / HTTP/9\r\n\r\n"),
+        std::string("GET /\0x HTTP/1.1\r\n\r\n", 20), std::string("\r\n\r\n")}) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(server->port()));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    ASSERT_EQ(::send(fd, garbage.data(), garbage.size(), MSG_NOSIGNAL), static_cast<ssize_t>(garbage.size()));
+    char buffer[4096];
+    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+    ::close(fd);
+    if (n > 0) {
+      EXPECT_EQ(std::string(buffer, static_cast<size_t>(n)).rfind("HTTP/1.1 4", 0), 0u);
+    }
+  }
+  get("/api/campaigns", 200);
+}
+
+TEST_F(ServerTest, RandomPathsNeverCrashOrEscapeJson) {
+  std::mt19937 random(7);
+  const std::string alphabet = "abcp0/.%2e5fF?=&#~ \\:\"'<>{}";
+  for (int i = 0; i < 300; ++i) {
+    std::string path = i % 2 ? "/api/campaigns/" : "/";
+    const int length = static_cast<int>(random() % 24);
+    for (int j = 0; j < length; ++j) path += alphabet[random() % alphabet.size()];
+    auto response = client->Get(path.c_str());
+    ASSERT_TRUE(response) << path;
+    EXPECT_LT(response->status, 500) << path;
+    if (response->status >= 400) {
+      EXPECT_EQ(response->get_header_value("Content-Type"), "application/json") << path;
+      EXPECT_TRUE(json::parse(response->body).contains("error")) << path;
+    }
+  }
+  get("/api/campaigns", 200);
+}
+
+TEST_F(ServerTest, EventsReplayFromAfterAndResumeFromLastEventId) {
+  finish_p0001();
+  const auto all = event_data(read_stream("/api/events?after=0"));
+  ASSERT_GE(all.size(), 5u);
+  EXPECT_EQ(all[0]["kind"], "campaign_created");
+  EXPECT_EQ(all[0]["campaign"], "plunging-airfoil");
+  EXPECT_EQ(all[1]["kind"], "point_state");
+  EXPECT_EQ(all[1]["point"], "p0001");
+  EXPECT_EQ(all.back()["state"], "done");
+  const int second = all[1]["id"];
+  const auto resumed =
+      event_data(read_stream("/api/events?after=0", {{"Last-Event-ID", std::to_string(second)}}));
+  ASSERT_EQ(resumed.size(), all.size() - 2);
+  EXPECT_EQ(resumed[0]["id"], all[2]["id"]);
+}
+
+TEST_F(ServerTest, EventsWithoutACursorStreamOnlyNewOnes) {
+  auto stream = std::async(std::launch::async, [this] {
+    httplib::Client other("127.0.0.1", server->port());
+    std::string body;
+    other.Get("/api/events?campaign=plunging-airfoil", [&](const char* data, size_t n) {
+      body.append(data, n);
+      return true;
+    });
+    return body;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  writer->begin_attempt(*writer->point(id, "p0004"), "local", "h");
+  const auto body = stream.get();
+  EXPECT_EQ(body.rfind("retry: 1000\n\n", 0), 0u);
+  const auto events = event_data(body);
+  ASSERT_EQ(events.size(), 1u) << body;
+  EXPECT_EQ(events[0]["point"], "p0004");
+  EXPECT_EQ(events[0]["state"], "running");
+  EXPECT_NE(body.find("event: point_state\n"), std::string::npos);
+}
+
+TEST_F(ServerTest, EventsRefuseBadCursorsAndUnknownCampaigns) {
+  for (const std::string bad : {"x", "-1", "1.5", "99999999999999999999999", "3 4", "+3", "0x10"}) {
+    auto response = client->Get("/api/events", {{"Last-Event-ID", bad}});
+    ASSERT_TRUE(response);
+    EXPECT_EQ(response->status, 400) << bad;
+    EXPECT_EQ(json::parse(response->body)["path"], "Last-Event-ID") << bad;
+  }
+  EXPECT_EQ(get("/api/events?after=abc", 400)["path"], "?after");
+  EXPECT_EQ(get("/api/events?campaign=nope", 404)["path"], "?campaign");
+}
+
+TEST_F(ServerTest, EventStreamsAreLimitedToHalfThePool) {
+  options.event_stream_s = 2;
+  start();
+  auto first = std::async(std::launch::async, [this] {
+    httplib::Client other("127.0.0.1", server->port());
+    return other.Get("/api/events", [](const char*, size_t) { return true; });
+  });
+  auto second = std::async(std::launch::async, [this] {
+    httplib::Client other("127.0.0.1", server->port());
+    return other.Get("/api/events", [](const char*, size_t) { return true; });
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto refused = get("/api/events", 503);
+  EXPECT_EQ(refused["error"], "too many open event streams (2); retry later");
+  get("/api/campaigns", 200);  // the other half of the pool still answers
+  first.get();
+  second.get();
+}
+
+TEST_F(ServerTest, StopEndsOpenEventStreams) {
+  options.event_stream_s = 60;
+  start();
+  auto stream = std::async(std::launch::async, [this] {
+    httplib::Client other("127.0.0.1", server->port());
+    return other.Get("/api/events", [](const char*, size_t) { return true; });
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const auto begin = std::chrono::steady_clock::now();
+  server->stop();
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(5));
+  stream.get();
+}
+
+// The OpenAPI document and the server agree: every documented GET answers with a documented status, and
+// a 200's body has the properties its schema requires.
+TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
+  finish_p0001();
+  const auto document = get("/api/openapi.json", 200);
+  EXPECT_EQ(document["openapi"].get<std::string>().rfind("3.", 0), 0u);
+  const auto resolve = [&](json schema) {
+    while (schema.contains("$ref"))
+      schema = document.at(json::json_pointer(schema["$ref"].get<std::string>().substr(1)));
+    return schema;
+  };
+  std::set<std::string> documented;
+  for (const auto& [route, item] : document["paths"].items()) {
+    documented.insert(route);
+    for (const std::string point : {"p0001", "p0002"}) {
+      const std::string path =
+          std::regex_replace(std::regex_replace(route, std::regex("\\{name\\}"), "plunging-airfoil"),
+                             std::regex("\\{id\\}"), point);
+      auto response = client->Get(path.c_str());
+      ASSERT_TRUE(response) << path;
+      const auto& responses = item["get"]["responses"];
+      ASSERT_TRUE(responses.contains(std::to_string(response->status))) << path << " " << response->status;
+      const auto declared = resolve(responses[std::to_string(response->status)]);
+      ASSERT_TRUE(
+          declared["content"].contains(response->get_header_value("Content-Type")
+                                           .substr(0, response->get_header_value("Content-Type").find(';'))))
+          << path;
+      if (response->get_header_value("Content-Type") != "application/json") continue;
+      const auto schema = resolve(declared["content"]["application/json"].value("schema", json::object()));
+      const auto body = json::parse(response->body);
+      for (const auto& key : schema.value("required", json::array()))
+        EXPECT_TRUE(body.contains(key)) << path << " " << key;
+    }
+  }
+  for (const std::string route :
+       {"/api/campaigns", "/api/campaigns/{name}", "/api/campaigns/{name}/points",
+        "/api/campaigns/{name}/points/{id}", "/api/campaigns/{name}/points/{id}/history", "/api/events",
+        "/api/openapi.json", "/"})
+    EXPECT_TRUE(documented.count(route)) << route;
+}
+
+TEST_F(ServerTest, ServesTheDashboardAndPlotlyLocally) {
+  auto index = client->Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_EQ(index->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_NE(index->body.find("/vendor/plotly.min.js"), std::string::npos);
+  auto script = client->Get("/app.js");
+  ASSERT_TRUE(script);
+  EXPECT_EQ(script->status, 200);
+  EXPECT_EQ(script->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  auto plotly = client->Head("/vendor/plotly.min.js");
+  ASSERT_TRUE(plotly);
+  EXPECT_EQ(plotly->status, 200) << "run npm install (setup.sh) for plotly.js-dist-min";
+}
+
+TEST_F(ServerTest, StaticFilesCannotEscapeTheirDirectory) {
+  for (const std::string path :
+       {"/../server.cpp", "/%2e%2e/server.cpp", "/%2E%2E%2Fserver.cpp", "/..%2fserver.cpp", "/./index.html",
+        "/vendor/../../web/server.cpp", "/vendor/%2e%2e/%2e%2e/CMakeLists.txt", "/..\\server.cpp",
+        "/%5c..%5cserver.cpp", "//etc/passwd", "/%2fetc%2fpasswd", "/index.html%00.js", "/.hidden",
+        "/vendor/", "/nothing.html"}) {
+    const auto body = get(path, 404);
+    EXPECT_TRUE(body.contains("error")) << path;
+    EXPECT_TRUE(body.contains("path")) << path;
+  }
+}
+
+TEST(StaticFiles, SymbolicLinksOutOfTheRootAreRefused) {
+  const auto root = fs::path(testing::TempDir()) / ("static-" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "inner");
+  std::ofstream(root / "inner" / "a.js") << "1";
+  std::ofstream(root.parent_path() / ("secret-" + std::to_string(::getpid()))) << "s";
+  fs::create_symlink(root.parent_path() / ("secret-" + std::to_string(::getpid())), root / "out.txt");
+  fs::create_symlink(root / "inner" / "a.js", root / "in.js");
+  EXPECT_EQ(web::resolve_static(root, "inner/a.js"), fs::canonical(root / "inner" / "a.js"));
+  EXPECT_EQ(web::resolve_static(root, "in.js"), fs::canonical(root / "inner" / "a.js"));
+  EXPECT_FALSE(web::resolve_static(root, "out.txt"));
+  EXPECT_FALSE(web::resolve_static(root, "inner"));
+  EXPECT_FALSE(web::resolve_static(root, "inner//a.js"));
+  EXPECT_FALSE(web::resolve_static(root, "inner/../inner/a.js"));
+  EXPECT_FALSE(web::resolve_static(root, ""));
+  EXPECT_FALSE(web::resolve_static(root / "missing", "a.js"));
+  fs::remove_all(root);
+  fs::remove(root.parent_path() / ("secret-" + std::to_string(::getpid())));
+}
+
+TEST(StaticFiles, ContentTypesByExtension) {
+  EXPECT_EQ(web::content_type("a/index.html"), "text/html; charset=utf-8");
+  EXPECT_EQ(web::content_type("plotly.min.js"), "text/javascript; charset=utf-8");
+  EXPECT_EQ(web::content_type("style.css"), "text/css; charset=utf-8");
+  EXPECT_EQ(web::content_type("LICENSE"), "application/octet-stream");
 }
 
 TEST_F(ServerTest, ABusyPortIsReportedByAddress) {

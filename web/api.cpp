@@ -1,0 +1,227 @@
+#include "web/api.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace fsidoe::web::api {
+namespace {
+
+using nlohmann::json;
+
+json counts_json(const store::Counts& c) {
+  return {{"total", c.total()}, {"pending", c.pending}, {"running", c.running},    {"done", c.done},
+          {"failed", c.failed}, {"timeout", c.timeout}, {"cancelled", c.cancelled}};
+}
+
+store::CampaignRow require_campaign(store::Store& store, const std::string& name) {
+  auto c = store.find_campaign(name);
+  if (!c) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
+  return *c;
+}
+
+store::PointRow require_point(store::Store& store, const store::CampaignRow& c, const std::string& label) {
+  auto p = store.point(c.id, label);
+  if (!p)
+    throw ApiError(404, "no point \"" + label + "\" in campaign \"" + c.name + "\"",
+                   "/api/campaigns/" + c.name + "/points/" + label);
+  return *p;
+}
+
+json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(); }
+
+json attempt_json(const store::AttemptRow& a) {
+  return {{"number", a.number},
+          {"executor", a.executor},
+          {"host", a.host},
+          {"pid", a.pid ? json(*a.pid) : json()},
+          {"job_id", a.job_id ? json(*a.job_id) : json()},
+          {"outcome", store::to_string(a.outcome)},
+          {"started_at", a.started_at},
+          {"ended_at", optional_json(a.ended_at)},
+          {"exit_code", a.exit_code ? json(*a.exit_code) : json()},
+          {"message", a.message},
+          {"stderr_tail", a.stderr_tail},
+          {"progress", a.progress}};
+}
+
+// Parses a whole string as a non-negative event id; anything else names `where`.
+store::Id parse_event_id(const std::string& text, const std::string& where) {
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || value < 0 || text.front() == '+' ||
+      text.front() == '-' || text.front() == ' ')
+    throw ApiError(400, "\"" + text + "\" is not an event id (a non-negative integer)", where);
+  return value;
+}
+
+// A CSV number as JSON: NaN, infinities and text (which JSON cannot carry as numbers) become null.
+json csv_number(const std::string& field) {
+  char* end = nullptr;
+  const double v = std::strtod(field.c_str(), &end);
+  if (field.empty() || *end != '\0' || !std::isfinite(v)) return json();
+  return v;
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream s(line);
+  for (std::string field; std::getline(s, field, ',');) {
+    if (!field.empty() && field.back() == '\r') field.pop_back();
+    fields.push_back(field);
+  }
+  return fields;
+}
+
+}  // namespace
+
+json campaigns(store::Store& store) {
+  json list = json::array();
+  for (const auto& c : store.campaigns())
+    list.push_back({{"name", c.name},
+                    {"state", c.state},
+                    {"created_at", c.created_at},
+                    {"counts", counts_json(store.counts(c.id))}});
+  return {{"campaigns", list}};
+}
+
+json campaign(store::Store& store, const std::string& name) {
+  const auto c = require_campaign(store, name);
+  const auto counts = store.counts(c.id);
+  // ETA from the mean wall time of the finished points, as many at a time as the slots hold ranks.
+  double wall = 0;
+  int finished = 0;
+  for (const auto& p : store.points(c.id))
+    if (auto r = store.result(p.id)) {
+      wall += r->wall_s;
+      ++finished;
+    }
+  const int slots = c.spec.value("/executor/slots"_json_pointer, 1);
+  const int ranks = c.spec.value("/solver/ranks"_json_pointer, 1);
+  const int concurrent = std::max(1, ranks > 0 ? slots / ranks : 1);
+  const int remaining = counts.pending + counts.running;
+  json eta;
+  if (remaining == 0)
+    eta = 0.0;
+  else if (finished > 0 && c.state == "active")
+    eta = wall / finished * std::ceil(static_cast<double>(remaining) / concurrent);
+  auto newest = store.database().prepare("SELECT COALESCE(MAX(id), 0) FROM events");
+  newest.step();
+  return {{"name", c.name},
+          {"state", c.state},
+          {"created_at", c.created_at},
+          {"spec", c.spec},
+          {"counts", counts_json(counts)},
+          {"eta_s", eta},
+          {"mean_wall_s", finished > 0 ? json(wall / finished) : json()},
+          {"last_event", newest.integer(0)}};
+}
+
+json points(store::Store& store, const std::string& name, const std::string& state, const std::string& role) {
+  const auto c = require_campaign(store, name);
+  if (!state.empty()) {
+    try {
+      store::point_state_from(state);
+    } catch (const store::SqliteError&) {
+      throw ApiError(
+          400,
+          "unknown state \"" + state + "\" (expected pending, running, done, failed, timeout or cancelled)",
+          "?state");
+    }
+  }
+  if (!role.empty() && role != "train" && role != "test" && role != "infill")
+    throw ApiError(400, "unknown role \"" + role + "\" (expected train, test or infill)", "?role");
+  std::map<store::Id, json> progress;
+  for (const auto& [p, a] : store.running_attempts(c.id)) progress[p.id] = a.progress;
+  json list = json::array();
+  for (const auto& p : store.points(c.id)) {
+    if (!state.empty() && state != store::to_string(p.state)) continue;
+    if (!role.empty() && role != p.role) continue;
+    const auto result = store.result(p.id);
+    const auto running = progress.find(p.id);
+    list.push_back({{"id", p.label},
+                    {"role", p.role},
+                    {"origin", p.origin},
+                    {"state", store::to_string(p.state)},
+                    {"attempts", p.attempts},
+                    {"scaled", p.scaled},
+                    {"physical", p.physical},
+                    // the solver's values once it ran (they include f_n/f), the a-priori ones before
+                    {"nondim", result ? result->nondim : p.nondim},
+                    {"objectives", result ? result->objectives : json::object()},
+                    {"wall_s", result ? json(result->wall_s) : json()},
+                    {"progress", running != progress.end() ? running->second : json()}});
+  }
+  return {{"campaign", c.name}, {"points", list}};
+}
+
+json point(store::Store& store, const std::string& name, const std::string& label) {
+  const auto c = require_campaign(store, name);
+  const auto p = require_point(store, c, label);
+  json attempts = json::array();
+  for (const auto& a : store.attempts(p.id)) attempts.push_back(attempt_json(a));
+  json result;
+  if (const auto r = store.result(p.id))
+    result = {{"attempt", r->attempt_id},
+              {"objectives", r->objectives},
+              {"nondim", r->nondim},
+              {"cost", r->cost},
+              {"solver", r->solver},
+              {"wall_s", r->wall_s},
+              {"history", !r->history_path.empty()}};
+  return {{"campaign", c.name}, {"id", p.label},          {"key", p.key},
+          {"role", p.role},     {"origin", p.origin},     {"state", store::to_string(p.state)},
+          {"scaled", p.scaled}, {"physical", p.physical}, {"nondim", p.nondim},
+          {"result", result},   {"attempts", attempts}};
+}
+
+json history(store::Store& store, const std::string& name, const std::string& label) {
+  const auto c = require_campaign(store, name);
+  const auto p = require_point(store, c, label);
+  const std::string where = "/api/campaigns/" + c.name + "/points/" + p.label + "/history";
+  const auto r = store.result(p.id);
+  if (!r || r->history_path.empty())
+    throw ApiError(
+        404, "point \"" + p.label + "\" has no history yet (it is " + store::to_string(p.state) + ")", where);
+  std::ifstream in(r->history_path);
+  std::string line;
+  if (!in || !std::getline(in, line))
+    throw ApiError(404, "the history of point \"" + p.label + "\" is gone from " + r->history_path, where);
+  const auto names = split_csv_line(line);
+  std::vector<json> columns(names.size(), json::array());
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line == "\r") continue;
+    const auto fields = split_csv_line(line);
+    for (size_t i = 0; i < names.size(); ++i)
+      columns[i].push_back(i < fields.size() ? csv_number(fields[i]) : json());
+    ++rows;
+  }
+  json by_name = json::object();
+  for (size_t i = 0; i < names.size(); ++i) by_name[names[i]] = std::move(columns[i]);
+  return {{"campaign", c.name}, {"point", p.label}, {"names", names}, {"rows", rows}, {"columns", by_name}};
+}
+
+store::Id resume_after(store::Store& store, const std::string& last_event_id, const std::string& after) {
+  if (!last_event_id.empty()) return parse_event_id(last_event_id, "Last-Event-ID");
+  if (!after.empty()) return parse_event_id(after, "?after");
+  auto newest = store.database().prepare("SELECT COALESCE(MAX(id), 0) FROM events");
+  newest.step();
+  return newest.integer(0);
+}
+
+std::string sse_event(const store::EventRow& event, const std::string& campaign) {
+  json data = event.payload.is_object() ? event.payload : json{{"value", event.payload}};
+  data["id"] = event.id;
+  data["kind"] = event.kind;
+  data["at"] = event.at;
+  data["campaign"] = campaign.empty() ? json() : json(campaign);
+  // dump() escapes newlines, so the data stays on the one line an SSE field may use.
+  return "id: " + std::to_string(event.id) + "\nevent: " + event.kind + "\ndata: " + data.dump() + "\n\n";
+}
+
+}  // namespace fsidoe::web::api
