@@ -79,7 +79,10 @@ void FractionalStep::step() {
   NS2D_CHECK(MatMult(divergence_, velocity_, poisson_rhs_));
   NS2D_CHECK(VecScale(poisson_rhs_, 1 / dt_));
   NS2D_CHECK(MatNullSpaceRemove(constants_, poisson_rhs_));
+  const double start = MPI_Wtime();
   NS2D_CHECK(KSPSolve(poisson_ksp_, poisson_rhs_, increment_));
+  poisson_seconds_total_ += MPI_Wtime() - start;
+  poisson_iterations_total_ += poisson_iterations();
   NS2D_CHECK(KSPGetConvergedReason(poisson_ksp_, &reason));
   if (reason < 0)
     throw std::runtime_error("ns2d: the pressure solve diverged (reason " + std::to_string(reason) + ")");

@@ -32,12 +32,17 @@ class FractionalStep {
   double time() const { return steps_ * dt_; }
   // Iterations of the last pressure solve.
   PetscInt poisson_iterations() const;
+  // Totals over all steps so far of the pressure solves' iterations and wall time (this rank's clock).
+  long poisson_iterations_total() const { return poisson_iterations_total_; }
+  double poisson_seconds_total() const { return poisson_seconds_total_; }
   KSP poisson_solver() const { return poisson_ksp_; }
 
  private:
   const StaggeredGrid& grid_;
   double viscosity_, dt_;
   int steps_ = 0;
+  long poisson_iterations_total_ = 0;
+  double poisson_seconds_total_ = 0;
   OwnedMat gradient_, divergence_, laplacian_, convection_, poisson_, momentum_;
   OwnedVec wall_terms_, velocity_, pressure_, increment_, convected_, convected_before_, rhs_, scratch_,
       poisson_rhs_;

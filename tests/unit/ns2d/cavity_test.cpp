@@ -1,6 +1,6 @@
 // Lid-driven cavity at Re = 100 to steady state against Ghia, Ghia & Shin (1982, J. Comput. Phys. 48,
 // 387-411): u on the vertical centreline (their Table I) and v on the horizontal one (Table II) within
-// 2 % of the lid velocity, on 32 x 32 cells (bench/ns2d runs 64 x 64).
+// 2 % of the lid velocity, on 32 x 32 cells (64 x 64 in the long test, -DFSIDOE_LONG_TESTS=ON).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +9,10 @@
 
 #include "fields.hpp"
 #include "fluid/ns2d/fractional_step.hpp"
+
+#ifndef NS2D_CAVITY_CELLS
+#define NS2D_CAVITY_CELLS 32
+#endif
 
 namespace fsidoe::ns2d {
 namespace {
@@ -64,12 +68,12 @@ double largest_deviation(const std::vector<Sample>& profile, const std::vector<S
 }
 
 TEST(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
-  const int n = 32;
+  const int n = NS2D_CAVITY_CELLS;
   GridSpec s;
   s.nx = s.ny = n;
   s.walls.north_u = 1;
   const StaggeredGrid grid(PETSC_COMM_WORLD, s);
-  const double dt = 0.02;  // CFL 0.64 under the lid
+  const double dt = 0.64 / n;  // CFL 0.64 under the lid
   FractionalStep solver(grid, 1.0 / 100, dt);
   // Multigrid: the default GMRES + Jacobi takes hundreds of iterations a step on this grid.
   PC pc = nullptr;
