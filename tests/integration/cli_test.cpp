@@ -220,5 +220,39 @@ TEST_F(Cli, ExportAndStatusGiveEveryPointWithItsStateAndObjectives) {
   }
 }
 
+TEST_F(Cli, StatusDuringARunShowsTheRunningPointsWithTheirProgress) {
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run();
+  // Each held solver has printed its ten progress lines; the runner stores the last one it parsed.
+  json status;
+  const bool shown = eventually(
+      [&] {
+        const auto st = fsidoe({"status", "--db", db_.string(), "--json"});
+        if (st.code != 0) return false;
+        status = json::parse(st.out).at("campaigns").at(0);
+        const auto& running = status.at("running_points");
+        return running.size() == 2 && running[0].at("progress").value("step", 0) == 10 &&
+               running[1].at("progress").value("step", 0) == 10;
+      },
+      20);
+  ASSERT_TRUE(shown) << status.dump(2);
+  EXPECT_EQ(status.at("running"), 2);
+  EXPECT_EQ(status.at("pending"), 10);
+  EXPECT_EQ(status.at("running_points")[0].at("id"), "p0001");
+  EXPECT_EQ(status.at("running_points")[1].at("id"), "p0002");
+  EXPECT_EQ(status.at("running_points")[0].at("attempt"), 1);
+  EXPECT_EQ(status.at("running_points")[0].at("progress").at("steps"), 10);
+
+  const auto text = fsidoe({"status", "--db", db_.string()});
+  EXPECT_EQ(text.out,
+            "t (active): 0/12 done, 2 running, 10 pending, 0 failed, 0 timeout, 0 cancelled\n"
+            "  p0001 attempt 1: step 10/10\n"
+            "  p0002 attempt 1: step 10/10\n");
+  release();
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+}
+
 }  // namespace
 }  // namespace fsidoe::it
