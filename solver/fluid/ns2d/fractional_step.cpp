@@ -2,17 +2,16 @@
 
 #include <stdexcept>
 
-#include "fluid/ns2d/operators/operators.hpp"
-
 namespace fsidoe::ns2d {
 
-FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, double dt)
+FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, double dt,
+                               ConvectionScheme convection)
     : grid_(grid), viscosity_(viscosity), dt_(dt) {
   if (!(viscosity > 0) || !(dt > 0)) throw std::invalid_argument("ns2d: viscosity and dt must be positive");
   gradient_ = create_gradient(grid);
   divergence_ = create_divergence(grid);
   laplacian_ = create_laplacian(grid, wall_terms_);
-  convection_ = create_convection(grid);
+  convection_ = create_convection(grid, convection);
 
   NS2D_CHECK(MatMatMult(divergence_, gradient_, MAT_INITIAL_MATRIX, PETSC_DEFAULT, poisson_.out()));
   NS2D_CHECK(MatSetOptionsPrefix(poisson_, "ns2d_P_"));

@@ -9,8 +9,9 @@ StaggeredGrid::StaggeredGrid(MPI_Comm comm, const GridSpec& spec) : spec_(spec) 
     throw std::invalid_argument("ns2d grid: at least 3 x 3 cells and positive lengths");
   const DMBoundaryType bx = spec.periodic_x ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
   const DMBoundaryType by = spec.periodic_y ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
-  // Box stencil: the convective flux of u through a cell corner needs the diagonal neighbour's v.
-  NS2D_CHECK(DMDACreate2d(comm, bx, by, DMDA_STENCIL_BOX, spec.nx, spec.ny, PETSC_DECIDE, PETSC_DECIDE, 2, 1,
+  // Box stencil: the convective flux of u through a cell corner needs the diagonal neighbour's v. Two
+  // ghost layers: the upwind-biased convection reaches two faces upstream.
+  NS2D_CHECK(DMDACreate2d(comm, bx, by, DMDA_STENCIL_BOX, spec.nx, spec.ny, PETSC_DECIDE, PETSC_DECIDE, 2, 2,
                           nullptr, nullptr, velocity_.out()));
   NS2D_CHECK(DMSetUp(velocity_));
   NS2D_CHECK(DMDASetFieldName(velocity_, 0, "u"));
@@ -53,23 +54,36 @@ void StaggeredGrid::velocity_to_local(Vec global, Vec local) const {
   NS2D_CHECK(DMDAVecGetArrayDOF(velocity_, local, &w));
   const WallVelocities& walls = spec_.walls;
   // The x walls first over the whole ghosted height, then the y walls over the whole ghosted width: the
-  // corner ghosts then hold finite values, though no stencil reads them.
+  // corner ghosts then hold finite values, though no stencil reads them. The second layer mirrors the
+  // second face inside: a reflection about the wall value, zero for the normal component.
   if (!spec_.periodic_x) {
     for (PetscInt j = g.gys; j < g.gys + g.gym; ++j) {
       if (g.xs == 0) {
         w[j][-1][0] = 0;
+        w[j][-2][0] = -w[j][0][0];
         w[j][-1][1] = 2 * walls.west_v - w[j][0][1];
+        w[j][-2][1] = 2 * walls.west_v - w[j][1][1];
       }
-      if (g.xs + g.xm == g.mx) w[j][g.mx][1] = 2 * walls.east_v - w[j][g.mx - 1][1];
+      if (g.xs + g.xm == g.mx) {
+        w[j][g.mx][0] = -w[j][g.mx - 2][0];
+        w[j][g.mx][1] = 2 * walls.east_v - w[j][g.mx - 1][1];
+        w[j][g.mx + 1][1] = 2 * walls.east_v - w[j][g.mx - 2][1];
+      }
     }
   }
   if (!spec_.periodic_y) {
     for (PetscInt i = g.gxs; i < g.gxs + g.gxm; ++i) {
       if (g.ys == 0) {
-        w[-1][i][0] = 2 * walls.south_u - w[0][i][0];
         w[-1][i][1] = 0;
+        w[-2][i][1] = -w[0][i][1];
+        w[-1][i][0] = 2 * walls.south_u - w[0][i][0];
+        w[-2][i][0] = 2 * walls.south_u - w[1][i][0];
       }
-      if (g.ys + g.ym == g.my) w[g.my][i][0] = 2 * walls.north_u - w[g.my - 1][i][0];
+      if (g.ys + g.ym == g.my) {
+        w[g.my][i][1] = -w[g.my - 2][i][1];
+        w[g.my][i][0] = 2 * walls.north_u - w[g.my - 1][i][0];
+        w[g.my + 1][i][0] = 2 * walls.north_u - w[g.my - 2][i][0];
+      }
     }
   }
   NS2D_CHECK(DMDAVecRestoreArrayDOF(velocity_, local, &w));

@@ -9,7 +9,8 @@
 // Each direction is periodic or closed by two no-slip walls. In a closed direction the faces on the east
 // (north) wall stay in the vectors with the wall's zero normal velocity ("pinned" faces, not unknowns),
 // the faces on the west (south) wall are the DMDA's ghost points, and a wall's tangential velocity enters
-// through the reflection u_ghost = 2 u_wall - u_inside of the ghost half a cell outside the wall.
+// through the reflection u_ghost = 2 u_wall - u_inside of the ghost half a cell outside the wall. The
+// velocity DMDA has two ghost layers, for the upwind-biased convection.
 #pragma once
 
 #include <mpi.h>

@@ -73,7 +73,8 @@ TEST(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
   s.nx = s.ny = n;
   s.walls.north_u = 1;
   const StaggeredGrid grid(PETSC_COMM_WORLD, s);
-  const double dt = 0.64 / n;  // CFL 0.64 under the lid
+  // CFL 0.4 under the lid: AB2 with second-order upwind convection blows up here at 0.64.
+  const double dt = 0.4 / n;
   FractionalStep solver(grid, 1.0 / 100, dt);
   // Multigrid: the default GMRES + Jacobi takes hundreds of iterations a step on this grid.
   PC pc = nullptr;

@@ -160,13 +160,15 @@ TEST(Ns2dOperators, LaplacianCarriesTheWallVelocities) {
   }
 }
 
-TEST(Ns2dOperators, ConvectionIsSecondOrderOnPeriodicAndWalledGrids) {
+class Ns2dConvection : public ::testing::TestWithParam<ConvectionScheme> {};
+
+TEST_P(Ns2dConvection, IsSecondOrderOnPeriodicAndWalledGrids) {
   std::vector<double> periodic, walled;
   for (int n : {16, 32, 64}) {
     {
       // Taylor-Green: (u . grad) u = (sin 2x, sin 2y) / 2.
       const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(n));
-      const OwnedMat N = create_convection(grid);
+      const OwnedMat N = create_convection(grid, GetParam());
       const auto f = [](int c, double x, double y) {
         return c == 0 ? std::sin(x) * std::cos(y) : -std::cos(x) * std::sin(y);
       };
@@ -175,21 +177,25 @@ TEST(Ns2dOperators, ConvectionIsSecondOrderOnPeriodicAndWalledGrids) {
           grid, nu, [](int c, double x, double y) { return 0.5 * std::sin(2 * (c == 0 ? x : y)); }));
     }
     {
-      // u = v = s = sin(pi x) sin(pi y), zero on the walls: div(u u) = 2 s (s_x + s_y) for both.
+      // u = s, v = 2 s with s = sin(pi x) sin(pi y), zero on the walls: div(u u) = (1, 2) 2 s (s_x + 2 s_y).
       const StaggeredGrid grid(PETSC_COMM_WORLD, unit_cavity(n));
-      const OwnedMat N = create_convection(grid);
+      const OwnedMat N = create_convection(grid, GetParam());
       const auto s = [](double x, double y) { return std::sin(kPi * x) * std::sin(kPi * y); };
-      const OwnedVec nu = apply(N, velocity_vector(grid, [&](int, double x, double y) { return s(x, y); }),
-                                grid.velocity_dm());
-      walled.push_back(max_error(grid, nu, [&](int, double x, double y) {
-        return 2 * s(x, y) * kPi *
-               (std::cos(kPi * x) * std::sin(kPi * y) + std::sin(kPi * x) * std::cos(kPi * y));
+      const OwnedVec nu =
+          apply(N, velocity_vector(grid, [&](int c, double x, double y) { return (c + 1) * s(x, y); }),
+                grid.velocity_dm());
+      walled.push_back(max_error(grid, nu, [&](int c, double x, double y) {
+        return (c + 1) * 2 * s(x, y) * kPi *
+               (std::cos(kPi * x) * std::sin(kPi * y) + 2 * std::sin(kPi * x) * std::cos(kPi * y));
       }));
     }
   }
   expect_order(periodic, 1.9, "convection, periodic");
   expect_order(walled, 1.9, "convection, walls");
 }
+
+INSTANTIATE_TEST_SUITE_P(Schemes, Ns2dConvection,
+                         ::testing::Values(ConvectionScheme::central, ConvectionScheme::second_order_upwind));
 
 // Every operator on PETSC_COMM_WORLD (two ranks) against the same operator on a one-rank copy.
 TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
@@ -204,7 +210,8 @@ TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
     const OwnedMat Ls = create_laplacian(split, walls_s), Lw = create_laplacian(whole, walls_w);
     const OwnedMat Gs = create_gradient(split), Gw = create_gradient(whole);
     const OwnedMat Ds = create_divergence(split), Dw = create_divergence(whole);
-    const OwnedMat Ns = create_convection(split), Nw = create_convection(whole);
+    const OwnedMat Ns = create_convection(split, ConvectionScheme::second_order_upwind),
+                   Nw = create_convection(whole, ConvectionScheme::second_order_upwind);
     using testing::max_difference;
     const double scale = 1 / (split.hx() * split.hx());
     EXPECT_LE(max_difference(split, apply(Ls, us, split.velocity_dm()), whole,

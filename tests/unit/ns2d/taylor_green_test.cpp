@@ -55,14 +55,16 @@ void start_taylor_green(const StaggeredGrid& grid, FractionalStep& solver, doubl
   NS2D_CHECK(VecCopy(testing::pressure_vector(grid, pressure_at(-0.5 * dt)), solver.pressure()));
 }
 
-TEST(Ns2dTaylorGreen, VelocityIsSecondOrderInSpaceAndTime) {
+class Ns2dTaylorGreenConvergence : public ::testing::TestWithParam<ConvectionScheme> {};
+
+TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
   const double end = 1.0;
   std::vector<double> errors;
   for (int n : {16, 32, 64}) {
     const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(n));
     const int steps = n / 2;  // dt = 2/n, about h/3: the time error shrinks with the space error
     const double dt = end / steps;
-    FractionalStep solver(grid, kViscosity, dt);
+    FractionalStep solver(grid, kViscosity, dt, GetParam());
     start_taylor_green(grid, solver, dt);
     for (int k = 0; k < steps; ++k) solver.step();
     errors.push_back(max_error(grid, solver.velocity(), velocity_at(solver.time())));
@@ -75,8 +77,11 @@ TEST(Ns2dTaylorGreen, VelocityIsSecondOrderInSpaceAndTime) {
     PetscPrintf(PETSC_COMM_WORLD, "order %.2f\n", order);
     EXPECT_GE(order, 1.9);
   }
-  EXPECT_LE(errors.back(), 2e-3);
+  EXPECT_LE(errors.back(), 2e-4);
 }
+
+INSTANTIATE_TEST_SUITE_P(Schemes, Ns2dTaylorGreenConvergence,
+                         ::testing::Values(ConvectionScheme::central, ConvectionScheme::second_order_upwind));
 
 // u^(n+1) = u* - dt G phi, so D u^(n+1) = -dt (D G phi - D u*/dt): the Poisson residual times dt.
 TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {

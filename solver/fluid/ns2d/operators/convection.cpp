@@ -1,7 +1,10 @@
-// Convection div(u u) on the staggered grid in conservative form, with central interpolation of the
-// transported velocity to the faces of each momentum cell (Harlow & Welch 1965; the second-order,
-// energy-conserving choice of Morinishi, Lund, Vasilyev & Moin 1998 on a uniform grid). Nonlinear, so a
-// shell matrix: MatMult(N, u, y) gives y = N(u). Wall ghosts come from StaggeredGrid::velocity_to_local.
+// Convection div(u u) on the staggered grid in conservative form (Harlow & Welch 1965). Through each face
+// of a momentum cell the advecting velocity is the average of the two nearest faces of its own
+// component; the transported velocity is either that average too (the second-order, energy-conserving
+// central scheme of Morinishi, Lund, Vasilyev & Moin 1998) or the second-order upwind extrapolation
+// 3/2 q_up - 1/2 q_upup (Warming & Beam 1976; as in the staggered codes of Kim & Moin 1985's successors).
+// Nonlinear, so a shell matrix: MatMult(N, u, y) gives y = N(u). Wall ghosts, two layers, come from
+// StaggeredGrid::velocity_to_local.
 #include "fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
@@ -9,8 +12,15 @@ namespace {
 
 struct Convection {
   const StaggeredGrid* grid = nullptr;
+  ConvectionScheme scheme = ConvectionScheme::central;
   OwnedVec local;  // ghosted copy of the velocity being convected
 };
+
+// The transported value on the face between q_l and q_r (q_ll, q_rr one further out), advected at a.
+double transported(ConvectionScheme scheme, double a, double q_ll, double q_l, double q_r, double q_rr) {
+  if (scheme == ConvectionScheme::central) return 0.5 * (q_l + q_r);
+  return a > 0 ? 1.5 * q_l - 0.5 * q_ll : 1.5 * q_r - 0.5 * q_rr;
+}
 
 PetscErrorCode destroy_convection(void* context) {
   delete static_cast<Convection*>(context);
@@ -28,29 +38,44 @@ void apply(const Convection& n, Vec velocity, Vec result) {
   NS2D_CHECK(DMDAVecGetArrayDOFRead(dm, n.local, &w));
   NS2D_CHECK(DMDAVecGetArrayDOF(dm, result, &y));
   const double hx = grid.hx(), hy = grid.hy();
+  const ConvectionScheme s = n.scheme;
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
-      // x momentum on u(i, j): u u through the cell centres east and west, u v through the corners
-      // north and south.
+      // x momentum on u(i, j): fluxes through the cell centres east and west (advected by u), the cell
+      // corners north and south (advected by v).
       if (grid.is_pinned(0, i, j)) {
         y[j][i][0] = 0;
       } else {
         const double ue = 0.5 * (w[j][i][0] + w[j][i + 1][0]), uw = 0.5 * (w[j][i - 1][0] + w[j][i][0]);
-        const double un = 0.5 * (w[j][i][0] + w[j + 1][i][0]), vn = 0.5 * (w[j][i][1] + w[j][i + 1][1]);
-        const double us = 0.5 * (w[j - 1][i][0] + w[j][i][0]),
+        const double vn = 0.5 * (w[j][i][1] + w[j][i + 1][1]),
                      vs = 0.5 * (w[j - 1][i][1] + w[j - 1][i + 1][1]);
-        y[j][i][0] = (ue * ue - uw * uw) / hx + (un * vn - us * vs) / hy;
+        const double east =
+            ue * transported(s, ue, w[j][i - 1][0], w[j][i][0], w[j][i + 1][0], w[j][i + 2][0]);
+        const double west =
+            uw * transported(s, uw, w[j][i - 2][0], w[j][i - 1][0], w[j][i][0], w[j][i + 1][0]);
+        const double north =
+            vn * transported(s, vn, w[j - 1][i][0], w[j][i][0], w[j + 1][i][0], w[j + 2][i][0]);
+        const double south =
+            vs * transported(s, vs, w[j - 2][i][0], w[j - 1][i][0], w[j][i][0], w[j + 1][i][0]);
+        y[j][i][0] = (east - west) / hx + (north - south) / hy;
       }
-      // y momentum on v(i, j): u v through the corners east and west, v v through the cell centres
-      // north and south.
+      // y momentum on v(i, j): fluxes through the cell corners east and west (advected by u), the cell
+      // centres north and south (advected by v).
       if (grid.is_pinned(1, i, j)) {
         y[j][i][1] = 0;
       } else {
-        const double ue = 0.5 * (w[j][i][0] + w[j + 1][i][0]), ve = 0.5 * (w[j][i][1] + w[j][i + 1][1]);
-        const double uw = 0.5 * (w[j][i - 1][0] + w[j + 1][i - 1][0]),
-                     vw = 0.5 * (w[j][i - 1][1] + w[j][i][1]);
+        const double ue = 0.5 * (w[j][i][0] + w[j + 1][i][0]),
+                     uw = 0.5 * (w[j][i - 1][0] + w[j + 1][i - 1][0]);
         const double vn = 0.5 * (w[j][i][1] + w[j + 1][i][1]), vs = 0.5 * (w[j - 1][i][1] + w[j][i][1]);
-        y[j][i][1] = (ue * ve - uw * vw) / hx + (vn * vn - vs * vs) / hy;
+        const double east =
+            ue * transported(s, ue, w[j][i - 1][1], w[j][i][1], w[j][i + 1][1], w[j][i + 2][1]);
+        const double west =
+            uw * transported(s, uw, w[j][i - 2][1], w[j][i - 1][1], w[j][i][1], w[j][i + 1][1]);
+        const double north =
+            vn * transported(s, vn, w[j - 1][i][1], w[j][i][1], w[j + 1][i][1], w[j + 2][i][1]);
+        const double south =
+            vs * transported(s, vs, w[j - 2][i][1], w[j - 1][i][1], w[j][i][1], w[j + 1][i][1]);
+        y[j][i][1] = (east - west) / hx + (north - south) / hy;
       }
     }
   }
@@ -72,8 +97,8 @@ PetscErrorCode mult_convection(Mat N, Vec velocity, Vec result) {
 
 }  // namespace
 
-OwnedMat create_convection(const StaggeredGrid& grid) {
-  auto* context = new Convection{&grid, {}};
+OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme) {
+  auto* context = new Convection{&grid, scheme, {}};
   OwnedMat N;
   PetscInt local_size = 0, size = 0;
   {

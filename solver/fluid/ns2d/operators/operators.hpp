@@ -21,9 +21,14 @@ OwnedMat create_divergence(const StaggeredGrid& grid);
 // (a velocity vector created here), so that the viscous term is L u + wall_terms. Prefix ns2d_L_.
 OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms);
 
-// Convection N(u) = div(u u) in conservative form, central (second order) face interpolation: a shell
-// matrix whose MatMult(N, u, y) evaluates the nonlinear N(u) into y; the grid must outlive it.
-// Prefix ns2d_N_ (-ns2d_N_mat_view shows the shell's type).
-OwnedMat create_convection(const StaggeredGrid& grid);
+// How convection interpolates the transported velocity to the faces of a momentum cell: the average of
+// the two neighbours (second order, no numerical dissipation), or second-order upwind, the linear
+// extrapolation 3/2 q_up - 1/2 q_upup from upstream (second order, dissipation of order h^3 that keeps
+// the cell Reynolds number free of wiggles).
+enum class ConvectionScheme { central, second_order_upwind };
+
+// Convection N(u) = div(u u) in conservative form: a shell matrix whose MatMult(N, u, y) evaluates the
+// nonlinear N(u) into y; the grid must outlive it. Prefix ns2d_N_ (-ns2d_N_mat_view shows the shell).
+OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme);
 
 }  // namespace fsidoe::ns2d
