@@ -24,10 +24,22 @@ namespace {
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-void reply(httplib::Response& response, int status, const json& body) {
+// Sends a body through a provider of known length, which httplib never compresses: its brotli runs at
+// quality 11 whenever a browser offers "br" (9 s for Plotly's 4.8 MB, 30 ms for 10 kB of JSON), a poor
+// trade on loopback.
+void send(httplib::Response& response, int status, std::string content, const std::string& type) {
   response.status = status;
+  if (content.empty()) return response.set_content("", type.c_str());
+  auto body = std::make_shared<std::string>(std::move(content));
+  response.set_content_provider(body->size(), type.c_str(),
+                                [body](size_t offset, size_t length, httplib::DataSink& sink) {
+                                  return sink.write(body->data() + offset, length);
+                                });
+}
+
+void reply(httplib::Response& response, int status, const json& body) {
   // Messages quote what the client sent, which need not be UTF-8: replace such bytes, never throw.
-  response.set_content(body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
+  send(response, status, body.dump(-1, ' ', false, json::error_handler_t::replace), "application/json");
 }
 
 void serve_file(const std::string& root, const std::string& relative, const httplib::Request& request,
@@ -37,7 +49,7 @@ void serve_file(const std::string& root, const std::string& relative, const http
   std::ifstream in(*file, std::ios::binary);
   std::ostringstream content;
   content << in.rdbuf();
-  response.set_content(content.str(), content_type(*file).c_str());
+  send(response, 200, content.str(), content_type(*file));
 }
 
 }  // namespace
@@ -207,7 +219,7 @@ void Server::Impl::routes() {
            }));
   // What httplib refuses by itself (unknown route or method, 413, malformed requests) is JSON too.
   http.set_error_handler([](const httplib::Request& request, httplib::Response& response) {
-    if (!response.body.empty()) return;
+    if (response.has_header("Content-Type")) return;  // a handler's own reply
     std::string message = "HTTP status " + std::to_string(response.status);
     if (response.status == 400) message = "malformed request";
     if (response.status == 404) message = "no such endpoint: " + request.method + " " + request.path;

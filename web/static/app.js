@@ -4,12 +4,25 @@
 'use strict';
 
 const STATE_COLOURS = {
-  pending: '#9e9e9e', running: '#1565c0', done: '#2e7d32',
-  failed: '#c62828', timeout: '#ef6c00', cancelled: '#5d4037',
+  pending: '#9e9e9e',
+  running: '#1565c0',
+  done: '#2e7d32',
+  failed: '#c62828',
+  timeout: '#ef6c00',
+  cancelled: '#5d4037',
 };
-const ROLE_SYMBOLS = { train: 'circle', test: 'diamond', infill: 'square' };
+const ROLE_SYMBOLS = {
+  train: 'circle',
+  test: 'diamond',
+  infill: 'square'
+};
 
-const view = { campaign: null, spec: null, point: null, events: null, refreshTimer: null };
+const view = {
+  campaign: null,
+  spec: null,
+  point: null,
+  refreshTimer: null
+};
 
 async function getJson(path) {
   const response = await fetch(path);
@@ -37,7 +50,7 @@ function duration(seconds) {
 }
 
 async function loadCampaigns() {
-  const { campaigns } = await getJson('/api/campaigns');
+  const {campaigns} = await getJson('/api/campaigns');
   const list = document.getElementById('campaigns');
   list.replaceChildren();
   for (const c of campaigns) {
@@ -45,7 +58,9 @@ async function loadCampaigns() {
     item.dataset.name = c.name;
     item.append(element('small', `${c.counts.done}/${c.counts.total} done · ${c.state}`));
     if (c.name === view.campaign) item.classList.add('selected');
-    item.addEventListener('click', () => { location.hash = encodeURIComponent(c.name); });
+    item.addEventListener('click', () => {
+      location.hash = encodeURIComponent(c.name);
+    });
     list.append(item);
   }
   return campaigns;
@@ -56,14 +71,13 @@ async function selectCampaign(name) {
   view.point = null;
   document.getElementById('point').hidden = true;
   const campaign = await getJson(`/api/campaigns/${encodeURIComponent(name)}`);
+  if (name !== view.campaign) return;
   view.spec = campaign.spec;
   document.getElementById('campaign').hidden = false;
   document.getElementById('campaign-name').textContent = name;
   showProgress(campaign);
   await loadPoints();
   await loadCampaigns();
-  // Subscribe after the snapshot: events after its last_event are exactly what it does not show.
-  subscribe(campaign.last_event);
 }
 
 function showProgress(campaign) {
@@ -73,17 +87,17 @@ function showProgress(campaign) {
   bar.style.width = `${c.total ? (100 * finished) / c.total : 0}%`;
   const text = document.getElementById('progress-text');
   text.textContent = `${c.done} of ${c.total} points done` +
-    (c.pending + c.running > 0 ? ` · ETA ${duration(campaign.eta_s)}` : ' · complete');
+      (c.pending + c.running > 0 ? ` · ETA ${duration(campaign.eta_s)}` : ' · complete');
   text.dataset.done = c.done;
   text.dataset.total = c.total;
   text.dataset.finished = finished;
   document.getElementById('counts').textContent =
-    ['pending', 'running', 'done', 'failed', 'timeout', 'cancelled'].map((s) => `${s} ${c[s]}`).join(' · ');
+      ['pending', 'running', 'done', 'failed', 'timeout', 'cancelled'].map((s) => `${s} ${c[s]}`).join(' · ');
 }
 
 async function loadPoints() {
   const name = view.campaign;
-  const { points } = await getJson(`/api/campaigns/${encodeURIComponent(name)}/points`);
+  const {points} = await getJson(`/api/campaigns/${encodeURIComponent(name)}/points`);
   if (name !== view.campaign) return;
   showTable(points);
   showDesign(points);
@@ -93,7 +107,8 @@ function showTable(points) {
   const objectives = view.spec.objectives;
   const head = document.querySelector('#points thead');
   const row = element('tr');
-  for (const title of ['point', 'role', 'state', 'attempts', 'wall s', 'step', ...objectives, 'γ_FSI', 'γ_thrust'])
+  for (const title
+           of ['point', 'role', 'state', 'attempts', 'wall s', 'step', ...objectives, 'γ_FSI', 'γ_thrust'])
     row.append(element('th', title));
   head.replaceChildren(row);
   const body = document.querySelector('#points tbody');
@@ -104,9 +119,13 @@ function showTable(points) {
     tr.dataset.state = p.state;
     if (p.id === view.point) tr.classList.add('selected');
     const step = p.progress && p.progress.step !== undefined ? `${p.progress.step}/${p.progress.steps}` : '';
-    const cells = [p.id, p.role, p.state, p.attempts, number(p.wall_s, 3), step,
-      ...objectives.map((o) => number(p.objectives[o])), number(p.nondim.gamma_fsi, 3), number(p.nondim.gamma_thrust, 3)];
-    cells.forEach((value, i) => tr.append(element('td', String(value), i === 2 ? `state-${p.state}` : undefined)));
+    const cells = [
+      p.id, p.role, p.state, p.attempts, number(p.wall_s, 3), step,
+      ...objectives.map((o) => number(p.objectives[o])), number(p.nondim.gamma_fsi, 3),
+      number(p.nondim.gamma_thrust, 3)
+    ];
+    cells.forEach(
+        (value, i) => tr.append(element('td', String(value), i === 2 ? `state-${p.state}` : undefined)));
     tr.addEventListener('click', () => selectPoint(p.id));
     body.append(tr);
   }
@@ -118,21 +137,35 @@ function showDesign(points) {
   const variables = view.spec.variables;
   if (variables.length < 2) return;
   const [vx, vy] = variables;
-  const traces = Object.keys(ROLE_SYMBOLS).map((role) => {
-    const mine = points.filter((p) => p.role === role);
-    return {
-      name: role, type: 'scatter', mode: 'markers',
-      x: mine.map((p) => p.physical[vx.name]), y: mine.map((p) => p.physical[vy.name]),
-      text: mine.map((p) => `${p.id} (${p.state})`),
-      marker: { symbol: ROLE_SYMBOLS[role], size: 11, color: mine.map((p) => STATE_COLOURS[p.state]),
-        line: { width: 1, color: '#333' } },
-    };
-  }).filter((t) => t.x.length > 0);
-  const axis = (v) => ({ title: { text: v.name }, type: v.scale === 'log' ? 'log' : 'linear' });
-  Plotly.react('design-plot', traces, {
-    title: { text: 'design (colour: state)' }, xaxis: axis(vx), yaxis: axis(vy),
-    margin: { t: 40, r: 10 }, legend: { orientation: 'h' },
-  }, { displaylogo: false, responsive: true });
+  const traces = Object.keys(ROLE_SYMBOLS)
+                     .map((role) => {
+                       const mine = points.filter((p) => p.role === role);
+                       return {
+                         name: role,
+                         type: 'scatter',
+                         mode: 'markers',
+                         x: mine.map((p) => p.physical[vx.name]),
+                         y: mine.map((p) => p.physical[vy.name]),
+                         text: mine.map((p) => `${p.id} (${p.state})`),
+                         marker: {
+                           symbol: ROLE_SYMBOLS[role],
+                           size: 11,
+                           color: mine.map((p) => STATE_COLOURS[p.state]),
+                           line: {width: 1, color: '#333'}
+                         },
+                       };
+                     })
+                     .filter((t) => t.x.length > 0);
+  const axis = (v) => ({title: {text: v.name}, type: v.scale === 'log' ? 'log' : 'linear'});
+  Plotly.react(
+      'design-plot', traces, {
+        title: {text: 'design (colour: state)'},
+        xaxis: axis(vx),
+        yaxis: axis(vy),
+        margin: {t: 40, r: 10},
+        legend: {orientation: 'h'},
+      },
+      {displaylogo: false, responsive: true});
 }
 
 async function selectPoint(id) {
@@ -148,12 +181,16 @@ async function selectPoint(id) {
   attempts.replaceChildren();
   for (const a of point.attempts) {
     const tr = element('tr');
-    for (const value of [a.number, a.outcome, a.exit_code ?? '', a.host, new Date(a.started_at * 1000).toLocaleTimeString(), a.message])
+    for (const value
+             of [a.number, a.outcome, a.exit_code ?? '', a.host,
+                 new Date(a.started_at * 1000).toLocaleTimeString(), a.message])
       tr.append(element('td', String(value)));
     attempts.append(tr);
   }
   const last = point.attempts[point.attempts.length - 1];
-  document.getElementById('stderr').textContent = last ? last.stderr_tail : '';
+  const stderr = document.getElementById('stderr');
+  stderr.textContent = last ? last.stderr_tail : '';
+  stderr.hidden = !stderr.textContent;
   if (!point.result || !point.result.history) {
     Plotly.purge('history-plot');
     return;
@@ -161,17 +198,23 @@ async function selectPoint(id) {
   const history = await getJson(`${base}/history`);
   if (id !== view.point) return;
   const t = history.columns.t;
-  const series = [['C_T', 'y'], ['tip_deflection', 'y2'], ['n_fsi', 'y3']]
-    .filter(([name]) => history.columns[name])
-    .map(([name, axis]) => ({ name, x: t, y: history.columns[name], yaxis: axis, type: 'scatter', mode: 'lines' }));
-  Plotly.react('history-plot', series, {
-    title: { text: `${id}: C_T(t), tip deflection, sub-iterations` },
-    xaxis: { title: { text: 't' }, domain: [0, 0.85] },
-    yaxis: { title: { text: 'C_T' } },
-    yaxis2: { title: { text: 'tip' }, overlaying: 'y', side: 'right' },
-    yaxis3: { title: { text: 'n_fsi' }, overlaying: 'y', side: 'right', position: 0.95, anchor: 'free' },
-    margin: { t: 40 }, legend: { orientation: 'h' },
-  }, { displaylogo: false, responsive: true });
+  // Three stacked panels over one time axis: C_T, the tip's deflection, the coupling's sub-iterations.
+  const panels = [
+    ['C_T', 'y', [0.7, 1]], ['tip_deflection', 'y2', [0.37, 0.63]], ['n_fsi', 'y3', [0, 0.3]]
+  ].filter(([name]) => history.columns[name]);
+  const layout = {
+    title: {text: `${id}: C_T(t), tip deflection, sub-iterations per step`},
+    xaxis: {title: {text: 't'}, anchor: 'y3'},
+    margin: {t: 40},
+    showlegend: false,
+  };
+  panels.forEach(([name, axis, domain]) => {
+    layout[axis === 'y' ? 'yaxis' : `yaxis${axis.slice(1)}`] = {title: {text: name}, domain, anchor: 'x'};
+  });
+  const series = panels.map(
+      ([name, axis]) =>
+          ({name, x: t, y: history.columns[name], yaxis: axis, type: 'scatter', mode: 'lines'}));
+  Plotly.react('history-plot', series, layout, {displaylogo: false, responsive: true});
 }
 
 // Many events arrive in bursts (progress lines, state changes): one refresh per burst.
@@ -189,18 +232,52 @@ function scheduleRefresh() {
   }, 250);
 }
 
-function subscribe(after) {
-  if (view.events) view.events.close();
+// The campaign named in the URL's fragment, else the first one (named there without a hashchange).
+async function showInitialCampaign() {
+  const campaigns = await loadCampaigns();
+  let name = decodeURIComponent(location.hash.slice(1));
+  if (!name && campaigns.length > 0) {
+    name = campaigns[0].name;
+    history.replaceState(null, '', `#${encodeURIComponent(name)}`);
+  }
+  if (name) await selectCampaign(name);
+}
+
+// One look at a time: events arrive in bursts while no campaign is shown yet.
+let initialLook = null;
+function showInitialCampaignOnce() {
+  if (!initialLook)
+    initialLook = showInitialCampaign().finally(() => {
+      initialLook = null;
+    });
+  return initialLook;
+}
+
+// Subscribes first and reads the snapshot once the stream is open: whatever changes after the snapshot
+// arrives as an event, and an event the snapshot already shows only causes a refresh.
+function subscribe() {
   const connection = document.getElementById('connection');
   // The browser reconnects by itself and resumes with Last-Event-ID when the server ends a stream.
-  const events = new EventSource(`/api/events?after=${after}`);
-  view.events = events;
-  events.onopen = () => { connection.textContent = 'live'; connection.dataset.state = 'live'; };
-  events.onerror = () => { connection.textContent = 'reconnecting'; connection.dataset.state = 'connecting'; };
+  const events = new EventSource('/api/events');
+  let opened = false;
+  events.onopen = () => {
+    connection.textContent = 'live';
+    connection.dataset.state = 'live';
+    if (!opened) showInitialCampaignOnce().catch(console.error);
+    opened = true;
+  };
+  events.onerror = () => {
+    connection.textContent = 'reconnecting';
+    connection.dataset.state = 'connecting';
+  };
   const onEvent = (message) => {
     const event = JSON.parse(message.data);
-    if (event.campaign === view.campaign) scheduleRefresh();
-    else loadCampaigns().catch(console.error);
+    if (view.campaign === null)
+      showInitialCampaignOnce().catch(console.error);
+    else if (event.campaign === view.campaign)
+      scheduleRefresh();
+    else
+      loadCampaigns().catch(console.error);
     if (event.kind === 'point_state' && event.point === view.point && event.state === 'done')
       selectPoint(view.point).catch(console.error);
   };
@@ -213,14 +290,4 @@ window.addEventListener('hashchange', () => {
   if (name) selectCampaign(name).catch(console.error);
 });
 
-// The campaign named in the URL's fragment, else the first one (named there without a hashchange).
-loadCampaigns()
-  .then((campaigns) => {
-    let name = decodeURIComponent(location.hash.slice(1));
-    if (!name && campaigns.length > 0) {
-      name = campaigns[0].name;
-      history.replaceState(null, '', `#${encodeURIComponent(name)}`);
-    }
-    return name ? selectCampaign(name) : undefined;
-  })
-  .catch(console.error);
+subscribe();
