@@ -228,8 +228,10 @@ TEST_F(Cli, StatusDuringARunShowsTheRunningPointsWithTheirProgress) {
   const bool shown = eventually(
       [&] {
         const auto st = fsidoe({"status", "--db", db_.string(), "--json"});
-        if (st.code != 0) return false;
-        status = json::parse(st.out).at("campaigns").at(0);
+        if (st.code != 0) return false;  // no store yet
+        const auto campaigns = json::parse(st.out).at("campaigns");
+        if (campaigns.empty()) return false;  // not registered yet
+        status = campaigns[0];
         const auto& running = status.at("running_points");
         return running.size() == 2 && running[0].at("progress").value("step", 0) == 10 &&
                running[1].at("progress").value("step", 0) == 10;

@@ -228,28 +228,22 @@ TEST_F(Faults, ARetryDuringARunIsPickedUpByTheRunningFsidoe) {
   expect_results_match_parameters();
 }
 
-// With ranks > 1 the command starts with "mpirun", which the supervisor execs as a path, without a PATH
-// search. (These tests pass with mpirun made reachable that way: a link in fsidoe's working directory.)
-constexpr const char* kMpirunNotOnPath =
-    "multi-rank points exec \"mpirun\" without a PATH search (local_executor.cpp, supervise(): execve), so "
-    "every attempt ends \"fsidoe: cannot execute the solver\", exit 127";
-
 TEST_F(Faults, MultiRankPointsRunUnderMpirunAndTakeAllTheirSlots) {
-  FSIDOE_IT_SKIP_KNOWN_BUG(kMpirunNotOnPath);
-  // Two ranks per point against two slots: one point at a time, each under mpirun. mpirun passes SIGTERM
-  // on to the ranks only after about a second, hence a grace period longer than that.
+  // Two ranks per point against two slots: one point at a time, each under mpirun. The grace period
+  // leaves mpirun the second or so it takes to end the job after rank 0 has stopped.
   write_campaign(
-      campaign({{"solver", {{"ranks", 2}, {"timeout_s", 2.5}}}, {"executor", {{"kill_grace_s", 4}}}}));
+      campaign({{"solver", {{"ranks", 2}, {"timeout_s", 2.5}}}, {"executor", {{"kill_grace_s", 3}}}}));
   write_plan({{"default", {{"do", "succeed"}}}, {"p0002", {{{"do", "hang"}}, {{"do", "succeed"}}}}});
   const auto o = run(120);
   EXPECT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), "12");
   // The hang is stopped through mpirun (SIGTERM reaches rank 0, which checkpoints) and retried.
   const auto p0002 = query(
-      "SELECT a.outcome, a.message, a.stderr_tail FROM attempts a JOIN points p ON p.id = a.point_id "
-      "WHERE p.label = 'p0002' ORDER BY a.number");
+      "SELECT a.outcome, a.message, a.stderr_tail, COALESCE(a.exit_code, 'NULL') FROM attempts a "
+      "JOIN points p ON p.id = a.point_id WHERE p.label = 'p0002' ORDER BY a.number");
   ASSERT_EQ(p0002.size(), 2u);
   EXPECT_EQ(p0002[0][0], "timeout");
+  EXPECT_EQ(p0002[0][3], "4");  // the ranks got the SIGTERM (mpirun's own SIGTERM handling ends with 1)
   EXPECT_EQ(p0002[0][1], "exceeded timeout_s = 2.5 s");
   EXPECT_NE(p0002[0][2].find("SIGTERM, checkpoint written"), std::string::npos) << p0002[0][2];
   EXPECT_EQ(p0002[1][0], "done");
@@ -265,12 +259,7 @@ TEST_F(Faults, MultiRankPointsRunUnderMpirunAndTakeAllTheirSlots) {
 }
 
 TEST_F(Faults, AMultiRankSolverKilledAfterTheGracePeriodLeavesNoRankBehind) {
-  FSIDOE_IT_SKIP_KNOWN_BUG(kMpirunNotOnPath);
-  // mpirun puts each rank in its own process group, so SIGKILL to the supervisor's group misses them when
-  // it comes before mpirun's own clean-up (about 1 s after its SIGTERM).
-  FSIDOE_IT_SKIP_KNOWN_BUG(
-      "LocalExecutor::kill signals the supervisor's process group only; mpirun's ranks have their own "
-      "groups and survive (local_executor.cpp, kill)");
+  // mpirun puts each rank in its own process group: SIGKILL must reach them all the same.
   write_campaign(campaign(
       {{"solver", {{"ranks", 2}, {"timeout_s", 1}}}, {"executor", {{"kill_grace_s", 0.2}, {"retries", 0}}}}));
   write_plan({{"default", {{"do", "succeed"}}}, {"p0001", {{"do", "hang"}, {"ignore_sigterm", true}}}});

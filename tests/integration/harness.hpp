@@ -3,7 +3,6 @@
 #pragma once
 
 #include <gtest/gtest.h>
-#include <stdlib.h>
 #include <sys/types.h>
 
 #include <filesystem>
@@ -123,10 +122,5 @@ class EngineTest : public ::testing::Test {
 };
 
 std::string label(int index);  // 1 -> "p0001"
-
-// Tests of known engine bugs are skipped, saying which bug, unless FSIDOE_IT_KNOWN_BUGS is set (to check
-// a fix: then they run and fail until it lands).
-#define FSIDOE_IT_SKIP_KNOWN_BUG(why) \
-  if (!std::getenv("FSIDOE_IT_KNOWN_BUGS")) GTEST_SKIP() << "engine bug: " << why
 
 }  // namespace fsidoe::it
