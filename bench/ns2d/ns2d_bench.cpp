@@ -25,7 +25,7 @@ struct Timing {
 
 Timing run(const StaggeredGrid& grid, const char* pc, PetscInt warmup, PetscInt steps) {
   NS2D_CHECK(PetscOptionsSetValue(nullptr, "-ns2d_pc_type", pc));
-  FractionalStep solver(grid, 1.0 / 100, 0.5 * grid.hx());
+  FractionalStep solver(grid, 1.0 / 100, 0.4 * grid.hx());  // CFL 0.4 under the lid
   for (PetscInt k = 0; k < warmup; ++k) solver.step();
   const long iterations = solver.poisson_iterations_total();
   const double poisson = solver.poisson_seconds_total();

@@ -1,7 +1,7 @@
 // Time stepping of the incompressible Navier-Stokes equations on the staggered grid by the fractional-step
 // projection of Kim & Moin (1985, J. Comput. Phys. 59) in its incremental-pressure form (van Kan 1986,
 // SIAM J. Sci. Stat. Comput. 7): Adams-Bashforth 2 for convection (Euler on the first step; central or
-// second-order upwind, see operators.hpp),
+// QUICK, see operators.hpp),
 // Crank-Nicolson for diffusion, second order in time for the velocity.
 //
 //   (u* - u^n)/dt = -(3/2 N(u^n) - 1/2 N(u^(n-1))) + nu/2 (L u* + L u^n) + nu b_wall - G p^(n-1/2)
@@ -20,10 +20,10 @@ namespace fsidoe::ns2d {
 
 class FractionalStep {
  public:
-  // The grid must outlive the solver. Velocity and pressure start at zero. Second-order upwind
-  // convection by default, as the method asks for.
+  // The grid must outlive the solver. Velocity and pressure start at zero. Central convection by
+  // default: QUICK converges at order 1.5 only on the Taylor-Green vortex (see its test), not yet 2.
   FractionalStep(const StaggeredGrid& grid, double viscosity, double dt,
-                 ConvectionScheme convection = ConvectionScheme::second_order_upwind);
+                 ConvectionScheme convection = ConvectionScheme::central);
 
   // The state, to be set before the first step: the velocity must be divergence-free and zero on the
   // pinned wall faces; the pressure is the one at t = -dt/2 (any constant may be added).

@@ -195,7 +195,7 @@ TEST_P(Ns2dConvection, IsSecondOrderOnPeriodicAndWalledGrids) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, Ns2dConvection,
-                         ::testing::Values(ConvectionScheme::central, ConvectionScheme::second_order_upwind));
+                         ::testing::Values(ConvectionScheme::central, ConvectionScheme::quick));
 
 // Every operator on PETSC_COMM_WORLD (two ranks) against the same operator on a one-rank copy.
 TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
@@ -210,8 +210,8 @@ TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
     const OwnedMat Ls = create_laplacian(split, walls_s), Lw = create_laplacian(whole, walls_w);
     const OwnedMat Gs = create_gradient(split), Gw = create_gradient(whole);
     const OwnedMat Ds = create_divergence(split), Dw = create_divergence(whole);
-    const OwnedMat Ns = create_convection(split, ConvectionScheme::second_order_upwind),
-                   Nw = create_convection(whole, ConvectionScheme::second_order_upwind);
+    const OwnedMat Ns = create_convection(split, ConvectionScheme::quick),
+                   Nw = create_convection(whole, ConvectionScheme::quick);
     using testing::max_difference;
     const double scale = 1 / (split.hx() * split.hx());
     EXPECT_LE(max_difference(split, apply(Ls, us, split.velocity_dm()), whole,

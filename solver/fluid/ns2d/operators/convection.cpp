@@ -1,8 +1,7 @@
 // Convection div(u u) on the staggered grid in conservative form (Harlow & Welch 1965). Through each face
 // of a momentum cell the advecting velocity is the average of the two nearest faces of its own
 // component; the transported velocity is either that average too (the second-order, energy-conserving
-// central scheme of Morinishi, Lund, Vasilyev & Moin 1998) or the second-order upwind extrapolation
-// 3/2 q_up - 1/2 q_upup (Warming & Beam 1976; as in the staggered codes of Kim & Moin 1985's successors).
+// central scheme of Morinishi, Lund, Vasilyev & Moin 1998) or Leonard's (1979) upwind-biased QUICK.
 // Nonlinear, so a shell matrix: MatMult(N, u, y) gives y = N(u). Wall ghosts, two layers, come from
 // StaggeredGrid::velocity_to_local.
 #include "fluid/ns2d/operators/operators.hpp"
@@ -19,7 +18,7 @@ struct Convection {
 // The transported value on the face between q_l and q_r (q_ll, q_rr one further out), advected at a.
 double transported(ConvectionScheme scheme, double a, double q_ll, double q_l, double q_r, double q_rr) {
   if (scheme == ConvectionScheme::central) return 0.5 * (q_l + q_r);
-  return a > 0 ? 1.5 * q_l - 0.5 * q_ll : 1.5 * q_r - 0.5 * q_rr;
+  return a > 0 ? 0.75 * q_l + 0.375 * q_r - 0.125 * q_ll : 0.75 * q_r + 0.375 * q_l - 0.125 * q_rr;
 }
 
 PetscErrorCode destroy_convection(void* context) {

@@ -22,10 +22,12 @@ OwnedMat create_divergence(const StaggeredGrid& grid);
 OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms);
 
 // How convection interpolates the transported velocity to the faces of a momentum cell: the average of
-// the two neighbours (second order, no numerical dissipation), or second-order upwind, the linear
-// extrapolation 3/2 q_up - 1/2 q_upup from upstream (second order, dissipation of order h^3 that keeps
-// the cell Reynolds number free of wiggles).
-enum class ConvectionScheme { central, second_order_upwind };
+// the two neighbours (second order, no numerical dissipation), or QUICK, the upwind-biased quadratic
+// 3/4 q_up + 3/8 q_down - 1/8 q_upup of Leonard (1979, Comput. Methods Appl. Mech. Eng. 19), whose
+// fourth-derivative dissipation damps the grid-scale wiggles of central differences at high cell
+// Reynolds numbers. QUICK rather than the linear upwind 3/2 q_up - 1/2 q_upup: with Adams-Bashforth 2
+// the latter's grid-scale mode (eigenvalue -4 u/h) limits the CFL number to 1/4, QUICK's (-u/(2h)) does not.
+enum class ConvectionScheme { central, quick };
 
 // Convection N(u) = div(u u) in conservative form: a shell matrix whose MatMult(N, u, y) evaluates the
 // nonlinear N(u) into y; the grid must outlive it. Prefix ns2d_N_ (-ns2d_N_mat_view shows the shell).
