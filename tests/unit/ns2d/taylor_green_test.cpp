@@ -129,5 +129,41 @@ TEST(Ns2dTaylorGreen, OneAndTwoRanksGiveTheSameFlow) {
   EXPECT_LE(du, 1e-10);
 }
 
+// The pressure solver is chosen through the options database under the prefix ns2d_: BoomerAMG and GAMG
+// give the GMRES + Jacobi flow to the solve's tolerance, in far fewer iterations.
+TEST(Ns2dTaylorGreen, PressurePreconditionerFromTheOptionsDatabase) {
+  const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(32));
+  const double dt = 0.1;
+  const auto run = [&](const char* pc, OwnedVec& velocity) {
+    NS2D_CHECK(PetscOptionsSetValue(nullptr, "-ns2d_pc_type", pc));
+    NS2D_CHECK(PetscOptionsSetValue(nullptr, "-ns2d_ksp_rtol", "1e-12"));
+    FractionalStep solver(grid, kViscosity, dt);
+    NS2D_CHECK(PetscOptionsClearValue(nullptr, "-ns2d_pc_type"));
+    NS2D_CHECK(PetscOptionsClearValue(nullptr, "-ns2d_ksp_rtol"));
+    PC chosen = nullptr;
+    NS2D_CHECK(KSPGetPC(solver.poisson_solver(), &chosen));
+    PetscBool matches = PETSC_FALSE;
+    NS2D_CHECK(PetscObjectTypeCompare(reinterpret_cast<PetscObject>(chosen), pc, &matches));
+    EXPECT_TRUE(matches) << pc;
+    start_perturbed(grid, solver);
+    solver.step();
+    PetscPrintf(PETSC_COMM_WORLD, "first projection with -ns2d_pc_type %s: %d iterations\n", pc,
+                static_cast<int>(solver.poisson_iterations()));
+    NS2D_CHECK(VecDuplicate(solver.velocity(), velocity.out()));
+    NS2D_CHECK(VecCopy(solver.velocity(), velocity));
+    return solver.poisson_iterations();
+  };
+  OwnedVec jacobi, hypre, gamg;
+  const PetscInt jacobi_iterations = run(PCJACOBI, jacobi);
+  for (auto* multigrid : {&hypre, &gamg}) {
+    const PetscInt iterations = run(multigrid == &hypre ? PCHYPRE : PCGAMG, *multigrid);
+    EXPECT_LT(iterations, jacobi_iterations / 4);
+    NS2D_CHECK(VecAXPY(*multigrid, -1, jacobi));
+    PetscReal difference = 0;
+    NS2D_CHECK(VecNorm(*multigrid, NORM_INFINITY, &difference));
+    EXPECT_LE(difference, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace fsidoe::ns2d
