@@ -224,4 +224,61 @@ std::string sse_event(const store::EventRow& event, const std::string& campaign)
   return "id: " + std::to_string(event.id) + "\nevent: " + event.kind + "\ndata: " + data.dump() + "\n\n";
 }
 
+Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check) {
+  json document;
+  try {
+    document = json::parse(body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "the body is not JSON (at byte " + std::to_string(e.byte) + ")", "/");
+  }
+  campaign::Campaign c;
+  std::vector<doe::DesignPoint> design;
+  std::vector<campaign::Issue> issues;
+  try {
+    c = campaign::parse(document);
+    design = doe::build(c);
+    if (check) issues = check(c, design.front());
+  } catch (const campaign::ValidationError& e) {
+    issues = e.issues();
+  }
+  if (!issues.empty()) {
+    json all = json::array();
+    for (const auto& issue : issues)
+      all.push_back({{"error", issue.message}, {"path", issue.path.empty() ? "/" : issue.path}});
+    throw ApiError(400, issues.front().message, all[0]["path"], {{"issues", all}});
+  }
+  const bool existed = store.find_campaign(c.name).has_value();
+  try {
+    store.register_campaign(c, design);
+  } catch (const store::CampaignChanged& e) {
+    throw ApiError(409, e.what(), "/name", {{"changed", e.changed_paths()}});
+  }
+  return {existed ? 200 : 201, campaign(store, c.name)};
+}
+
+json cancel(store::Store& store, const std::string& name) {
+  const auto c = require_campaign(store, name);
+  const int cancelled = store.cancel(c.id);
+  return {{"campaign", c.name},
+          {"state", store.campaign_state(c.id)},
+          {"cancelled", cancelled},
+          {"counts", counts_json(store.counts(c.id))}};
+}
+
+json retry(store::Store& store, const std::string& name, const std::string& label) {
+  const auto c = require_campaign(store, name);
+  const auto p = require_point(store, c, label);
+  if (p.state != store::PointState::failed && p.state != store::PointState::timeout &&
+      p.state != store::PointState::cancelled)
+    throw ApiError(409,
+                   "point \"" + p.label + "\" is " + store::to_string(p.state) +
+                       ": only failed, timeout or cancelled points can be retried",
+                   "/api/campaigns/" + c.name + "/points/" + p.label + "/retry");
+  store.retry(c.id, {p.label});
+  return {{"campaign", c.name},
+          {"campaign_state", store.campaign_state(c.id)},
+          {"point", p.label},
+          {"state", store::to_string(store.point(c.id, p.label)->state)}};
+}
+
 }  // namespace fsidoe::web::api

@@ -2,10 +2,12 @@
 // onto cpp-httplib), so the views are plain functions over a store connection.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "store/store.hpp"
 
@@ -16,15 +18,33 @@ namespace fsidoe::web {
 // unknown resource, the URL path.
 class ApiError : public std::runtime_error {
  public:
-  ApiError(int status, const std::string& message, std::string path)
-      : std::runtime_error(message), status_(status), path_(std::move(path)) {}
+  // `details`: more members of the error body (every validation issue, the changed paths).
+  ApiError(int status, const std::string& message, std::string path,
+           nlohmann::json details = nlohmann::json::object())
+      : std::runtime_error(message), status_(status), path_(std::move(path)), details_(std::move(details)) {}
   int status() const { return status_; }
   const std::string& path() const { return path_; }
-  nlohmann::json body() const { return {{"error", what()}, {"path", path_}}; }
+  nlohmann::json body() const {
+    nlohmann::json body = details_;
+    body["error"] = what();
+    body["path"] = path_;
+    return body;
+  }
 
  private:
   int status_;
   std::string path_;
+  nlohmann::json details_;
+};
+
+// The solver's own check of a campaign's solver settings (`fsi-solve --check`, run by the CLI), so that
+// POST /api/campaigns validates exactly as `fsidoe run` does; issues name paths in the campaign.
+using SolverCheck =
+    std::function<std::vector<campaign::Issue>(const campaign::Campaign&, const doe::DesignPoint&)>;
+
+struct Created {
+  int status;  // 201 registered now, 200 already there with the same definition
+  nlohmann::json body;
 };
 
 namespace api {
@@ -45,6 +65,13 @@ nlohmann::json history(store::Store& store, const std::string& name, const std::
 store::Id resume_after(store::Store& store, const std::string& last_event_id, const std::string& after);
 // One server-sent event: id, event kind, and the payload with the campaign's name as data.
 std::string sse_event(const store::EventRow& event, const std::string& campaign);
+
+// Writing, on a read-write connection. A campaign is validated like `fsidoe run` validates it (400 with
+// every issue); a name already taken by a different definition is a 409 listing the changed paths.
+Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check);
+nlohmann::json cancel(store::Store& store, const std::string& name);
+// Only failed, timed-out and cancelled points can be retried: others are a 409.
+nlohmann::json retry(store::Store& store, const std::string& name, const std::string& label);
 
 nlohmann::json openapi();
 

@@ -17,6 +17,7 @@
 #include "store/store.hpp"
 #include "web/api.hpp"
 #include "web/static_files.hpp"
+#include "web/token.hpp"
 
 namespace fsidoe::web {
 namespace {
@@ -74,6 +75,19 @@ struct Server::Impl {
   bool wait_or_stop(double seconds) {
     std::unique_lock<std::mutex> lock(stop_mutex);
     return stop_signal.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stopping; });
+  }
+
+  // The writing endpoints' gate: 401 (before anything else is looked at) without the right bearer token.
+  void authorize(const httplib::Request& request, httplib::Response& response) const {
+    if (!request.has_header("Authorization")) {
+      response.set_header("WWW-Authenticate", "Bearer");
+      throw ApiError(401, "this endpoint needs \"Authorization: Bearer TOKEN\" (`fsidoe token` prints it)",
+                     "Authorization");
+    }
+    if (!bearer_matches(request.get_header_value("Authorization"), options.token)) {
+      response.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
+      throw ApiError(401, "wrong bearer token", "Authorization");
+    }
   }
 
   void events(const httplib::Request& request, httplib::Response& response);
@@ -208,6 +222,24 @@ void Server::Impl::routes() {
   http.Get("/api/events", handle([this](const httplib::Request& request, httplib::Response& response) {
              events(request, response);
            }));
+  http.Post("/api/campaigns", handle([this](const httplib::Request& request, httplib::Response& response) {
+              authorize(request, response);
+              store::Store store(options.db);
+              const auto created = api::create_campaign(store, request.body, options.check_solver);
+              reply(response, created.status, created.body);
+            }));
+  http.Post(R"(/api/campaigns/([^/]+)/cancel)",
+            handle([this](const httplib::Request& request, httplib::Response& response) {
+              authorize(request, response);
+              store::Store store(options.db);
+              reply(response, 200, api::cancel(store, request.matches[1]));
+            }));
+  http.Post(R"(/api/campaigns/([^/]+)/points/([^/]+)/retry)",
+            handle([this](const httplib::Request& request, httplib::Response& response) {
+              authorize(request, response);
+              store::Store store(options.db);
+              reply(response, 200, api::retry(store, request.matches[1], request.matches[2]));
+            }));
   http.Get(R"(/vendor/(.+))", handle([this](const httplib::Request& request, httplib::Response& response) {
              serve_file(options.vendor_dir, request.matches[1], request, response);
            }));
@@ -262,6 +294,7 @@ Server::~Server() { stop(); }
 
 void Server::start() {
   auto& o = impl_->options;
+  if (o.token.empty()) o.token = load_or_create_token(o.db);
   impl_->port = o.port == 0 ? impl_->http.bind_to_any_port(o.bind)
                             : (impl_->http.bind_to_port(o.bind, o.port) ? o.port : -1);
   if (impl_->port <= 0)

@@ -6,6 +6,8 @@
 #include <memory>
 #include <string>
 
+#include "web/api.hpp"
+
 namespace fsidoe::web {
 
 struct ServerOptions {
@@ -20,6 +22,10 @@ struct ServerOptions {
   // each open stream holds a pool thread, so none may hold one for ever.
   double event_stream_s = 30;
   std::size_t max_body_bytes = 32u << 20;  // larger request bodies are refused with 413
+  // Writing endpoints need "Authorization: Bearer TOKEN"; empty: the token file beside the store,
+  // created on first start (web/token.hpp).
+  std::string token{};
+  SolverCheck check_solver{};  // POST /api/campaigns: the solver settings check, if any
 };
 
 class Server {
@@ -29,7 +35,8 @@ class Server {
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
 
-  // Binds and serves on a background thread; throws std::runtime_error naming the address if it cannot bind.
+  // Binds and serves on a background thread; throws std::runtime_error naming the address if it cannot bind
+  // (or the token file if it cannot be read or created).
   void start();
   void stop();
   int port() const;

@@ -26,6 +26,7 @@
 #include "scheduler/scheduler.hpp"
 #include "store/store.hpp"
 #include "web/server.hpp"
+#include "web/token.hpp"
 
 extern char** environ;
 
@@ -181,6 +182,24 @@ std::vector<campaign::Issue> solver_settings_issues(const campaign::Campaign& ca
   return issues;
 }
 
+// The server's options for a store: POST /api/campaigns validates the solver settings as `run` does.
+web::ServerOptions server_options(const std::string& db, const std::string& bind, int port,
+                                  const std::vector<std::string>& solver) {
+  web::ServerOptions options;
+  options.db = db;
+  options.bind = bind;
+  options.port = port;
+  options.check_solver = [solver](const campaign::Campaign& campaign, const doe::DesignPoint& point) {
+    return solver_settings_issues(campaign, point, solver);
+  };
+  return options;
+}
+
+void print_serving(const web::Server& server, const std::string& db) {
+  std::cout << "serving " << server.url() << " (writing endpoints: Authorization: Bearer $(fsidoe token --db "
+            << db << "))" << std::endl;
+}
+
 }  // namespace
 
 int run(const RunOptions& options) {
@@ -222,10 +241,10 @@ int run(const RunOptions& options) {
     executors::LocalExecutor executor;
     std::optional<web::Server> server;
     if (options.serve) {
-      server.emplace(web::ServerOptions{options.db, options.bind, options.port});
+      server.emplace(server_options(options.db, options.bind, options.port, solver));
       try {
         server->start();
-        std::cout << "serving " << server->url() << "\n";
+        print_serving(*server, options.db);
       } catch (const std::runtime_error& e) {
         std::cerr << "warning: " << e.what() << "; running without the HTTP server\n";
         server.reset();
@@ -262,11 +281,25 @@ int serve(const std::string& db, const std::string& bind, int port) {
     sigaddset(&stop_signals, SIGINT);
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-    web::Server server({db, bind, port});
+    web::Server server(server_options(db, bind, port, solver_command("")));
     server.start();
-    std::cout << "serving " << server.url() << " (Ctrl-C stops)" << std::endl;
+    print_serving(server, db);
     int received = 0;
     sigwait(&stop_signals, &received);
+    return 0;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+int token(const std::string& db) {
+  try {
+    if (!fs::exists(db)) {
+      std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
+      return 2;
+    }
+    std::cout << web::load_or_create_token(db) << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

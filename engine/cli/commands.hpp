@@ -19,6 +19,8 @@ int run(const RunOptions& options);
 
 // Serves the store over HTTP until SIGINT or SIGTERM.
 int serve(const std::string& db, const std::string& bind, int port);
+// Prints the bearer token of the store's writing endpoints (created beside the store if it has none).
+int token(const std::string& db);
 
 int design(const std::string& campaign_file, const std::string& format);
 int status(const std::string& db, const std::string& campaign, bool json);

@@ -51,6 +51,11 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--bind", bind, "address to listen on")->capture_default_str();
   serve_cmd->callback([&] { exit_code = fsidoe::cli::serve(db, bind, port); });
 
+  auto* token_cmd =
+      app.add_subcommand("token", "print the bearer token of the HTTP server's writing endpoints");
+  token_cmd->add_option("--db", db, db_help)->capture_default_str();
+  token_cmd->callback([&] { exit_code = fsidoe::cli::token(db); });
+
   auto* cancel_cmd =
       app.add_subcommand("cancel", "cancel a campaign: pending points are dropped, running ones stopped");
   cancel_cmd->add_option("campaign", campaign, "campaign name")->required();

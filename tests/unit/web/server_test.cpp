@@ -20,6 +20,7 @@
 #include "store/store.hpp"
 #include "web/api.hpp"
 #include "web/static_files.hpp"
+#include "web/token.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;
@@ -356,8 +357,8 @@ TEST_F(ServerTest, StopEndsOpenEventStreams) {
   stream.get();
 }
 
-// The OpenAPI document and the server agree: every documented GET answers with a documented status, and
-// a 200's body has the properties its schema requires.
+// The OpenAPI document and the server agree: every documented operation answers with a documented status
+// and content type, and a JSON body has the properties its schema requires.
 TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
   finish_p0001();
   const auto document = get("/api/openapi.json", 200);
@@ -367,34 +368,45 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
       schema = document.at(json::json_pointer(schema["$ref"].get<std::string>().substr(1)));
     return schema;
   };
+  const auto check = [&](const json& operation, const std::string& path, const httplib::Result& response) {
+    ASSERT_TRUE(response) << path;
+    const std::string status = std::to_string(response->status);
+    ASSERT_TRUE(operation["responses"].contains(status)) << path << " " << status;
+    const auto declared = resolve(operation["responses"][status]);
+    const std::string type = response->get_header_value("Content-Type");
+    ASSERT_TRUE(declared["content"].contains(type.substr(0, type.find(';')))) << path << " " << type;
+    if (type != "application/json") return;
+    const auto schema = resolve(declared["content"]["application/json"].value("schema", json::object()));
+    const auto body = json::parse(response->body);
+    for (const auto& key : schema.value("required", json::array()))
+      EXPECT_TRUE(body.contains(key)) << path << " " << status << " " << key;
+  };
+  const httplib::Headers bearer = {{"Authorization", "Bearer " + web::load_or_create_token(db)}};
   std::set<std::string> documented;
   for (const auto& [route, item] : document["paths"].items()) {
-    documented.insert(route);
     for (const std::string point : {"p0001", "p0002"}) {
       const std::string path =
           std::regex_replace(std::regex_replace(route, std::regex("\\{name\\}"), "plunging-airfoil"),
                              std::regex("\\{id\\}"), point);
-      auto response = client->Get(path.c_str());
-      ASSERT_TRUE(response) << path;
-      const auto& responses = item["get"]["responses"];
-      ASSERT_TRUE(responses.contains(std::to_string(response->status))) << path << " " << response->status;
-      const auto declared = resolve(responses[std::to_string(response->status)]);
-      ASSERT_TRUE(
-          declared["content"].contains(response->get_header_value("Content-Type")
-                                           .substr(0, response->get_header_value("Content-Type").find(';'))))
-          << path;
-      if (response->get_header_value("Content-Type") != "application/json") continue;
-      const auto schema = resolve(declared["content"]["application/json"].value("schema", json::object()));
-      const auto body = json::parse(response->body);
-      for (const auto& key : schema.value("required", json::array()))
-        EXPECT_TRUE(body.contains(key)) << path << " " << key;
+      if (item.contains("get")) {
+        documented.insert("GET " + route);
+        check(item["get"], path, client->Get(path.c_str()));
+      }
+      if (item.contains("post")) {
+        documented.insert("POST " + route);
+        check(item["post"], path, client->Post(path.c_str(), "{}", "application/json"));
+        check(item["post"], path,
+              client->Post(path.c_str(), bearer, reference_campaign().dump(), "application/json"));
+      }
     }
   }
-  for (const std::string route :
-       {"/api/campaigns", "/api/campaigns/{name}", "/api/campaigns/{name}/points",
-        "/api/campaigns/{name}/points/{id}", "/api/campaigns/{name}/points/{id}/history", "/api/events",
-        "/api/openapi.json", "/"})
-    EXPECT_TRUE(documented.count(route)) << route;
+  EXPECT_EQ(
+      documented,
+      std::set<std::string>(
+          {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
+           "POST /api/campaigns/{name}/cancel", "GET /api/campaigns/{name}/points",
+           "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
+           "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events", "GET /api/openapi.json"}));
 }
 
 TEST_F(ServerTest, ServesTheDashboardAndPlotlyLocally) {
@@ -460,4 +472,125 @@ TEST_F(ServerTest, ABusyPortIsReportedByAddress) {
     EXPECT_EQ(std::string(e.what()),
               "cannot listen on 127.0.0.1:" + std::to_string(server->port()) + " (in use?)");
   }
+}
+
+class WritingTest : public ServerTest {
+ protected:
+  httplib::Headers bearer() const { return {{"Authorization", "Bearer " + web::load_or_create_token(db)}}; }
+
+  json post(const std::string& path, const std::string& body, const httplib::Headers& headers,
+            int expected_status) {
+    auto response = client->Post(path.c_str(), headers, body, "application/json");
+    EXPECT_TRUE(response) << path;
+    if (!response) return {};
+    EXPECT_EQ(response->status, expected_status) << path << ": " << response->body;
+    EXPECT_EQ(response->get_header_value("Content-Type"), "application/json") << path;
+    return json::parse(response->body);
+  }
+
+  static std::string other_campaign() {
+    auto c = reference_campaign();
+    c["name"] = "second";
+    return c.dump();
+  }
+};
+
+TEST_F(WritingTest, TheTokenIsCreatedOnFirstStartOwnerOnlyAndKept) {
+  const auto path = web::token_path(db);
+  ASSERT_TRUE(fs::exists(path));
+  EXPECT_EQ(fs::status(path).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+  const auto token = web::load_or_create_token(db);
+  EXPECT_EQ(token.size(), 64u);
+  start();
+  EXPECT_EQ(web::load_or_create_token(db), token);
+  fs::permissions(path, fs::perms::group_read, fs::perm_options::add);
+  EXPECT_THROW(web::load_or_create_token(db), std::runtime_error);
+}
+
+TEST_F(WritingTest, BearerTokensCompareWhole) {
+  EXPECT_TRUE(web::bearer_matches("Bearer abc", "abc"));
+  EXPECT_FALSE(web::bearer_matches("Bearer abd", "abc"));
+  EXPECT_FALSE(web::bearer_matches("Bearer abcd", "abc"));
+  EXPECT_FALSE(web::bearer_matches("bearer abc", "abc"));
+  EXPECT_FALSE(web::bearer_matches("Bearer ", ""));
+}
+
+TEST_F(WritingTest, EveryWritingEndpointNeedsTheToken) {
+  const httplib::Headers wrong = {{"Authorization", "Bearer " + std::string(64, '0')}};
+  const httplib::Headers basic = {{"Authorization", "Basic dXNlcjpwYXNz"}};
+  for (const std::string path :
+       {"/api/campaigns", "/api/campaigns/plunging-airfoil/cancel",
+        "/api/campaigns/plunging-airfoil/points/p0001/retry", "/api/campaigns/nope/cancel"}) {
+    const auto missing = post(path, other_campaign(), {}, 401);
+    EXPECT_EQ(missing["path"], "Authorization") << path;
+    EXPECT_EQ(post(path, other_campaign(), wrong, 401)["error"], "wrong bearer token") << path;
+    post(path, other_campaign(), basic, 401);
+  }
+  auto response = client->Post("/api/campaigns/plunging-airfoil/cancel", "", "application/json");
+  ASSERT_TRUE(response);
+  EXPECT_EQ(response->get_header_value("WWW-Authenticate"), "Bearer");
+  EXPECT_EQ(writer->campaign_state(id), "active");
+  EXPECT_FALSE(writer->find_campaign("second"));
+}
+
+TEST_F(WritingTest, PostingACampaignRegistersItOnceAndRefusesAChangedOne) {
+  const auto created = post("/api/campaigns", other_campaign(), bearer(), 201);
+  EXPECT_EQ(created["name"], "second");
+  EXPECT_EQ(created["counts"]["pending"], 12);
+  ASSERT_TRUE(writer->find_campaign("second"));
+  EXPECT_EQ(post("/api/campaigns", other_campaign(), bearer(), 200)["name"], "second");
+  auto changed = reference_campaign();
+  changed["name"] = "second";
+  changed["design"]["seed"] = 2;
+  const auto conflict = post("/api/campaigns", changed.dump(), bearer(), 409);
+  EXPECT_EQ(conflict["path"], "/name");
+  EXPECT_EQ(conflict["changed"], json({"/design/seed"}));
+}
+
+TEST_F(WritingTest, InvalidCampaignsAre400NamingEveryField) {
+  EXPECT_EQ(post("/api/campaigns", "{\"name\": ", bearer(), 400)["path"], "/");
+  EXPECT_EQ(post("/api/campaigns", "[1, 2]", bearer(), 400)["path"], "/");
+  EXPECT_EQ(post("/api/campaigns", "", bearer(), 400)["path"], "/");
+  auto bad = reference_campaign();
+  bad["name"] = "third";
+  bad["variables"][1]["min"] = -1;
+  bad["executor"]["slots"] = "two";
+  const auto refused = post("/api/campaigns", bad.dump(), bearer(), 400);
+  ASSERT_GE(refused["issues"].size(), 2u);
+  std::set<std::string> paths;
+  for (const auto& issue : refused["issues"]) paths.insert(issue["path"]);
+  EXPECT_TRUE(paths.count("/variables/1/min")) << refused.dump();
+  EXPECT_TRUE(paths.count("/executor/slots")) << refused.dump();
+  EXPECT_EQ(refused["path"], refused["issues"][0]["path"]);
+  EXPECT_FALSE(writer->find_campaign("third"));
+}
+
+TEST_F(WritingTest, TheSolverSettingsCheckRunsBeforeAnythingIsStored) {
+  options.check_solver = [](const campaign::Campaign&, const doe::DesignPoint&) {
+    return std::vector<campaign::Issue>{{"/solver/fluid/panels", "must be an integer >= 4"}};
+  };
+  start();
+  const auto refused = post("/api/campaigns", other_campaign(), bearer(), 400);
+  EXPECT_EQ(refused,
+            json({{"error", "must be an integer >= 4"},
+                  {"path", "/solver/fluid/panels"},
+                  {"issues", {{{"error", "must be an integer >= 4"}, {"path", "/solver/fluid/panels"}}}}}));
+  EXPECT_FALSE(writer->find_campaign("second"));
+}
+
+TEST_F(WritingTest, CancelThenRetryAPoint) {
+  const auto cancelled = post("/api/campaigns/plunging-airfoil/cancel", "", bearer(), 200);
+  EXPECT_EQ(cancelled["state"], "cancelled");
+  EXPECT_EQ(cancelled["cancelled"], 12);
+  EXPECT_EQ(cancelled["counts"]["cancelled"], 12);
+  const auto retried = post("/api/campaigns/plunging-airfoil/points/p0005/retry", "", bearer(), 200);
+  EXPECT_EQ(retried["state"], "pending");
+  EXPECT_EQ(retried["campaign_state"], "active");
+  EXPECT_EQ(writer->point(id, "p0005")->state, store::PointState::pending);
+  const auto again = post("/api/campaigns/plunging-airfoil/points/p0005/retry", "", bearer(), 409);
+  EXPECT_EQ(again["error"],
+            "point \"p0005\" is pending: only failed, timeout or cancelled points can be retried");
+  EXPECT_EQ(post("/api/campaigns/nope/cancel", "", bearer(), 404)["path"], "/api/campaigns/nope");
+  EXPECT_EQ(post("/api/campaigns/plunging-airfoil/points/p9999/retry", "", bearer(), 404)["error"],
+            "no point \"p9999\" in campaign \"plunging-airfoil\"");
 }
