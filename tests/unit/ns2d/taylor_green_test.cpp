@@ -26,17 +26,20 @@ GridSpec periodic_box(int n) {
   return s;
 }
 
-// u = sin x cos y F, v = -cos x sin y F, p = (cos 2x + cos 2y) F^2 / 4, F = exp(-2 nu t).
-testing::VelocityField velocity_at(double t) {
+// u = U + sin x' cos y F, v = -cos x' sin y F, p = (cos 2x' + cos 2y) F^2 / 4, with x' = x - U t and
+// F = exp(-2 nu t): the vortex carried at U along x (Galilean invariance), at rest for U = 0.
+testing::VelocityField velocity_at(double t, double carried = 0) {
   const double decay = std::exp(-2 * kViscosity * t);
   return [=](int c, double x, double y) {
-    return decay * (c == 0 ? std::sin(x) * std::cos(y) : -std::cos(x) * std::sin(y));
+    const double xs = x - carried * t;
+    return c == 0 ? carried + decay * std::sin(xs) * std::cos(y) : -decay * std::cos(xs) * std::sin(y);
   };
 }
 
-testing::ScalarField pressure_at(double t) {
+testing::ScalarField pressure_at(double t, double carried = 0) {
   const double decay = std::exp(-4 * kViscosity * t);
-  return [=](double x, double y) { return 0.25 * decay * (std::cos(2 * x) + std::cos(2 * y)); };
+  return
+      [=](double x, double y) { return 0.25 * decay * (std::cos(2 * (x - carried * t)) + std::cos(2 * y)); };
 }
 
 // Taylor-Green plus a bump of u that is not divergence-free and no single Fourier mode, so that the
@@ -50,43 +53,58 @@ void start_perturbed(const StaggeredGrid& grid, FractionalStep& solver) {
 }
 
 // The solver with the exact state at t = 0 (velocity) and t = -dt/2 (pressure).
-void start_taylor_green(const StaggeredGrid& grid, FractionalStep& solver, double dt) {
-  NS2D_CHECK(VecCopy(testing::velocity_vector(grid, velocity_at(0)), solver.velocity()));
-  NS2D_CHECK(VecCopy(testing::pressure_vector(grid, pressure_at(-0.5 * dt)), solver.pressure()));
+void start_taylor_green(const StaggeredGrid& grid, FractionalStep& solver, double dt, double carried = 0) {
+  NS2D_CHECK(VecCopy(testing::velocity_vector(grid, velocity_at(0, carried)), solver.velocity()));
+  NS2D_CHECK(VecCopy(testing::pressure_vector(grid, pressure_at(-0.5 * dt, carried)), solver.pressure()));
 }
 
-// The rms velocity error on 32^2, 64^2, 128^2 and its order. Central: 2.00. QUICK: 1.5 (rms; 1.7 in
-// the max norm), lower than its operator's 2.0 on the same field (operators_test): a finding not yet
-// explained, so QUICK is held to its measured order and central is the solver's default.
-class Ns2dTaylorGreenConvergence : public ::testing::TestWithParam<ConvectionScheme> {};
+struct Convergence {
+  ConvectionScheme scheme;
+  double carried;  // U
+  double order_at_least;
+};
+
+// The rms velocity error at t = 1 on 32^2, 64^2, 128^2 (dt = 2/n, about h/3, so that the time error
+// shrinks with the space error) and its order. Measured: central 2.00 at rest and carried at U = 2;
+// QUICK 1.97 carried, but 1.5 at rest (1.7 in the max norm), where the upwind direction flips across
+// the vortex: the flip costs order, not accuracy (QUICK's error stays below central's on all three grids).
+class Ns2dTaylorGreenConvergence : public ::testing::TestWithParam<Convergence> {};
 
 TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
+  const Convergence& c = GetParam();
   const double end = 1.0;
   std::vector<double> errors;
   for (int n : {32, 64, 128}) {
     const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(n));
-    const int steps = n / 2;  // dt = 2/n, about h/3: the time error shrinks with the space error
+    const int steps = n / 2;
     const double dt = end / steps;
-    FractionalStep solver(grid, kViscosity, dt, GetParam());
-    start_taylor_green(grid, solver, dt);
+    FractionalStep solver(grid, kViscosity, dt, c.scheme);
+    // BoomerAMG for speed: the carried vortex's pressure changes much each step, and the discretization
+    // error does not depend on the preconditioner.
+    PC pc = nullptr;
+    NS2D_CHECK(KSPGetPC(solver.poisson_solver(), &pc));
+    NS2D_CHECK(PCSetType(pc, PCHYPRE));
+    start_taylor_green(grid, solver, dt, c.carried);
     for (int k = 0; k < steps; ++k) solver.step();
-    const double max = max_error(grid, solver.velocity(), velocity_at(solver.time()));
-    errors.push_back(testing::rms_error(grid, solver.velocity(), velocity_at(solver.time())));
-    PetscPrintf(PETSC_COMM_WORLD,
-                "Taylor-Green %d^2, %d steps: velocity error rms %.3e, max %.3e, last Poisson solve %d its\n",
-                n, steps, errors.back(), max, static_cast<int>(solver.poisson_iterations()));
+    const auto exact = velocity_at(solver.time(), c.carried);
+    errors.push_back(testing::rms_error(grid, solver.velocity(), exact));
+    PetscPrintf(PETSC_COMM_WORLD, "Taylor-Green %d^2, %s, U = %g: velocity error rms %.3e, max %.3e\n", n,
+                c.scheme == ConvectionScheme::central ? "central" : "QUICK", c.carried, errors.back(),
+                max_error(grid, solver.velocity(), exact));
   }
-  const double at_least = GetParam() == ConvectionScheme::central ? 1.9 : 1.4;
   for (size_t k = 1; k < errors.size(); ++k) {
     const double order = std::log2(errors[k - 1] / errors[k]);
     PetscPrintf(PETSC_COMM_WORLD, "order %.2f\n", order);
-    EXPECT_GE(order, at_least);
+    EXPECT_GE(order, c.order_at_least);
   }
-  EXPECT_LE(errors.back(), 1e-5);
+  EXPECT_LE(errors.back(), c.carried == 0 ? 1e-5 : 4e-4);
 }
 
-INSTANTIATE_TEST_SUITE_P(Schemes, Ns2dTaylorGreenConvergence,
-                         ::testing::Values(ConvectionScheme::central, ConvectionScheme::quick));
+INSTANTIATE_TEST_SUITE_P(SchemesAndCarriers, Ns2dTaylorGreenConvergence,
+                         ::testing::Values(Convergence{ConvectionScheme::central, 0, 1.9},
+                                           Convergence{ConvectionScheme::central, 2, 1.9},
+                                           Convergence{ConvectionScheme::quick, 2, 1.9},
+                                           Convergence{ConvectionScheme::quick, 0, 1.4}));
 
 // u^(n+1) = u* - dt G phi, so D u^(n+1) = -dt (D G phi - D u*/dt): the Poisson residual times dt.
 TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {
