@@ -81,31 +81,44 @@ std::vector<UnitPoint> maximin_fill(const std::vector<UnitPoint>& existing, size
                                     const std::function<bool(const UnitPoint&)>& feasible,
                                     std::uint64_t seed) {
   if (count == 0) return {};
-  // Enough candidates that the greedy choice is close to the best, bounded so that huge designs stay fast.
-  const size_t wanted = std::clamp<size_t>(50 * count, 2000, 200000);
+  // Enough candidates that the greedy choice is close to the best, bounded so that huge designs stay fast
+  // (the greedy pass costs candidates × count distances).
+  const size_t wanted = std::clamp<size_t>(50 * count, 2000, 50000);
   UniformSampler sampler(seed);
-  std::vector<UnitPoint> candidates;
-  candidates.reserve(wanted);
-  for (size_t tries = 0; candidates.size() < wanted && tries < 50 * wanted; ++tries) {
-    UnitPoint p = sampler.point(n);
-    if (feasible(p)) candidates.push_back(std::move(p));
+  std::vector<double> coordinates;  // candidate c at [c n, c n + n): one flat array for the hot loop
+  coordinates.reserve(wanted * n);
+  size_t candidates = 0;
+  for (size_t tries = 0; candidates < wanted && tries < 50 * wanted; ++tries) {
+    const UnitPoint p = sampler.point(n);
+    if (!feasible(p)) continue;
+    coordinates.insert(coordinates.end(), p.begin(), p.end());
+    ++candidates;
   }
-  if (candidates.size() < count)
+  if (candidates < count)
     throw std::runtime_error("the constraints leave too little of the design box feasible to place " +
                              std::to_string(count) + " points");
 
-  std::vector<double> nearest(candidates.size(), std::numeric_limits<double>::infinity());
-  for (const auto& e : existing)
-    for (size_t c = 0; c < candidates.size(); ++c)
-      nearest[c] = std::min(nearest[c], squared_distance(candidates[c], e));
+  std::vector<double> nearest(candidates, std::numeric_limits<double>::infinity());
+  // Lowers each candidate's distance to the design by `point` and returns the farthest candidate.
+  auto include = [&](const double* point) {
+    size_t farthest = 0;
+    for (size_t c = 0; c < candidates; ++c) {
+      const double* x = &coordinates[c * n];
+      double d = 0;
+      for (size_t j = 0; j < n; ++j) d += (x[j] - point[j]) * (x[j] - point[j]);
+      if (d < nearest[c]) nearest[c] = d;
+      if (nearest[c] > nearest[farthest]) farthest = c;
+    }
+    return farthest;
+  };
+  size_t best = 0;
+  for (const auto& e : existing) best = include(e.data());
 
   std::vector<UnitPoint> chosen;
   for (size_t k = 0; k < count; ++k) {
-    const size_t best = std::max_element(nearest.begin(), nearest.end()) - nearest.begin();
     if (nearest[best] <= 0) throw std::runtime_error("not enough distinct feasible candidates");
-    chosen.push_back(candidates[best]);
-    for (size_t c = 0; c < candidates.size(); ++c)
-      nearest[c] = std::min(nearest[c], squared_distance(candidates[c], chosen.back()));
+    chosen.emplace_back(coordinates.begin() + best * n, coordinates.begin() + (best + 1) * n);
+    best = include(chosen.back().data());
   }
   return chosen;
 }

@@ -172,6 +172,11 @@ store::Counts Scheduler::run() {
 void Scheduler::recover() {
   for (auto& [point, attempt] : store_.running_attempts(row_.id)) {
     const executors::AttemptFiles files{point_directory(point), attempt.number};
+    // A supervisor forked just before fsidoe died may not have written its pid file yet: give it a moment
+    // before calling the attempt lost, or the point would run twice.
+    const double settle_until = attempt.started_at + kStartGrace_s;
+    while (!executor_.was_started(files) && store::now_seconds() < settle_until)
+      executor_.wait_for_activity(0.05);
     if (!executor_.was_started(files)) {
       store::AttemptEnd end;
       end.outcome = Outcome::lost;

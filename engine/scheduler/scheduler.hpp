@@ -48,6 +48,9 @@ nlohmann::json point_file(const campaign::Campaign& campaign, const store::Point
 
 class Scheduler {
  public:
+  // Longest time between an attempt's row and its supervisor's pid file.
+  static constexpr double kStartGrace_s = 2.0;
+
   Scheduler(store::Store& store, const campaign::Campaign& campaign, store::CampaignRow row,
             executors::Executor& executor, Options options, Observer observer = {});
 

@@ -295,6 +295,7 @@ std::optional<ExitStatus> LocalExecutor::poll(const Job& job, bool& gone) {
 }
 
 void LocalExecutor::terminate(const Job& job) {
+  if (std::filesystem::exists(job.files.exit())) return;  // already ended: its pid may be reused by now
   // SIGTERM goes to the processes doing the work, the leaves of the job's tree: under mpirun the ranks
   // checkpoint and exit 4 and mpirun passes that on, whereas a SIGTERM to mpirun itself ends with 1.
   const auto supervisor = static_cast<pid_t>(job.process);
@@ -305,8 +306,9 @@ void LocalExecutor::terminate(const Job& job) {
         std::any_of(members.begin(), members.end(), [&](const ProcessEntry& c) { return c.parent == m.pid; });
     if (m.pid != supervisor && !has_children) leaves.push_back(m.pid);
   }
-  if (leaves.empty())
-    leaves.push_back(supervisor);  // the solver has not started yet: the supervisor passes it on
+  // The solver has not started yet: the supervisor passes SIGTERM on once it has, if it is still ours.
+  const auto pid = read_pid_file(job.files.pid());
+  if (leaves.empty() && (!pid || same_process_alive(pid->first, pid->second))) leaves.push_back(supervisor);
   for (pid_t pid : leaves) ::kill(pid, SIGTERM);
 }
 
