@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <stdexcept>
-#include <string>
 
 #include "fluid/ns2d/fractional_step.hpp"
 
@@ -60,11 +59,12 @@ void bench() {
                          spec.nx, spec.ny, ranks, static_cast<int>(steps), static_cast<int>(warmup)));
   NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "%-16s %14s %16s %18s\n", "pressure PC", "s per step",
                          "Poisson s/step", "Poisson its/step"));
-  for (const char* pc : {"jacobi", "hypre", "gamg"}) {
-    const Timing t = run(grid, pc, warmup, steps);
-    const std::string name = std::string(pc == std::string("jacobi") ? "GMRES+Jacobi" : "GMRES+") +
-                             (pc == std::string("jacobi") ? "" : pc);
-    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "%-16s %14.4f %16.4f %18.1f\n", name.c_str(), t.seconds_per_step,
+  const struct {
+    const char *pc, *name;
+  } preconditioners[] = {{PCJACOBI, "GMRES+Jacobi"}, {PCHYPRE, "GMRES+BoomerAMG"}, {PCGAMG, "GMRES+GAMG"}};
+  for (const auto& p : preconditioners) {
+    const Timing t = run(grid, p.pc, warmup, steps);
+    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "%-16s %14.4f %16.4f %18.1f\n", p.name, t.seconds_per_step,
                            t.poisson_seconds_per_step, t.poisson_iterations_per_step));
   }
 }

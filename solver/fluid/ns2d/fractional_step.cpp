@@ -1,6 +1,8 @@
 #include "fluid/ns2d/fractional_step.hpp"
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace fsidoe::ns2d {
 

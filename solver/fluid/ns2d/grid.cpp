@@ -29,7 +29,7 @@ StaggeredGrid::StaggeredGrid(MPI_Comm comm, const GridSpec& spec) : spec_(spec) 
 
 MPI_Comm StaggeredGrid::comm() const {
   MPI_Comm comm = MPI_COMM_NULL;
-  NS2D_CHECK(PetscObjectGetComm(reinterpret_cast<PetscObject>(velocity_.operator DM()), &comm));
+  NS2D_CHECK(PetscObjectGetComm(reinterpret_cast<PetscObject>(static_cast<DM>(velocity_)), &comm));
   return comm;
 }
 
