@@ -93,6 +93,43 @@ void FractionalStep::step() {
   ++steps_;
 }
 
+namespace {
+
+// First entry of a checkpoint: refuses files that are not ns2d checkpoints.
+constexpr PetscInt kCheckpointTag = 0x6e733264;  // "ns2d"
+
+}  // namespace
+
+void FractionalStep::checkpoint(const std::string& path) const {
+  OwnedViewer file;
+  NS2D_CHECK(PetscViewerBinaryOpen(grid_.comm(), path.c_str(), FILE_MODE_WRITE, file.out()));
+  // No .info file of viewer options beside the checkpoint.
+  NS2D_CHECK(PetscViewerBinarySetSkipInfo(file, PETSC_TRUE));
+  const PetscInt header[4] = {kCheckpointTag, grid_.spec().nx, grid_.spec().ny, steps_};
+  const PetscReal parameters[2] = {viscosity_, dt_};
+  NS2D_CHECK(PetscViewerBinaryWrite(file, header, 4, PETSC_INT));
+  NS2D_CHECK(PetscViewerBinaryWrite(file, parameters, 2, PETSC_REAL));
+  for (Vec v :
+       {static_cast<Vec>(velocity_), static_cast<Vec>(pressure_), static_cast<Vec>(convected_before_)})
+    NS2D_CHECK(VecView(v, file));
+}
+
+void FractionalStep::restore(const std::string& path) {
+  OwnedViewer file;
+  NS2D_CHECK(PetscViewerBinaryOpen(grid_.comm(), path.c_str(), FILE_MODE_READ, file.out()));
+  PetscInt header[4] = {0, 0, 0, 0};
+  PetscReal parameters[2] = {0, 0};
+  NS2D_CHECK(PetscViewerBinaryRead(file, header, 4, nullptr, PETSC_INT));
+  NS2D_CHECK(PetscViewerBinaryRead(file, parameters, 2, nullptr, PETSC_REAL));
+  if (header[0] != kCheckpointTag || header[1] != grid_.spec().nx || header[2] != grid_.spec().ny ||
+      parameters[0] != viscosity_ || parameters[1] != dt_)
+    throw std::runtime_error("ns2d: " + path + " is not a checkpoint of this grid, viscosity and dt");
+  for (Vec v :
+       {static_cast<Vec>(velocity_), static_cast<Vec>(pressure_), static_cast<Vec>(convected_before_)})
+    NS2D_CHECK(VecLoad(v, file));
+  steps_ = static_cast<int>(header[3]);
+}
+
 PetscInt FractionalStep::poisson_iterations() const {
   PetscInt iterations = 0;
   NS2D_CHECK(KSPGetIterationNumber(poisson_ksp_, &iterations));

@@ -14,6 +14,8 @@
 // is attached and removed from the right-hand side.
 #pragma once
 
+#include <string>
+
 #include "fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
@@ -31,6 +33,12 @@ class FractionalStep {
   Vec pressure() const { return pressure_; }
 
   void step();
+
+  // Checkpoint: the state a step needs (step count, velocity, pressure, last convection term) in one
+  // PETSc binary file, vectors in the grid's natural ordering, so that a run restored on any number of
+  // ranks continues where it stopped. restore() refuses a file of another grid, viscosity or dt.
+  void checkpoint(const std::string& path) const;
+  void restore(const std::string& path);
   int steps() const { return steps_; }
   double time() const { return steps_ * dt_; }
   // Iterations of the last pressure solve.

@@ -56,5 +56,6 @@ using OwnedVec = Owned<Vec, VecDestroy>;
 using OwnedMat = Owned<Mat, MatDestroy>;
 using OwnedKSP = Owned<KSP, KSPDestroy>;
 using OwnedNullSpace = Owned<MatNullSpace, MatNullSpaceDestroy>;
+using OwnedViewer = Owned<PetscViewer, PetscViewerDestroy>;
 
 }  // namespace fsidoe::ns2d
