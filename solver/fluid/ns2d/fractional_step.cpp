@@ -53,6 +53,8 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
   NS2D_CHECK(KSPSetType(poisson_ksp_, KSPGMRES));
   NS2D_CHECK(KSPGetPC(poisson_ksp_, &pc));
   NS2D_CHECK(PCSetType(pc, PCJACOBI));
+  // GMRES + Jacobi takes some 24000 iterations a step at 512 x 256 cells (bench/ns2d): PETSc's default
+  // cap of 10000 would stop it short.
   NS2D_CHECK(KSPSetTolerances(poisson_ksp_, 1e-8, 1e-14, PETSC_DEFAULT, 100000));
   NS2D_CHECK(KSPSetFromOptions(poisson_ksp_));
 }

@@ -4,6 +4,9 @@
 // central scheme of Morinishi, Lund, Vasilyev & Moin 1998) or Leonard's (1979) upwind-biased QUICK.
 // Nonlinear, so a shell matrix: MatMult(N, u, y) gives y = N(u). Wall ghosts, two layers, come from
 // StaggeredGrid::velocity_to_local.
+#include <exception>
+#include <memory>
+
 #include "fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
@@ -97,8 +100,10 @@ PetscErrorCode mult_convection(Mat N, Vec velocity, Vec result) {
 }  // namespace
 
 OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme) {
-  auto* context = new Convection{&grid, scheme, {}};
-  OwnedMat N;
+  auto context = std::make_unique<Convection>();
+  context->grid = &grid;
+  context->scheme = scheme;
+  NS2D_CHECK(DMCreateLocalVector(grid.velocity_dm(), context->local.out()));
   PetscInt local_size = 0, size = 0;
   {
     OwnedVec v;
@@ -106,15 +111,10 @@ OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme) {
     NS2D_CHECK(VecGetLocalSize(v, &local_size));
     NS2D_CHECK(VecGetSize(v, &size));
   }
-  try {
-    NS2D_CHECK(DMCreateLocalVector(grid.velocity_dm(), context->local.out()));
-    NS2D_CHECK(MatCreateShell(grid.comm(), local_size, local_size, size, size, context, N.out()));
-  } catch (...) {
-    delete context;
-    throw;
-  }
-  // From here the matrix owns the context.
+  OwnedMat N;
+  NS2D_CHECK(MatCreateShell(grid.comm(), local_size, local_size, size, size, context.get(), N.out()));
   NS2D_CHECK(MatShellSetContextDestroy(N, destroy_convection));
+  context.release();  // the matrix owns it from here
   NS2D_CHECK(MatShellSetOperation(N, MATOP_MULT, reinterpret_cast<void (*)(void)>(mult_convection)));
   NS2D_CHECK(MatSetOptionsPrefix(N, "ns2d_N_"));
   NS2D_CHECK(MatViewFromOptions(N, nullptr, "-mat_view"));
