@@ -224,13 +224,18 @@ std::string sse_event(const store::EventRow& event, const std::string& campaign)
   return "id: " + std::to_string(event.id) + "\nevent: " + event.kind + "\ndata: " + data.dump() + "\n\n";
 }
 
-Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check) {
-  json document;
+json parse_body(const std::string& body) {
   try {
-    document = json::parse(body);
+    return json::parse(body);
   } catch (const json::parse_error& e) {
     throw ApiError(400, "the body is not JSON (at byte " + std::to_string(e.byte) + ")", "/");
+  } catch (const json::exception& e) {
+    throw ApiError(400, std::string("the body is not usable JSON: ") + e.what(), "/");
   }
+}
+
+Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check) {
+  const json document = parse_body(body);
   campaign::Campaign c;
   std::vector<doe::DesignPoint> design;
   std::vector<campaign::Issue> issues;

@@ -66,6 +66,9 @@ store::Id resume_after(store::Store& store, const std::string& last_event_id, co
 // One server-sent event: id, event kind, and the payload with the campaign's name as data.
 std::string sse_event(const store::EventRow& event, const std::string& campaign);
 
+// A request body as JSON; anything else (malformed, numbers beyond double) is a 400 at "/".
+nlohmann::json parse_body(const std::string& body);
+
 // Writing, on a read-write connection. A campaign is validated like `fsidoe run` validates it (400 with
 // every issue); a name already taken by a different definition is a 409 listing the changed paths.
 Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check);

@@ -17,6 +17,7 @@
 #include "store/store.hpp"
 #include "web/api.hpp"
 #include "web/static_files.hpp"
+#include "web/surrogates.hpp"
 #include "web/token.hpp"
 
 namespace fsidoe::web {
@@ -61,6 +62,7 @@ struct Server::Impl {
   std::thread thread;
   std::atomic<bool> listening_ended{false};
   int port = 0;
+  std::unique_ptr<SurrogateService> surrogates;
 
   // Open event streams: each holds a pool thread, so at most half the pool may stream.
   std::atomic<int> streams{0};
@@ -240,6 +242,23 @@ void Server::Impl::routes() {
               store::Store store(options.db);
               reply(response, 200, api::retry(store, request.matches[1], request.matches[2]));
             }));
+  http.Get(R"(/api/campaigns/([^/]+)/surrogates)",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, surrogates->list(store, request.matches[1]));
+           }));
+  // A read: it needs no token (a POST only because a batch of points does not fit in a URL).
+  http.Post(R"(/api/campaigns/([^/]+)/surrogates/([^/]+)/predict)",
+            handle([this](const httplib::Request& request, httplib::Response& response) {
+              auto store = open_store();
+              reply(response, 200,
+                    surrogates->predict(store, request.matches[1], request.matches[2], request.body));
+            }));
+  http.Get(R"(/api/campaigns/([^/]+)/scaling)",
+           handle([this](const httplib::Request& request, httplib::Response& response) {
+             auto store = open_store();
+             reply(response, 200, surrogates->scaling(store, request.matches[1]));
+           }));
   http.Get(R"(/vendor/(.+))", handle([this](const httplib::Request& request, httplib::Response& response) {
              serve_file(options.vendor_dir, request.matches[1], request, response);
            }));
@@ -274,6 +293,7 @@ void Server::Impl::routes() {
 
 Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->options = std::move(options);
+  impl_->surrogates = std::make_unique<SurrogateService>(impl_->options.db);
   // Without TCP_NODELAY every response waits on Nagle + delayed ACK (~40 ms); the default keep-alive
   // limit of 5 requests makes clients reconnect constantly under load (DESIGN.md).
   impl_->http.set_tcp_nodelay(true);

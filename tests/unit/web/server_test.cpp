@@ -20,6 +20,7 @@
 #include "store/store.hpp"
 #include "web/api.hpp"
 #include "web/static_files.hpp"
+#include "web/surrogates.hpp"
 #include "web/token.hpp"
 
 using namespace fsidoe;
@@ -385,9 +386,10 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
   std::set<std::string> documented;
   for (const auto& [route, item] : document["paths"].items()) {
     for (const std::string point : {"p0001", "p0002"}) {
-      const std::string path =
+      const std::string path = std::regex_replace(
           std::regex_replace(std::regex_replace(route, std::regex("\\{name\\}"), "plunging-airfoil"),
-                             std::regex("\\{id\\}"), point);
+                             std::regex("\\{id\\}"), point),
+          std::regex("\\{objective\\}"), "thrust");
       if (item.contains("get")) {
         documented.insert("GET " + route);
         check(item["get"], path, client->Get(path.c_str()));
@@ -400,13 +402,15 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
       }
     }
   }
-  EXPECT_EQ(
-      documented,
-      std::set<std::string>(
-          {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
-           "POST /api/campaigns/{name}/cancel", "GET /api/campaigns/{name}/points",
-           "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
-           "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events", "GET /api/openapi.json"}));
+  EXPECT_EQ(documented,
+            std::set<std::string>(
+                {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
+                 "POST /api/campaigns/{name}/cancel", "GET /api/campaigns/{name}/points",
+                 "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
+                 "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events",
+                 "GET /api/campaigns/{name}/surrogates",
+                 "POST /api/campaigns/{name}/surrogates/{objective}/predict",
+                 "GET /api/campaigns/{name}/scaling", "GET /api/openapi.json"}));
 }
 
 TEST_F(ServerTest, ServesTheDashboardAndPlotlyLocally) {
@@ -593,4 +597,180 @@ TEST_F(WritingTest, CancelThenRetryAPoint) {
   EXPECT_EQ(post("/api/campaigns/nope/cancel", "", bearer(), 404)["path"], "/api/campaigns/nope");
   EXPECT_EQ(post("/api/campaigns/plunging-airfoil/points/p9999/retry", "", bearer(), 404)["error"],
             "no point \"p9999\" in campaign \"plunging-airfoil\"");
+}
+
+class SurrogateTest : public WritingTest {
+ protected:
+  // A smooth synthetic response over the scaled design (St linear, log10 h_s*).
+  static double thrust_at(const json& scaled) {
+    const double st = scaled["St"], h = scaled["h_s_star"];
+    return 1 + 4 * st + 0.5 * (h + 3) + 2 * st * st;
+  }
+
+  void finish(const std::string& label) {
+    const auto point = *writer->point(id, label);
+    const auto attempt = writer->begin_attempt(point, "local", "h");
+    store::AttemptEnd end;
+    end.outcome = store::Outcome::done;
+    end.point_state = store::PointState::done;
+    end.exit_code = 0;
+    store::ResultRow result;
+    const double thrust = thrust_at(point.scaled);
+    result.objectives = {{"thrust", thrust},
+                         {"bending_deg", 3 * thrust},
+                         {"twist_deg", thrust * thrust},
+                         {"n_fsi", 4 + thrust}};
+    result.nondim = point.nondim;
+    result.cost = {{"wall_s", 1.0}};
+    result.solver = json::object();
+    result.wall_s = 1.0;
+    end.result = result;
+    writer->end_attempt(attempt, end);
+  }
+
+  void finish_training(int count) {
+    for (int i = 1; i <= count; ++i) {
+      const std::string number = std::to_string(i);
+      finish("p" + std::string(4 - number.size(), '0') + number);
+    }
+  }
+
+  int stored_versions(const std::string& objective) {
+    auto s = writer->database().prepare("SELECT COUNT(*) FROM surrogates WHERE objective = ?");
+    s.bind(1, objective);
+    s.step();
+    return static_cast<int>(s.integer(0));
+  }
+
+  static constexpr const char* kPredict = "/api/campaigns/plunging-airfoil/surrogates/thrust/predict";
+};
+
+TEST_F(SurrogateTest, NothingToFitBeforeTrainingPointsAreDone) {
+  const auto list = get("/api/campaigns/plunging-airfoil/surrogates", 200);
+  ASSERT_EQ(list["surrogates"].size(), 4u);
+  EXPECT_TRUE(list["surrogates"][0]["version"].is_null());
+  EXPECT_EQ(list["surrogates"][0]["error"], "no training point of \"plunging-airfoil\" is done yet");
+  const auto refused = post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 0.001}]})", {}, 409);
+  EXPECT_EQ(refused["path"], "/api/campaigns/plunging-airfoil/surrogates/thrust");
+}
+
+TEST_F(SurrogateTest, PredictFitsOnceStoresTheVersionAndFlagsExtrapolation) {
+  finish_training(10);
+  const auto body = post(
+      kPredict, R"({"points": [{"St": 0.075, "h_s_star": 5.6e-4}, {"St": 0.5, "h_s_star": 1e-3}]})", {}, 200);
+  EXPECT_EQ(body["version"], 1);
+  EXPECT_EQ(body["points"], 2);
+  ASSERT_EQ(body["mean"].size(), 2u);
+  ASSERT_EQ(body["uncertainty"].size(), 2u);
+  EXPECT_EQ(body["members"].size(), 8u);
+  EXPECT_EQ(body["members"]["KRG"].size(), 2u);
+  // At a design point the ensemble reproduces the (smooth) training data closely.
+  const double truth = thrust_at({{"St", 0.075}, {"h_s_star", std::log10(5.6e-4)}});
+  EXPECT_NEAR(body["mean"][0].get<double>(), truth, 0.05 * truth);
+  EXPECT_EQ(body["extrapolation"], json::parse(R"([{"point": 1, "variables": ["St"]}])"));
+  EXPECT_EQ(stored_versions("thrust"), 1);
+  EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 1);
+  EXPECT_EQ(stored_versions("thrust"), 1);
+  const auto events = event_data(read_stream("/api/events?after=0"));
+  EXPECT_EQ(events.back()["kind"], "surrogate_version");
+  EXPECT_EQ(events.back()["objective"], "thrust");
+}
+
+TEST_F(SurrogateTest, ANewDoneTrainingPointMakesANewVersionAndARestartReusesTheStoredOne) {
+  finish_training(9);
+  EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 1);
+  start();  // a fresh server reads version 1 back instead of fitting again
+  EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 1);
+  EXPECT_EQ(stored_versions("thrust"), 1);
+  finish("p0010");
+  EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 2);
+  finish("p0011");  // a test point: it checks the surrogate, never trains it
+  EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 2);
+  EXPECT_EQ(stored_versions("thrust"), 2);
+}
+
+TEST_F(SurrogateTest, ListingShowsMembersPressWeightsAndVersions) {
+  finish_training(10);
+  const auto list = get("/api/campaigns/plunging-airfoil/surrogates", 200);
+  ASSERT_EQ(list["surrogates"].size(), 4u);
+  for (const auto& s : list["surrogates"]) {
+    EXPECT_EQ(s["version"], 1) << s.dump();
+    EXPECT_EQ(s["points"], 10);
+    ASSERT_EQ(s["members"].size(), 8u);
+    double total = 0;
+    for (const auto& m : s["members"]) {
+      EXPECT_GE(m["press"].get<double>(), 0);
+      total += m["weight"].get<double>();
+    }
+    EXPECT_NEAR(total, 1.0, 1e-12);
+    EXPECT_EQ(s["versions"].size(), 1u);
+  }
+}
+
+TEST_F(SurrogateTest, BadPredictionRequestsAre400NamingTheField) {
+  finish_training(10);
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"not json", "/"},
+      {"[1]", "/"},
+      {R"({"points": [], "x": 1})", "/x"},
+      {"{}", "/points"},
+      {R"({"points": []})", "/points"},
+      {R"({"points": {"St": 0.2}})", "/points"},
+      {R"({"points": [1]})", "/points/0"},
+      {R"({"points": [{"St": 0.2, "h_s_star": 1e-3}, {"St": 0.2, "h_s_star": 1e-3, "Re": 9000}]})",
+       "/points/1/Re"},
+      {R"({"points": [{"St": 0.2}]})", "/points/0/h_s_star"},
+      {R"({"points": [{"St": "0.2", "h_s_star": 1e-3}]})", "/points/0/St"},
+      {R"({"points": [{"St": null, "h_s_star": 1e-3}]})", "/points/0/St"},
+      {R"({"points": [{"St": 0.2, "h_s_star": -1e-3}]})", "/points/0/h_s_star"},
+      {R"({"points": [{"St": 1e999, "h_s_star": 1e-3}]})", "/"},
+  };
+  for (const auto& [body, path] : cases) {
+    const auto refused = post(kPredict, body, {}, 400);
+    EXPECT_EQ(refused["path"], path) << body << " -> " << refused.dump();
+  }
+  EXPECT_EQ(post("/api/campaigns/plunging-airfoil/surrogates/lift/predict", "{}", {}, 404)["path"],
+            "/api/campaigns/plunging-airfoil/surrogates/lift");
+  EXPECT_EQ(post("/api/campaigns/nope/surrogates/thrust/predict", "{}", {}, 404)["path"],
+            "/api/campaigns/nope");
+}
+
+TEST_F(SurrogateTest, BatchesOfUpTo100000Points) {
+  options.max_body_bytes = 32u << 20;
+  start();
+  finish_training(10);
+  std::string too_many = R"({"points": [)";
+  for (std::size_t i = 0; i <= web::SurrogateService::kMaxPredictPoints; ++i) too_many += i ? ",{}" : "{}";
+  EXPECT_EQ(post(kPredict, too_many + "]}", {}, 400)["path"], "/points");
+  post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200);  // fitted
+  json batch = {{"points", json::array()}};
+  for (int i = 0; i < 10000; ++i)
+    batch["points"].push_back({{"St", std::min(0.4, 0.075 + 0.325 * (i % 100) / 99.0)},
+                               {"h_s_star", 5.6e-4 * std::pow(7.55, (i / 100) / 99.0)}});
+  const auto begin = std::chrono::steady_clock::now();
+  const auto body = post(kPredict, batch.dump(), {}, 200);
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+  std::cout << "10 000-point prediction over HTTP: " << ms << " ms\n";
+  EXPECT_EQ(body["mean"].size(), 10000u);
+  EXPECT_TRUE(body["extrapolation"].empty()) << body["extrapolation"][0].dump();
+}
+
+TEST_F(SurrogateTest, ScalingLawsFitTheDonePoints) {
+  const auto before = get("/api/campaigns/plunging-airfoil/scaling", 200);
+  EXPECT_TRUE(before["thrust"]["fit"].is_null());
+  EXPECT_TRUE(before["thrust"]["error"].is_string());
+  finish_training(10);
+  const auto body = get("/api/campaigns/plunging-airfoil/scaling", 200);
+  EXPECT_EQ(body["thrust"]["points"].size(), 10u);
+  EXPECT_EQ(body["thrust"]["fit"]["points"], 10);
+  EXPECT_TRUE(body["thrust"]["error"].is_null());
+  EXPECT_EQ(body["coupling"]["fit"]["points"], 10);
+  EXPECT_NEAR(body["thrust"]["published"]["exponent"].get<double>(), 1.28, 1e-12);
+  const auto& first = body["thrust"]["points"][0];
+  const auto p = *writer->point(id, first["id"]);
+  EXPECT_DOUBLE_EQ(first["y"].get<double>(),
+                   thrust_at(p.scaled) / (p.nondim["Pi1"].get<double>() * p.nondim["St"].get<double>()));
+  EXPECT_EQ(get("/api/campaigns/nope/scaling", 404)["path"], "/api/campaigns/nope");
+  EXPECT_EQ(get("/api/campaigns/nope/surrogates", 404)["path"], "/api/campaigns/nope");
 }

@@ -1,0 +1,369 @@
+#include "web/surrogates.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "surrogates/ensemble.hpp"
+#include "surrogates/power_law.hpp"
+
+namespace fsidoe::web {
+namespace {
+
+using nlohmann::json;
+namespace sg = fsidoe::surrogates;
+
+sg::Weighting weighting_from(const std::string& name) {
+  if (name == "best_press") return sg::Weighting::best_press;
+  if (name == "inverse_variance") return sg::Weighting::inverse_variance;
+  return sg::Weighting::pws;
+}
+
+struct Training {
+  std::vector<std::string> labels;
+  Eigen::MatrixXd X;
+  Eigen::VectorXd y;
+};
+
+std::string surrogate_path(const std::string& campaign, const std::string& objective) {
+  return "/api/campaigns/" + campaign + "/surrogates/" + objective;
+}
+
+json summary_of(const sg::Ensemble& e, const std::vector<std::string>& training, double fit_s) {
+  json members = json::array();
+  for (std::size_t i = 0; i < e.size(); ++i)
+    members.push_back({{"name", e.member(i).name()},
+                       {"press", e.press()[static_cast<Eigen::Index>(i)]},
+                       {"weight", e.weights()[static_cast<Eigen::Index>(i)]}});
+  return {{"training", training},
+          {"points", training.size()},
+          {"members", members},
+          {"ensemble_press", e.ensemble_press() ? json(*e.ensemble_press()) : json()},
+          {"fit_s", fit_s}};
+}
+
+}  // namespace
+
+struct SurrogateService::Known {
+  store::CampaignRow row;
+  campaign::Campaign campaign;
+  sg::UnitBox box;
+  sg::EnsembleOptions options;
+};
+
+struct SurrogateService::Model {
+  int version = 0;
+  double created_at = 0;
+  std::vector<std::string> training;  // the done training points it was fitted on, in id order
+  json summary;
+  sg::Ensemble ensemble;
+};
+
+SurrogateService::~SurrogateService() = default;
+
+void SurrogateService::require_objective(const Known& k, const std::string& objective) {
+  const auto& objectives = k.campaign.objectives;
+  if (std::find(objectives.begin(), objectives.end(), objective) != objectives.end()) return;
+  std::string names;
+  for (const auto& o : objectives) names += (names.empty() ? "" : ", ") + o;
+  throw ApiError(404,
+                 "campaign \"" + k.row.name + "\" has no objective \"" + objective + "\" (" + names + ")",
+                 surrogate_path(k.row.name, objective));
+}
+
+std::shared_ptr<const SurrogateService::Known> SurrogateService::known(store::Store& reader,
+                                                                       const std::string& name) {
+  const auto row = reader.find_campaign(name);
+  if (!row) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
+  {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    const auto it = campaigns_.find(row->id);
+    if (it != campaigns_.end()) return it->second;
+  }
+  const auto c = campaign::parse(row->spec);
+  Eigen::VectorXd lower(static_cast<Eigen::Index>(c.variables.size())), upper(lower.size());
+  for (std::size_t j = 0; j < c.variables.size(); ++j) {
+    lower[static_cast<Eigen::Index>(j)] = c.variables[j].scaled_min();
+    upper[static_cast<Eigen::Index>(j)] = c.variables[j].scaled_max();
+  }
+  sg::EnsembleOptions options;
+  options.members = c.surrogates.members;
+  options.weighting = weighting_from(c.surrogates.weighting);
+  options.best = static_cast<std::size_t>(c.surrogates.best.value_or(0));
+  auto known = std::make_shared<const Known>(Known{*row, c, sg::UnitBox(lower, upper), options});
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  return campaigns_.emplace(row->id, known).first->second;
+}
+
+// The labels of the done training points: what a model's version is fitted on, read on every request.
+static std::vector<std::string> training_labels(store::Store& reader, store::Id campaign_id) {
+  auto s = reader.database().prepare(
+      "SELECT p.label FROM points p JOIN results r ON r.point_id = p.id "
+      "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id");
+  s.bind(1, campaign_id);
+  std::vector<std::string> labels;
+  while (s.step()) labels.push_back(s.text(0));
+  return labels;
+}
+
+// The done training points (test points never train a surrogate: they check it) with one objective.
+static Training training_set(store::Store& reader, const campaign::Campaign& c, store::Id campaign_id,
+                             const std::string& objective) {
+  auto s = reader.database().prepare(
+      "SELECT p.label, p.scaled, r.objectives FROM points p JOIN results r ON r.point_id = p.id "
+      "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id");
+  s.bind(1, campaign_id);
+  std::vector<std::vector<double>> rows;
+  std::vector<double> values;
+  Training t;
+  while (s.step()) {
+    const auto scaled = json::parse(s.text(1));
+    const auto objectives = json::parse(s.text(2));
+    std::vector<double> row;
+    for (const auto& v : c.variables) row.push_back(scaled.at(v.name).get<double>());
+    t.labels.push_back(s.text(0));
+    rows.push_back(row);
+    values.push_back(objectives.at(objective).get<double>());
+  }
+  t.X.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.variables.size()));
+  t.y.resize(static_cast<Eigen::Index>(rows.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < rows[i].size(); ++j)
+      t.X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+    t.y[static_cast<Eigen::Index>(i)] = values[i];
+  }
+  return t;
+}
+
+std::shared_ptr<const SurrogateService::Model> SurrogateService::model(store::Store& reader, const Known& k,
+                                                                       const std::string& objective) {
+  require_objective(k, objective);
+  const auto training = training_labels(reader, k.row.id);
+  const auto key = std::make_pair(k.row.id, objective);
+  const auto cached = [&]() -> std::shared_ptr<const Model> {
+    std::lock_guard<std::mutex> lock(cache_mutex_);
+    const auto it = models_.find(key);
+    return it != models_.end() && it->second->training == training ? it->second : nullptr;
+  };
+  if (auto m = cached()) return m;
+  std::lock_guard<std::mutex> fitting(fit_mutex_);
+  if (auto m = cached()) return m;  // fitted by the request this one waited for
+  return fit(reader, k, objective, training);
+}
+
+// Under fit_mutex_: the newest stored version if it was fitted on these very points (another server, or
+// this one before a restart), else a new fit stored as the next version.
+std::shared_ptr<const SurrogateService::Model> SurrogateService::fit(
+    store::Store& reader, const Known& k, const std::string& objective,
+    const std::vector<std::string>& training) {
+  auto model = std::make_shared<Model>();
+  auto newest = reader.database().prepare(
+      "SELECT version, model, summary, created_at FROM surrogates WHERE campaign_id = ? AND objective = ? "
+      "ORDER BY version DESC LIMIT 1");
+  newest.bind(1, k.row.id).bind(2, objective);
+  bool reused = false;
+  if (newest.step()) {
+    const auto summary = json::parse(newest.text(2));
+    if (summary.value("training", json::array()) == json(training)) {
+      model->version = static_cast<int>(newest.integer(0));
+      model->ensemble = sg::Ensemble::from_json(json::parse(newest.text(1)));
+      model->summary = summary;
+      model->created_at = newest.real(3);
+      reused = true;
+    }
+  }
+  if (!reused) {
+    const auto data = training_set(reader, k.campaign, k.row.id, objective);
+    if (data.labels != training)  // points finished meanwhile: fit what is there now
+      return fit(reader, k, objective, data.labels);
+    const auto where = surrogate_path(k.row.name, objective);
+    if (data.labels.empty())
+      throw ApiError(409, "no training point of \"" + k.row.name + "\" is done yet", where);
+    const auto begin = std::chrono::steady_clock::now();
+    try {
+      model->ensemble = sg::Ensemble::fit(data.X, data.y, k.box, k.options);
+    } catch (const std::exception& e) {
+      throw ApiError(409,
+                     "cannot fit \"" + objective + "\" on the " + std::to_string(data.labels.size()) +
+                         " done training points yet: " + e.what(),
+                     where);
+    }
+    const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    model->summary = summary_of(model->ensemble, training, fit_s);
+    model->created_at = store::now_seconds();
+    // The store has no surrogate API yet: the versioned table is its schema's (version 2), written here
+    // in one transaction that also takes the next version number.
+    store::Store writer(db_);
+    {
+      store::Transaction t(writer.database());
+      auto next = writer.database().prepare(
+          "SELECT COALESCE(MAX(version), 0) + 1 FROM surrogates WHERE campaign_id = ? AND objective = ?");
+      next.bind(1, k.row.id).bind(2, objective);
+      next.step();
+      model->version = static_cast<int>(next.integer(0));
+      writer.database()
+          .prepare(
+              "INSERT INTO surrogates (campaign_id, objective, version, model, summary, created_at) "
+              "VALUES (?, ?, ?, ?, ?, ?)")
+          .bind(1, k.row.id)
+          .bind(2, objective)
+          .bind(3, model->version)
+          .bind(4, model->ensemble.to_json().dump())
+          .bind(5, model->summary.dump())
+          .bind(6, model->created_at)
+          .run();
+      t.commit();
+    }
+    writer.add_event(k.row.id, std::nullopt, "surrogate_version",
+                     {{"objective", objective}, {"version", model->version}, {"points", training.size()}});
+  }
+  model->training = training;
+  std::lock_guard<std::mutex> lock(cache_mutex_);
+  models_[{k.row.id, objective}] = model;
+  return model;
+}
+
+json SurrogateService::list(store::Store& reader, const std::string& name) {
+  const auto k = known(reader, name);
+  json objectives = json::array();
+  for (const auto& objective : k->campaign.objectives) {
+    json entry = {{"objective", objective}};
+    try {
+      const auto m = model(reader, *k, objective);
+      entry["version"] = m->version;
+      entry["created_at"] = m->created_at;
+      for (const auto& [key, value] : m->summary.items()) entry[key] = value;
+    } catch (const ApiError& e) {
+      entry["version"] = nullptr;  // not fitted yet: say why, the other objectives may be
+      entry["error"] = e.what();
+    }
+    json versions = json::array();
+    auto s = reader.database().prepare(
+        "SELECT version, created_at, summary FROM surrogates WHERE campaign_id = ? AND objective = ? "
+        "ORDER BY version");
+    s.bind(1, k->row.id).bind(2, objective);
+    while (s.step()) {
+      const auto summary = json::parse(s.text(2));
+      versions.push_back(
+          {{"version", s.integer(0)}, {"created_at", s.real(1)}, {"points", summary["points"]}});
+    }
+    entry["versions"] = versions;
+    objectives.push_back(entry);
+  }
+  return {{"campaign", k->row.name}, {"surrogates", objectives}};
+}
+
+json SurrogateService::predict(store::Store& reader, const std::string& name, const std::string& objective,
+                               const std::string& body) {
+  const auto k = known(reader, name);
+  require_objective(*k, objective);
+  const json document = api::parse_body(body);
+  if (!document.is_object()) throw ApiError(400, "expected an object {\"points\": [...]}", "/");
+  for (const auto& [key, value] : document.items())
+    if (key != "points") throw ApiError(400, "unknown member (expected \"points\")", "/" + key);
+  const auto points = document.find("points");
+  if (points == document.end()) throw ApiError(400, "missing \"points\"", "/points");
+  if (!points->is_array() || points->empty() || points->size() > kMaxPredictPoints)
+    throw ApiError(400, "expected an array of 1 to " + std::to_string(kMaxPredictPoints) + " points",
+                   "/points");
+  const auto& variables = k->campaign.variables;
+  std::string expected;
+  for (const auto& v : variables) expected += (expected.empty() ? "" : ", ") + v.name;
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(points->size()), static_cast<Eigen::Index>(variables.size()));
+  json extrapolation = json::array();
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const auto& p = (*points)[i];
+    const std::string at = "/points/" + std::to_string(i);
+    if (!p.is_object()) throw ApiError(400, "expected an object with " + expected, at);
+    for (const auto& [key, value] : p.items()) {
+      const bool known_variable =
+          std::any_of(variables.begin(), variables.end(), [&](const auto& v) { return v.name == key; });
+      if (!known_variable)
+        throw ApiError(400, "unknown variable (expected " + expected + ")", at + "/" + key);
+    }
+    json outside = json::array();
+    for (std::size_t j = 0; j < variables.size(); ++j) {
+      const auto& v = variables[j];
+      const auto value = p.find(v.name);
+      if (value == p.end()) throw ApiError(400, "missing variable", at + "/" + v.name);
+      if (!value->is_number()) throw ApiError(400, "expected a number", at + "/" + v.name);
+      const double x = value->get<double>();
+      if (!std::isfinite(x)) throw ApiError(400, "expected a finite number", at + "/" + v.name);
+      if (v.scale == campaign::Scale::log && !(x > 0))
+        throw ApiError(400, "must be > 0 (the variable is log-scaled)", at + "/" + v.name);
+      if (x < v.min || x > v.max) outside.push_back(v.name);
+      X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v.to_scaled(x);
+    }
+    if (!outside.empty()) extrapolation.push_back({{"point", i}, {"variables", outside}});
+  }
+  const auto m = model(reader, *k, objective);
+  const auto prediction = m->ensemble.predict(X);
+  const auto column = [](const auto& values) {
+    return json(std::vector<double>(values.begin(), values.end()));
+  };
+  json members = json::object();
+  for (std::size_t i = 0; i < m->ensemble.size(); ++i)
+    members[m->ensemble.member(i).name()] = column(prediction.members.col(static_cast<Eigen::Index>(i)));
+  return {{"campaign", k->row.name},
+          {"objective", objective},
+          {"version", m->version},
+          {"points", points->size()},
+          {"mean", column(prediction.mean)},
+          {"uncertainty", column(prediction.uncertainty)},
+          {"members", members},
+          {"extrapolation", extrapolation}};
+}
+
+json SurrogateService::scaling(store::Store& reader, const std::string& name) {
+  const auto k = known(reader, name);
+  std::vector<double> gamma_thrust, thrust, pi1, st, gamma_fsi, n_fsi;
+  json thrust_points = json::array(), coupling_points = json::array();
+  for (const auto& p : reader.points(k->row.id)) {
+    const auto r = reader.result(p.id);
+    if (!r) continue;
+    const auto number = [](const json& object, const char* key) {
+      const auto it = object.find(key);
+      return it != object.end() && it->is_number() ? it->get<double>() : std::nan("");
+    };
+    const double g = number(r->nondim, "gamma_thrust"), ct = number(r->objectives, "thrust");
+    const double p1 = number(r->nondim, "Pi1"), s = number(r->nondim, "St");
+    const double gf = number(r->nondim, "gamma_fsi"), nf = number(r->objectives, "n_fsi");
+    if (std::isfinite(g) && std::isfinite(ct) && std::isfinite(p1) && std::isfinite(s)) {
+      gamma_thrust.push_back(g), thrust.push_back(ct), pi1.push_back(p1), st.push_back(s);
+      thrust_points.push_back({{"id", p.label}, {"role", p.role}, {"gamma_thrust", g}, {"y", ct / (p1 * s)}});
+    }
+    if (std::isfinite(gf) && std::isfinite(nf)) {
+      gamma_fsi.push_back(gf), n_fsi.push_back(nf);
+      coupling_points.push_back({{"id", p.label}, {"role", p.role}, {"gamma_fsi", gf}, {"y", nf}});
+    }
+  }
+  const auto vector = [](const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  };
+  // A law with too few usable points is null with the reason; the points are there either way.
+  const auto law = [](auto fit) -> std::pair<json, json> {
+    try {
+      return {fit().to_json(), json()};
+    } catch (const std::invalid_argument& e) {
+      return {json(), e.what()};
+    }
+  };
+  const auto [thrust_fit, thrust_error] =
+      law([&] { return sg::fit_thrust_law(vector(gamma_thrust), vector(thrust), vector(pi1), vector(st)); });
+  const auto [coupling_fit, coupling_error] =
+      law([&] { return sg::fit_coupling_law(vector(gamma_fsi), vector(n_fsi)); });
+  return {{"campaign", k->row.name},
+          {"thrust",
+           {{"law", "<C_T>/(Pi1 St) = a gamma_thrust^b"},
+            {"fit", thrust_fit},
+            {"error", thrust_error},
+            {"published", {{"coefficient", std::pow(10.0, 2.26)}, {"exponent", 1.28}}},
+            {"points", thrust_points}}},
+          {"coupling",
+           {{"law", "<N_FSI> = a gamma_FSI^b"},
+            {"fit", coupling_fit},
+            {"error", coupling_error},
+            {"points", coupling_points}}}};
+}
+
+}  // namespace fsidoe::web
