@@ -53,16 +53,17 @@ std::vector<Sample> centreline(const StaggeredGrid& grid, Vec velocity, int c, i
   return profile;
 }
 
-// Largest |profile - reference|, the profile interpolated linearly to the reference positions.
-double largest_deviation(const std::vector<Sample>& profile, const std::vector<Sample>& reference) {
-  double worst = 0;
+// Largest |profile - reference| (as `velocity`) and where (as `position`), the profile interpolated
+// linearly to the reference positions.
+Sample largest_deviation(const std::vector<Sample>& profile, const std::vector<Sample>& reference) {
+  Sample worst = {0, 0};
   for (const Sample& r : reference) {
     const auto above = std::find_if(profile.begin(), profile.end(),
                                     [&](const Sample& s) { return s.position >= r.position; });
     const Sample &b = *above, &a = *(above - 1);
     const double value =
         a.velocity + (b.velocity - a.velocity) * (r.position - a.position) / (b.position - a.position);
-    worst = std::max(worst, std::abs(value - r.velocity));
+    if (std::abs(value - r.velocity) > worst.velocity) worst = {r.position, std::abs(value - r.velocity)};
   }
   return worst;
 }
@@ -94,15 +95,15 @@ TEST_P(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
     NS2D_CHECK(VecNorm(before, NORM_INFINITY, &change));
     rate = change / dt;
   }
-  const double du = largest_deviation(centreline(grid, solver.velocity(), 0, n / 2 - 1, 0, 1), kGhiaU);
-  const double dv = largest_deviation(centreline(grid, solver.velocity(), 1, n / 2 - 1, 0, 0), kGhiaV);
+  const Sample du = largest_deviation(centreline(grid, solver.velocity(), 0, n / 2 - 1, 0, 1), kGhiaU);
+  const Sample dv = largest_deviation(centreline(grid, solver.velocity(), 1, n / 2 - 1, 0, 0), kGhiaV);
   PetscPrintf(PETSC_COMM_WORLD,
               "cavity Re 100, %d^2: steady at t = %.1f (%d steps, rate %.1e); largest deviation from Ghia: u "
-              "%.4f, v %.4f\n",
-              n, solver.time(), solver.steps(), rate, du, dv);
+              "%.4f at y = %.4f, v %.4f at x = %.4f\n",
+              n, solver.time(), solver.steps(), rate, du.velocity, du.position, dv.velocity, dv.position);
   EXPECT_LE(rate, 1e-4);
-  EXPECT_LE(du, 0.02);
-  EXPECT_LE(dv, 0.02);
+  EXPECT_LE(du.velocity, 0.02);
+  EXPECT_LE(dv.velocity, 0.02);
 }
 
 INSTANTIATE_TEST_SUITE_P(Schemes, Ns2dCavity,
