@@ -4,8 +4,12 @@
 
 #include "cli/commands.hpp"
 #include "cli/surrogate_command.hpp"
+#include "executors/local/supervisor.hpp"
 
 int main(int argc, char** argv) {
+  // The supervisor of a solver run, started by the local executor: before anything else, to start fast.
+  if (argc > 1 && std::string(argv[1]) == fsidoe::executors::kSuperviseArgument)
+    return fsidoe::executors::supervise(std::vector<std::string>(argv + 2, argv + argc));
   CLI::App app{"fsidoe: design-of-experiments campaigns over FSI simulations of flapping and plunging wings"};
   app.require_subcommand(1);
   int exit_code = 0;

@@ -1,6 +1,7 @@
 #include "executors/local/local_executor.hpp"
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,127 +13,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "executors/local/supervisor.hpp"
+
 extern char** environ;
 
 namespace fsidoe::executors {
 namespace {
-
-// --- Supervisor side: runs between fork and _exit, so only async-signal-safe calls. ---
-
-volatile sig_atomic_t solver_pid = 0;
-volatile sig_atomic_t terminate_requested = 0;
-
-void forward_signal(int signal) {
-  terminate_requested = 1;
-  if (solver_pid > 0) ::kill(solver_pid, signal);
-}
-
-size_t format_unsigned(unsigned long long value, char* out) {
-  char digits[24];
-  size_t n = 0;
-  do digits[n++] = static_cast<char>('0' + value % 10);
-  while ((value /= 10) != 0);
-  for (size_t i = 0; i < n; ++i) out[i] = digits[n - 1 - i];
-  return n;
-}
-
-// Writes `text` to `path` through a temporary name and a rename, so readers see all of it or nothing.
-void write_atomically(const char* path, const char* tmp_path, const char* text, size_t size) {
-  const int fd = ::open(tmp_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return;
-  for (size_t written = 0; written < size;) {
-    const ssize_t n = ::write(fd, text + written, size - written);
-    if (n <= 0 && errno != EINTR) break;
-    if (n > 0) written += static_cast<size_t>(n);
-  }
-  ::close(fd);
-  ::rename(tmp_path, path);
-}
-
-unsigned long long own_start_time() {
-  char buffer[1024];
-  const int fd = ::open("/proc/self/stat", O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return 0;
-  const ssize_t n = ::read(fd, buffer, sizeof buffer - 1);
-  ::close(fd);
-  if (n <= 0) return 0;
-  buffer[n] = '\0';
-  // Fields after the command name "(...)": state is field 3, starttime field 22.
-  const char* p = std::strrchr(buffer, ')');
-  if (!p) return 0;
-  for (int field = 2; field < 22 && *p; ++p)
-    if (*p == ' ') ++field;
-  unsigned long long value = 0;
-  for (; *p >= '0' && *p <= '9'; ++p) value = value * 10 + static_cast<unsigned>(*p - '0');
-  return value;
-}
-
-struct PreparedLaunch {
-  std::string out, err, pid, pid_tmp, exit, exit_tmp;
-  std::vector<std::string> argv_storage, env_storage;
-  std::vector<char*> argv, envp;
-};
-
-[[noreturn]] void supervise(const PreparedLaunch& p) {
-  // Nothing of fsidoe's stays open here: not its terminal, not the store, not the run lock (an flock that
-  // a restarted fsidoe must be able to take at once after a kill -9).
-  ::close_range(0, ~0U, 0);
-  ::setsid();  // its own session and process group: fsidoe's terminal and death do not reach it
-  struct sigaction action {};
-  action.sa_handler = forward_signal;
-  sigemptyset(&action.sa_mask);
-  ::sigaction(SIGTERM, &action, nullptr);
-  ::sigaction(SIGINT, &action, nullptr);
-  sigset_t none;
-  sigemptyset(&none);
-  ::sigprocmask(SIG_SETMASK, &none, nullptr);
-
-  char text[64];
-  size_t n = format_unsigned(static_cast<unsigned long long>(::getpid()), text);
-  text[n++] = ' ';
-  n += format_unsigned(own_start_time(), text + n);
-  text[n++] = '\n';
-  write_atomically(p.pid.c_str(), p.pid_tmp.c_str(), text, n);
-
-  const pid_t child = ::fork();
-  if (child == 0) {
-    const int in = ::open("/dev/null", O_RDONLY);
-    const int out = ::open(p.out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    const int err = ::open(p.err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    ::dup2(in, 0);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    ::close_range(3, ~0U, 0);
-    struct sigaction defaults {};
-    defaults.sa_handler = SIG_DFL;
-    ::sigaction(SIGTERM, &defaults, nullptr);
-    ::sigaction(SIGINT, &defaults, nullptr);
-    ::execve(p.argv[0], p.argv.data(), p.envp.data());
-    const char message[] = "fsidoe: cannot execute the solver\n";
-    (void)!::write(2, message, sizeof message - 1);
-    ::_exit(127);
-  }
-  if (child < 0) ::_exit(126);
-  solver_pid = child;
-  if (terminate_requested) ::kill(child, SIGTERM);
-
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
-  n = 0;
-  if (WIFEXITED(status)) {
-    std::memcpy(text, "exit ", 5);
-    n = 5 + format_unsigned(static_cast<unsigned>(WEXITSTATUS(status)), text + 5);
-  } else {
-    std::memcpy(text, "signal ", 7);
-    n = 7 + format_unsigned(static_cast<unsigned>(WTERMSIG(status)), text + 7);
-  }
-  text[n++] = '\n';
-  write_atomically(p.exit.c_str(), p.exit_tmp.c_str(), text, n);
-  ::_exit(0);
-}
-
-// --- fsidoe side ---
 
 std::optional<ExitStatus> read_exit_file(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -215,7 +101,7 @@ std::optional<unsigned long long> process_start_time(std::int64_t pid) {
   return start;
 }
 
-LocalExecutor::LocalExecutor() {
+LocalExecutor::LocalExecutor(std::filesystem::path supervisor) : supervisor_(std::move(supervisor)) {
   sigemptyset(&sigchld_);
   sigaddset(&sigchld_, SIGCHLD);
   pthread_sigmask(SIG_BLOCK, &sigchld_, nullptr);
@@ -229,36 +115,55 @@ std::string LocalExecutor::host() const {
 
 Job LocalExecutor::launch(const LaunchSpec& spec) {
   if (spec.command.empty()) throw std::invalid_argument("empty solver command");
-  PreparedLaunch p;
   const auto& f = spec.files;
-  p.out = f.out();
-  p.err = f.err();
-  p.pid = f.pid();
-  p.pid_tmp = p.pid + ".tmp";
-  p.exit = f.exit();
-  p.exit_tmp = p.exit + ".tmp";
-  p.argv_storage = spec.command;
-  p.argv_storage.front() = resolve_executable(p.argv_storage.front());
-  for (auto& a : p.argv_storage) p.argv.push_back(a.data());
-  p.argv.push_back(nullptr);
+  std::vector<std::string> arguments = {supervisor_.string(),
+                                        kSuperviseArgument,
+                                        f.out().string(),
+                                        f.err().string(),
+                                        f.pid().string(),
+                                        f.exit().string(),
+                                        "--"};
+  arguments.insert(arguments.end(), spec.command.begin(), spec.command.end());
+  arguments[7] = resolve_executable(arguments[7]);
+  std::vector<char*> argv;
+  for (auto& a : arguments) argv.push_back(a.data());
+  argv.push_back(nullptr);
   // OpenMPI refuses root without these; ob1 halves mpirun's start-up here (DESIGN.md).
-  const std::vector<std::string> mpi_defaults = {"OMPI_ALLOW_RUN_AS_ROOT=1",
-                                                 "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "OMPI_MCA_pml=ob1"};
-  for (char** e = environ; *e; ++e) p.env_storage.emplace_back(*e);
-  for (const auto& d : mpi_defaults) {
+  std::vector<std::string> environment;
+  for (char** e = environ; *e; ++e) environment.emplace_back(*e);
+  for (const std::string d :
+       {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", "OMPI_MCA_pml=ob1"}) {
     const auto key = d.substr(0, d.find('=') + 1);
-    bool present = false;
-    for (const auto& e : p.env_storage) present = present || e.rfind(key, 0) == 0;
-    if (!present) p.env_storage.push_back(d);
+    if (std::none_of(environment.begin(), environment.end(),
+                     [&](const std::string& e) { return e.rfind(key, 0) == 0; }))
+      environment.push_back(d);
   }
-  for (auto& e : p.env_storage) p.envp.push_back(e.data());
-  p.envp.push_back(nullptr);
+  std::vector<char*> envp;
+  for (auto& e : environment) envp.push_back(e.data());
+  envp.push_back(nullptr);
   std::error_code ignored;
   std::filesystem::remove(f.exit(), ignored);
 
-  const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
-  if (pid == 0) supervise(p);
+  // posix_spawn (vfork + exec) instead of fork: no copy of fsidoe's page tables, no copy-on-write faults
+  // after it. The supervisor gets a session of its own, an empty signal mask and /dev/null for its input.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  sigset_t none;
+  sigemptyset(&none);
+  posix_spawnattr_setsigmask(&attributes, &none);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSID | POSIX_SPAWN_SETSIGMASK);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, f.err().c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attributes);
+  if (error != 0)
+    throw std::runtime_error("cannot start the supervisor " + supervisor_.string() + ": " +
+                             std::strerror(error));
   return Job{f, pid};
 }
 

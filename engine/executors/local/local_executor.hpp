@@ -1,9 +1,9 @@
-// Runs attempts on this machine. Each attempt gets a supervisor process (forked, in its own session) that
-// starts the solver with its output in the point directory, waits for it and records its exit status in
-// a file: the solver survives a kill -9 of fsidoe, and a restarted fsidoe adopts it instead of re-running.
+// Runs attempts on this machine, each under a supervisor (executors/local/supervisor.hpp) in a session of its
+// own: the solver survives a kill -9 of fsidoe, and a restarted fsidoe adopts it instead of re-running it.
 #pragma once
 
 #include <csignal>
+#include <filesystem>
 
 #include "executors/executor.hpp"
 
@@ -11,9 +11,9 @@ namespace fsidoe::executors {
 
 class LocalExecutor : public Executor {
  public:
-  // Blocks SIGCHLD in the calling thread (threads created later inherit it), so that
-  // wait_for_activity wakes as soon as a supervisor exits.
-  LocalExecutor();
+  // `supervisor` is the fsidoe executable (run as `fsidoe __supervise ...`). Blocks SIGCHLD in the calling
+  // thread (threads created later inherit it), so that wait_for_activity wakes as soon as a supervisor exits.
+  explicit LocalExecutor(std::filesystem::path supervisor);
 
   std::string name() const override { return "local"; }
   std::string host() const override;
@@ -26,6 +26,7 @@ class LocalExecutor : public Executor {
   void wait_for_activity(double max_seconds) override;
 
  private:
+  std::filesystem::path supervisor_;
   sigset_t sigchld_;
 };
 

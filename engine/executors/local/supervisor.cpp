@@ -1,0 +1,99 @@
+#include "executors/local/supervisor.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+extern char** environ;
+
+namespace fsidoe::executors {
+namespace {
+
+// The solver's pid for the signal handler, which forwards SIGTERM and SIGINT to it.
+volatile sig_atomic_t solver_pid = 0;
+volatile sig_atomic_t stop_requested = 0;
+
+extern "C" void forward_signal(int signal) {
+  stop_requested = 1;
+  if (solver_pid > 0) ::kill(solver_pid, signal);
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string own_start_time() {
+  std::ifstream in("/proc/self/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::istringstream fields(stat.substr(stat.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 22; ++i) fields >> field;  // field 22: start time in clock ticks since boot
+  return field;
+}
+
+}  // namespace
+
+int supervise(const std::vector<std::string>& arguments) {
+  if (arguments.size() < 6 || arguments[4] != "--") {
+    std::cerr << "usage: fsidoe " << kSuperviseArgument << " OUT ERR PIDFILE EXITFILE -- COMMAND...\n";
+    return 2;
+  }
+  const std::string& out = arguments[0];
+  const std::string& err = arguments[1];
+  const std::string& pid_file = arguments[2];
+  const std::string& exit_file = arguments[3];
+  // Nothing of fsidoe's stays open here: not the store, not the run lock a restarted fsidoe must take.
+  ::close_range(3, ~0U, 0);
+
+  struct sigaction action {};
+  action.sa_handler = forward_signal;
+  sigemptyset(&action.sa_mask);
+  ::sigaction(SIGTERM, &action, nullptr);
+  ::sigaction(SIGINT, &action, nullptr);
+  write_atomically(pid_file, std::to_string(::getpid()) + " " + own_start_time() + "\n");
+
+  std::vector<char*> argv;
+  for (size_t i = 5; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    ::dup2(out_fd, 1);
+    ::dup2(err_fd, 2);
+    ::close_range(3, ~0U, 0);
+    struct sigaction defaults {};
+    defaults.sa_handler = SIG_DFL;
+    ::sigaction(SIGTERM, &defaults, nullptr);
+    ::sigaction(SIGINT, &defaults, nullptr);
+    ::execve(argv[0], argv.data(), environ);
+    std::fprintf(stderr, "fsidoe: cannot execute %s: %s\n", argv[0], std::strerror(errno));
+    ::_exit(127);
+  }
+  if (child < 0) return 126;
+  solver_pid = child;
+  if (stop_requested) ::kill(child, SIGTERM);
+
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  write_atomically(exit_file, WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) + "\n"
+                                                : "signal " + std::to_string(WTERMSIG(status)) + "\n");
+  return 0;
+}
+
+}  // namespace fsidoe::executors
