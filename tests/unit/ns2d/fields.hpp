@@ -95,6 +95,20 @@ inline double max_error(const StaggeredGrid& grid, Vec p, const ScalarField& f) 
   return global_max(grid, worst);
 }
 
+// Largest |p - f - c| with c the mean of p - f: pressures are defined up to a constant.
+inline double max_error_up_to_constant(const StaggeredGrid& grid, Vec p, const ScalarField& f) {
+  OwnedVec difference = pressure_vector(grid, f);
+  NS2D_CHECK(VecAYPX(difference, -1, p));
+  PetscScalar sum = 0;
+  PetscInt size = 0;
+  NS2D_CHECK(VecSum(difference, &sum));
+  NS2D_CHECK(VecGetSize(difference, &size));
+  NS2D_CHECK(VecShift(difference, -sum / size));
+  PetscReal largest = 0;
+  NS2D_CHECK(VecNorm(difference, NORM_INFINITY, &largest));
+  return largest;
+}
+
 // Largest difference between a vector on `split` (PETSC_COMM_WORLD) and one on `whole` (a one-rank copy
 // of the same grid on PETSC_COMM_SELF), point by point, over all ranks.
 inline double max_difference(const StaggeredGrid& split, Vec a, const StaggeredGrid& whole, Vec b,

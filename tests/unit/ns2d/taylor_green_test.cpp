@@ -68,13 +68,13 @@ struct Convergence {
 // shrinks with the space error) and its order. Measured: central 2.00, 2.00 at rest and 2.21, 2.10
 // carried at U = 2; QUICK 1.93, 1.96 carried, but 3.60, 1.48 at rest (1.48, 1.50 on 32^2-128^2), where
 // the upwind direction flips inside the vortex: the flip costs order, not accuracy (QUICK's error at
-// rest is below central's from 32^2 on).
+// rest is below central's from 32^2 on). The pressure (max norm, up to a constant): 1.91-2.17 in all four.
 class Ns2dTaylorGreenConvergence : public ::testing::TestWithParam<Convergence> {};
 
 TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
   const Convergence& c = GetParam();
   const double end = 1.0;
-  std::vector<double> errors;
+  std::vector<double> errors, pressure_errors;
   for (int n : {16, 32, 64}) {
     const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(n));
     const int steps = n / 2;
@@ -89,14 +89,20 @@ TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
     for (int k = 0; k < steps; ++k) solver.step();
     const auto exact = velocity_at(solver.time(), c.carried);
     errors.push_back(testing::rms_error(grid, solver.velocity(), exact));
+    // The pressure lives at t - dt/2.
+    pressure_errors.push_back(testing::max_error_up_to_constant(
+        grid, solver.pressure(), pressure_at(solver.time() - 0.5 * dt, c.carried)));
     PetscPrintf(PETSC_COMM_WORLD, "Taylor-Green %d^2, %s, U = %g: velocity error rms %.3e, max %.3e\n", n,
                 c.scheme == ConvectionScheme::central ? "central" : "QUICK", c.carried, errors.back(),
                 max_error(grid, solver.velocity(), exact));
   }
   for (size_t k = 1; k < errors.size(); ++k) {
     const double order = std::log2(errors[k - 1] / errors[k]);
-    PetscPrintf(PETSC_COMM_WORLD, "order %.2f\n", order);
+    const double pressure_order = std::log2(pressure_errors[k - 1] / pressure_errors[k]);
+    PetscPrintf(PETSC_COMM_WORLD, "order %.2f (pressure, max norm: %.3e -> %.3e, order %.2f)\n", order,
+                pressure_errors[k - 1], pressure_errors[k], pressure_order);
     EXPECT_GE(order, c.order_at_least);
+    EXPECT_GE(pressure_order, c.order_at_least);
   }
   EXPECT_LE(errors.back(), c.carried == 0 ? 5e-5 : 2e-3);
 }
