@@ -238,7 +238,7 @@ int run(const RunOptions& options) {
                 << "` makes its points pending again\n";
     }
     // The executor blocks SIGCHLD before the server's threads exist, so that they inherit the mask.
-    executors::LocalExecutor executor(fs::read_symlink("/proc/self/exe"));
+    executors::LocalExecutor executor("/proc/self/exe");
     std::optional<web::Server> server;
     if (options.serve) {
       server.emplace(server_options(options.db, options.bind, options.port, solver));
@@ -424,7 +424,7 @@ int cancel(const std::string& db, const std::string& name) {
     RunLock lock(runs / ".lock");
     int stopped = 0;
     if (lock.held()) {
-      executors::LocalExecutor executor(fs::read_symlink("/proc/self/exe"));
+      executors::LocalExecutor executor("/proc/self/exe");
       for (const auto& [point, attempt] : store->running_attempts(row->id)) {
         if (auto job = executor.adopt({runs / point.label, attempt.number})) {
           executor.terminate(*job);

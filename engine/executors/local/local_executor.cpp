@@ -50,7 +50,7 @@ struct ProcessEntry {
   pid_t pid, parent;
 };
 
-// Every process of session `sid`. The supervisor starts a session, and launchers such as mpirun give
+// Every live process of session `sid`. The supervisor starts a session, and launchers such as mpirun give
 // their ranks process groups of their own but keep them in it: the session is the job.
 std::vector<ProcessEntry> session_members(pid_t sid) {
   std::vector<ProcessEntry> members;
@@ -58,15 +58,9 @@ std::vector<ProcessEntry> session_members(pid_t sid) {
   for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
     const std::string name = entry.path().filename();
     if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream in(entry.path() / "stat");
-    std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const auto close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream fields(stat.substr(close + 2));
-    char state = 0;
-    long parent = 0, group = 0, session = 0;
-    if (!(fields >> state >> parent >> group >> session) || session != sid || state == 'Z') continue;
-    members.push_back({static_cast<pid_t>(std::stol(name)), static_cast<pid_t>(parent)});
+    const auto pid = static_cast<pid_t>(std::stol(name));
+    if (const auto stat = process_stat(pid); stat && stat->session == sid)
+      members.push_back({pid, static_cast<pid_t>(stat->parent)});
   }
   return members;
 }
@@ -85,20 +79,27 @@ std::string resolve_executable(const std::string& name) {
 
 }  // namespace
 
-std::optional<unsigned long long> process_start_time(std::int64_t pid) {
+std::optional<ProcessStat> process_stat(std::int64_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  const auto close = stat.rfind(')');
+  const auto close = stat.rfind(')');  // the command name, in parentheses, may hold spaces
   if (close == std::string::npos) return std::nullopt;
   std::istringstream fields(stat.substr(close + 2));
-  std::string field;
   char state = 0;
-  fields >> state;
+  ProcessStat result;
+  long group = 0;
+  fields >> state >> result.parent >> group >> result.session;
   if (state == 'Z' || state == 'X') return std::nullopt;  // exited, not yet reaped
-  for (int i = 4; i < 22; ++i) fields >> field;
-  unsigned long long start = 0;
-  if (!(fields >> start)) return std::nullopt;
-  return start;
+  std::string skipped;
+  for (int field = 7; field < 22; ++field) fields >> skipped;
+  if (!(fields >> result.start_time)) return std::nullopt;
+  return result;
+}
+
+std::optional<unsigned long long> process_start_time(std::int64_t pid) {
+  const auto stat = process_stat(pid);
+  if (!stat) return std::nullopt;
+  return stat->start_time;
 }
 
 LocalExecutor::LocalExecutor(std::filesystem::path supervisor) : supervisor_(std::move(supervisor)) {

@@ -11,7 +11,8 @@ namespace fsidoe::executors {
 
 class LocalExecutor : public Executor {
  public:
-  // `supervisor` is the fsidoe executable (run as `fsidoe __supervise ...`). Blocks SIGCHLD in the calling
+  // `supervisor` is the fsidoe executable (run as `fsidoe __supervise ...`); /proc/self/exe stays valid
+  // even when the file is rebuilt while a campaign runs. Blocks SIGCHLD in the calling
   // thread (threads created later inherit it), so that wait_for_activity wakes as soon as a supervisor exits.
   explicit LocalExecutor(std::filesystem::path supervisor);
 
@@ -30,7 +31,13 @@ class LocalExecutor : public Executor {
   sigset_t sigchld_;
 };
 
-// Start time of a process (clock ticks since boot, /proc/PID/stat field 22): with the pid, its identity.
+// What /proc/PID/stat says of a live process. The start time (clock ticks since boot, field 22) makes,
+// with the pid, its identity.
+struct ProcessStat {
+  long parent = 0, session = 0;
+  unsigned long long start_time = 0;
+};
+std::optional<ProcessStat> process_stat(std::int64_t pid);
 std::optional<unsigned long long> process_start_time(std::int64_t pid);
 
 }  // namespace fsidoe::executors

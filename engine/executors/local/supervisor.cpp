@@ -13,6 +13,8 @@
 #include <iostream>
 #include <sstream>
 
+#include "executors/local/local_executor.hpp"
+
 extern char** environ;
 
 namespace fsidoe::executors {
@@ -36,15 +38,6 @@ void write_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
-std::string own_start_time() {
-  std::ifstream in("/proc/self/stat");
-  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::istringstream fields(stat.substr(stat.rfind(')') + 2));
-  std::string field;
-  for (int i = 3; i <= 22; ++i) fields >> field;  // field 22: start time in clock ticks since boot
-  return field;
-}
-
 }  // namespace
 
 int supervise(const std::vector<std::string>& arguments) {
@@ -64,7 +57,8 @@ int supervise(const std::vector<std::string>& arguments) {
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGTERM, &action, nullptr);
   ::sigaction(SIGINT, &action, nullptr);
-  write_atomically(pid_file, std::to_string(::getpid()) + " " + own_start_time() + "\n");
+  write_atomically(pid_file, std::to_string(::getpid()) + " " +
+                                 std::to_string(process_start_time(::getpid()).value_or(0)) + "\n");
 
   std::vector<char*> argv;
   for (size_t i = 5; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
