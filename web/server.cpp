@@ -70,8 +70,18 @@ struct Server::Impl {
   std::condition_variable stop_signal;
   bool stopping = false;
 
-  // One read-only connection per request: cheap next to HTTP, and no connection is shared across threads.
-  store::Store open_store() const { return store::Store(options.db, store::Database::Mode::read_only); }
+  // One read-only connection per pool thread, opened on its first request: opening one per request
+  // halved the requests a second. No connection is shared across threads, and no finished statement
+  // keeps a read transaction open (store::Statement resets), so each request sees the latest commits.
+  store::Store& reader() const {
+    thread_local std::unique_ptr<store::Store> connection;
+    thread_local std::string path;
+    if (!connection || path != options.db) {
+      connection = std::make_unique<store::Store>(options.db, store::Database::Mode::read_only);
+      path = options.db;
+    }
+    return *connection;
+  }
 
   // Waits up to `seconds` or until stop(); true when stopping.
   bool wait_or_stop(double seconds) {
@@ -196,29 +206,29 @@ void Server::Impl::routes() {
              reply(response, 200, api::openapi());
            }));
   http.Get("/api/campaigns", handle([this](const httplib::Request&, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, api::campaigns(store));
            }));
   http.Get(R"(/api/campaigns/([^/]+))",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, api::campaign(store, request.matches[1]));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points)",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200,
                    api::points(store, request.matches[1], request.get_param_value("state"),
                                request.get_param_value("role")));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+))",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, api::point(store, request.matches[1], request.matches[2]));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+)/history)",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, api::history(store, request.matches[1], request.matches[2]));
            }));
   http.Get("/api/events", handle([this](const httplib::Request& request, httplib::Response& response) {
@@ -244,19 +254,19 @@ void Server::Impl::routes() {
             }));
   http.Get(R"(/api/campaigns/([^/]+)/surrogates)",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, surrogates->list(store, request.matches[1]));
            }));
   // A read: it needs no token (a POST only because a batch of points does not fit in a URL).
   http.Post(R"(/api/campaigns/([^/]+)/surrogates/([^/]+)/predict)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
-              auto store = open_store();
+              auto& store = reader();
               reply(response, 200,
                     surrogates->predict(store, request.matches[1], request.matches[2], request.body));
             }));
   http.Get(R"(/api/campaigns/([^/]+)/scaling)",
            handle([this](const httplib::Request& request, httplib::Response& response) {
-             auto store = open_store();
+             auto& store = reader();
              reply(response, 200, surrogates->scaling(store, request.matches[1]));
            }));
   http.Get(R"(/vendor/(.+))", handle([this](const httplib::Request& request, httplib::Response& response) {

@@ -73,13 +73,14 @@ void SurrogateService::require_objective(const Known& k, const std::string& obje
 
 std::shared_ptr<const SurrogateService::Known> SurrogateService::known(store::Store& reader,
                                                                        const std::string& name) {
-  const auto row = reader.find_campaign(name);
-  if (!row) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
   {
+    // By name, without a query: campaigns are never deleted and a name keeps its definition.
     std::lock_guard<std::mutex> lock(cache_mutex_);
-    const auto it = campaigns_.find(row->id);
+    const auto it = campaigns_.find(name);
     if (it != campaigns_.end()) return it->second;
   }
+  const auto row = reader.find_campaign(name);
+  if (!row) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
   const auto c = campaign::parse(row->spec);
   Eigen::VectorXd lower(static_cast<Eigen::Index>(c.variables.size())), upper(lower.size());
   for (std::size_t j = 0; j < c.variables.size(); ++j) {
@@ -92,7 +93,7 @@ std::shared_ptr<const SurrogateService::Known> SurrogateService::known(store::St
   options.best = static_cast<std::size_t>(c.surrogates.best.value_or(0));
   auto known = std::make_shared<const Known>(Known{*row, c, sg::UnitBox(lower, upper), options});
   std::lock_guard<std::mutex> lock(cache_mutex_);
-  return campaigns_.emplace(row->id, known).first->second;
+  return campaigns_.emplace(name, known).first->second;
 }
 
 // The labels of the done training points: what a model's version is fitted on, read on every request.

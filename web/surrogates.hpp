@@ -45,7 +45,7 @@ class SurrogateService {
   std::string db_;
   std::mutex cache_mutex_;  // the maps below; held for lookups only
   std::mutex fit_mutex_;    // one fit at a time: a second request for the same model waits for the first
-  std::map<store::Id, std::shared_ptr<const Known>> campaigns_;
+  std::map<std::string, std::shared_ptr<const Known>> campaigns_;  // by name
   std::map<std::pair<store::Id, std::string>, std::shared_ptr<const Model>> models_;
 };
 
