@@ -2,7 +2,8 @@
 //   node dashboard.mjs FSIDOE FSI_SOLVE
 // `fsidoe run --no-serve` runs a quick campaign while `fsidoe serve` serves the same store (the scheduler
 // writes, the server only reads); headless chromium opens the dashboard and must see the progress advance
-// to done without a reload, the design plot hold every point, and a point's C_T(t). Screenshots land in
+// to done without a reload, the design plot hold every point, the surrogate's contour map and the scaling
+// plots hold data, and a point's C_T(t). Screenshots land in
 // the test's temporary directory, printed at the end.
 import {spawn} from 'node:child_process';
 import {existsSync, mkdtempSync, rmSync, writeFileSync} from 'node:fs';
@@ -135,6 +136,23 @@ try {
   if (designPoints !== 14) throw new Error(`the design plot shows ${designPoints} points`);
   const axisType = await page.$eval('#design-plot', (e) => e.layout.yaxis.type);
   if (axisType !== 'log') throw new Error(`h_s_star is log-scaled, the plot's axis is ${axisType}`);
+  // The surrogate's contour map over the full grid with the done training points, and both scaling laws
+  // fitted (the analysis refreshes as points finish: wait for the one after the last point).
+  await page.waitForFunction(() => {
+    const plot = document.getElementById('surrogate-plot');
+    const contour = plot.data && plot.data.find((t) => t.type === 'contour');
+    const train = plot.data && plot.data.find((t) => t.name === 'train');
+    return contour && contour.z.length === 30 && contour.z[0].length === 30 && train && train.x.length === 12;
+  }, null, {timeout: 15000});
+  const members = await page.$$eval('#surrogate-members tbody tr', (rows) => rows.length);
+  if (members !== 8) throw new Error(`the surrogate lists ${members} members`);
+  await page.waitForFunction(
+      () => ['scaling-thrust', 'scaling-coupling'].every((id) => {
+        const plot = document.getElementById(id);
+        return plot.data && plot.data.length === 2 && plot.data[0].x.length === 14 &&
+            plot.layout.xaxis.type === 'log';
+      }),
+      null, {timeout: 15000});
   await page.screenshot({path: join(directory, 'campaign.png'), fullPage: true});
 
   await page.click('#points tbody tr[data-point="p0001"]');

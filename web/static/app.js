@@ -20,6 +20,8 @@ const ROLE_SYMBOLS = {
 const view = {
   campaign: null,
   spec: null,
+  points: null,
+  done: null,
   point: null,
   refreshTimer: null
 };
@@ -75,9 +77,12 @@ async function selectCampaign(name) {
   view.spec = campaign.spec;
   document.getElementById('campaign').hidden = false;
   document.getElementById('campaign-name').textContent = name;
+  const select = document.getElementById('objective');
+  select.replaceChildren(...campaign.spec.objectives.map((o) => element('option', o)));
   showProgress(campaign);
   await loadPoints();
   await loadCampaigns();
+  refreshAnalysis();
 }
 
 function showProgress(campaign) {
@@ -89,6 +94,7 @@ function showProgress(campaign) {
   text.textContent = `${c.done} of ${c.total} points done` +
       (c.pending + c.running > 0 ? ` · ETA ${duration(campaign.eta_s)}` : ' · complete');
   text.dataset.done = c.done;
+  view.done = c.done;
   text.dataset.total = c.total;
   text.dataset.finished = finished;
   document.getElementById('counts').textContent =
@@ -99,6 +105,7 @@ async function loadPoints() {
   const name = view.campaign;
   const {points} = await getJson(`/api/campaigns/${encodeURIComponent(name)}/points`);
   if (name !== view.campaign) return;
+  view.points = points;
   showTable(points);
   showDesign(points);
 }
@@ -217,13 +224,170 @@ async function selectPoint(id) {
   Plotly.react('history-plot', series, layout, {displaylogo: false, responsive: true});
 }
 
+// Physical values evenly spaced in the variable's scaled coordinate (log10 where it is log-scaled).
+function scaledRange(v, n) {
+  const scale = (x) => (v.scale === 'log' ? Math.log10(x) : x);
+  const lo = scale(v.min);
+  const hi = scale(v.max);
+  return Array.from({length: n}, (_, i) => {
+    const s = lo + ((hi - lo) * i) / (n - 1);
+    return v.scale === 'log' ? 10 ** s : s;
+  });
+}
+
+function axisOf(v) {
+  return {title: {text: v.name}, type: v.scale === 'log' ? 'log' : 'linear'};
+}
+
+// The objective's WAS surrogate as a contour map over the first two variables (any others at the centre
+// of the box: a slice), with the done training and test points, and its members' PRESS and weights.
+async function showSurrogate() {
+  const name = view.campaign;
+  const objective = document.getElementById('objective').value;
+  const base = `/api/campaigns/${encodeURIComponent(name)}/surrogates`;
+  const {surrogates} = await getJson(base);
+  if (name !== view.campaign || objective !== document.getElementById('objective').value) return;
+  const entry = surrogates.find((s) => s.objective === objective);
+  const members = document.querySelector('#surrogate-members tbody');
+  members.replaceChildren();
+  const status = document.getElementById('surrogate-status');
+  if (!entry || entry.version === null) {
+    status.textContent = entry ? entry.error : '';
+    Plotly.purge('surrogate-plot');
+    return;
+  }
+  for (const m of entry.members) {
+    const tr = element('tr');
+    for (const value of [m.name, number(m.press, 3), number(m.weight, 3)])
+      tr.append(element('td', String(value)));
+    members.append(tr);
+  }
+  const variables = view.spec.variables;
+  status.textContent = `version ${entry.version} on ${entry.points} training points` +
+      (variables.length > 2 ? '; the other variables at the centre of the box' : '');
+  if (variables.length < 2) return;
+  const [vx, vy] = variables;
+  const n = 30;
+  const xs = scaledRange(vx, n);
+  const ys = scaledRange(vy, n);
+  const centre = {};
+  for (const v of variables.slice(2)) centre[v.name] = scaledRange(v, 3)[1];
+  const grid = [];
+  for (const y of ys)
+    for (const x of xs) grid.push({...centre, [vx.name]: x, [vy.name]: y});
+  const response = await fetch(`${base}/${encodeURIComponent(objective)}/predict`, {
+    method: 'POST',
+    headers: {'Content-Type': 'application/json'},
+    body: JSON.stringify({points: grid}),
+  });
+  const prediction = await response.json();
+  if (!response.ok) throw new Error(`predict: ${prediction.error}`);
+  if (name !== view.campaign || objective !== document.getElementById('objective').value) return;
+  const z = ys.map((_, j) => prediction.mean.slice(j * n, (j + 1) * n));
+  const traces =
+      [{type: 'contour', x: xs, y: ys, z, colorscale: 'Viridis', colorbar: {title: {text: objective}}}];
+  for (const role of ['train', 'test']) {
+    const mine = (view.points || []).filter((p) => p.role === role && p.state === 'done');
+    traces.push({
+      name: role,
+      type: 'scatter',
+      mode: 'markers',
+      x: mine.map((p) => p.physical[vx.name]),
+      y: mine.map((p) => p.physical[vy.name]),
+      text: mine.map((p) => `${p.id}: ${number(p.objectives[objective])}`),
+      marker: {
+        symbol: ROLE_SYMBOLS[role],
+        size: 10,
+        color: role === 'train' ? '#fff' : '#f44336',
+        line: {width: 1}
+      },
+    });
+  }
+  Plotly.react(
+      'surrogate-plot', traces, {
+        title: {text: `${objective}: WAS surrogate v${entry.version}`},
+        xaxis: axisOf(vx),
+        yaxis: axisOf(vy),
+        margin: {t: 40},
+        legend: {orientation: 'h', y: -0.2},
+      },
+      {displaylogo: false, responsive: true});
+}
+
+// One scaling law, log-log: the done points and the fitted power law over their range.
+function plotLaw(div, law, key, xTitle, yTitle) {
+  const x = law.points.map((p) => p[key]);
+  const y = law.points.map((p) => p.y);
+  const traces =
+      [{name: 'points', type: 'scatter', mode: 'markers', x, y, text: law.points.map((p) => p.id)}];
+  if (law.fit && x.length > 0) {
+    const lo = Math.log10(Math.min(...x.filter((v) => v > 0)));
+    const hi = Math.log10(Math.max(...x));
+    const line = Array.from({length: 20}, (_, i) => 10 ** (lo + ((hi - lo) * i) / 19));
+    traces.push({
+      name: `${number(law.fit.coefficient, 3)}·x^${number(law.fit.exponent, 3)} (R² ${
+          number(law.fit.r_squared, 3)})`,
+      type: 'scatter',
+      mode: 'lines',
+      x: line,
+      y: line.map((v) => law.fit.coefficient * v ** law.fit.exponent),
+    });
+  }
+  Plotly.react(
+      div, traces, {
+        title: {text: law.law},
+        xaxis: {title: {text: xTitle}, type: 'log'},
+        yaxis: {title: {text: yTitle}, type: 'log'},
+        margin: {t: 40},
+        legend: {orientation: 'h', y: -0.25},
+      },
+      {displaylogo: false, responsive: true});
+}
+
+async function showScaling() {
+  const name = view.campaign;
+  const scaling = await getJson(`/api/campaigns/${encodeURIComponent(name)}/scaling`);
+  if (name !== view.campaign) return;
+  plotLaw('scaling-thrust', scaling.thrust, 'gamma_thrust', 'γ_thrust', '<C_T>/(Π1·St)');
+  plotLaw('scaling-coupling', scaling.coupling, 'gamma_fsi', 'γ_FSI', '<N_FSI>');
+}
+
+// Surrogates are refitted as training points finish, which takes a while: one look at a time, and one
+// more after it when points finished meanwhile.
+const analysis = {
+  running: false,
+  again: false
+};
+async function refreshAnalysis() {
+  if (analysis.running) {
+    analysis.again = true;
+    return;
+  }
+  analysis.running = true;
+  try {
+    await Promise.all([showSurrogate(), showScaling()]);
+  } catch (error) {
+    console.error(error);
+  }
+  analysis.running = false;
+  if (analysis.again) {
+    analysis.again = false;
+    refreshAnalysis();
+  }
+}
+
+document.getElementById('objective').addEventListener('change', () => showSurrogate().catch(console.error));
+
 // Many events arrive in bursts (progress lines, state changes): one refresh per burst.
 function scheduleRefresh() {
   if (view.refreshTimer) return;
   view.refreshTimer = setTimeout(async () => {
     view.refreshTimer = null;
     try {
-      showProgress(await getJson(`/api/campaigns/${encodeURIComponent(view.campaign)}`));
+      const campaign = await getJson(`/api/campaigns/${encodeURIComponent(view.campaign)}`);
+      const moreDone = campaign.counts.done !== view.done;
+      showProgress(campaign);
+      if (moreDone) refreshAnalysis();
       await loadPoints();
       await loadCampaigns();
     } catch (error) {
