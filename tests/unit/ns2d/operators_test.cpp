@@ -230,5 +230,119 @@ TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
   }
 }
 
+TEST(Ns2dImmersedBoundary, RomaDeltaShiftsSumToOneWithZeroFirstMoment) {
+  for (double r : {0.0, 0.1, 0.25, 0.37, 0.5}) {
+    double sum = 0, moment = 0, square = 0;
+    for (int k = -3; k <= 3; ++k) {
+      const double phi = roma_delta(r - k);
+      sum += phi;
+      moment += (r - k) * phi;
+      square += phi * phi;
+    }
+    EXPECT_NEAR(sum, 1, 1e-14) << r;
+    EXPECT_NEAR(moment, 0, 1e-14) << r;
+    // Roma et al.'s third condition: the sum of squares is 1/2 for every shift.
+    EXPECT_NEAR(square, 0.5, 1e-14) << r;
+  }
+  EXPECT_EQ(roma_delta(1.5), 0);
+  EXPECT_EQ(roma_delta(-2), 0);
+}
+
+// Markers on a circle of radius 0.2 about (0.47, 0.52), one every ~h.
+Markers circle(int count) {
+  Markers markers;
+  for (int k = 0; k < count; ++k) {
+    const double t = 2 * kPi * k / count;
+    markers.push_back({0.47 + 0.2 * std::cos(t), 0.52 + 0.2 * std::sin(t)});
+  }
+  return markers;
+}
+
+// The marker values of E u against f at the markers, over the rows this rank owns.
+double marker_error(const StaggeredGrid& grid, Mat E, Vec u, const Markers& markers,
+                    const testing::VelocityField& f) {
+  OwnedVec at_markers;
+  NS2D_CHECK(MatCreateVecs(E, nullptr, at_markers.out()));
+  NS2D_CHECK(MatMult(E, u, at_markers));
+  PetscInt first = 0, last = 0;
+  NS2D_CHECK(VecGetOwnershipRange(at_markers, &first, &last));
+  const PetscScalar* values = nullptr;
+  NS2D_CHECK(VecGetArrayRead(at_markers, &values));
+  double worst = 0;
+  for (PetscInt row = first; row < last; ++row) {
+    const auto& m = markers[row / 2];
+    worst = std::max(worst, std::abs(values[row - first] - f(static_cast<int>(row % 2), m[0], m[1])));
+  }
+  NS2D_CHECK(VecRestoreArrayRead(at_markers, &values));
+  return testing::global_max(grid, worst);
+}
+
+TEST(Ns2dImmersedBoundary, InterpolationIsExactOnLinearFieldsAndSecondOrder) {
+  const auto linear = [](int c, double x, double y) { return c == 0 ? 2 + 3 * x - y : -1 + x + 4 * y; };
+  const auto smooth = [](int c, double x, double y) { return std::sin(2 * x + c) * std::cos(3 * y); };
+  std::vector<double> errors;
+  for (int n : {32, 64, 128}) {
+    const StaggeredGrid grid(PETSC_COMM_WORLD, unit_cavity(n));
+    const Markers markers = circle(static_cast<int>(2 * kPi * 0.2 * n));
+    const OwnedMat E = create_interpolation(grid, markers);
+    EXPECT_LE(marker_error(grid, E, velocity_vector(grid, linear), markers, linear), 1e-12);
+    errors.push_back(marker_error(grid, E, velocity_vector(grid, smooth), markers, smooth));
+  }
+  expect_order(errors, 1.9, "delta interpolation");
+}
+
+// Spreading keeps the total force: sum over faces of (H F) hx hy = sum over markers of F ds, on a
+// periodic box where the markers may straddle the boundary.
+TEST(Ns2dImmersedBoundary, SpreadingKeepsTheTotalForce) {
+  const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(40));
+  Markers markers = circle(50);
+  for (auto& m : markers) m = {m[0] * 2 * kPi - 2.9, m[1] * 2 * kPi - 3.2};  // across x = 0 and y = 0
+  const double segment = 0.04;
+  const OwnedMat H = create_spreading(grid, markers, segment);
+  OwnedVec forces, density;
+  NS2D_CHECK(MatCreateVecs(H, forces.out(), density.out()));
+  PetscInt first = 0, last = 0;
+  NS2D_CHECK(VecGetOwnershipRange(forces, &first, &last));
+  for (PetscInt row = first; row < last; ++row)
+    NS2D_CHECK(VecSetValue(forces, row, row % 2 == 0 ? 1.0 + 0.01 * row : -0.5, INSERT_VALUES));
+  NS2D_CHECK(VecAssemblyBegin(forces));
+  NS2D_CHECK(VecAssemblyEnd(forces));
+  NS2D_CHECK(MatMult(H, forces, density));
+  // Component sums: strided sums over (u, v) pairs of both vectors.
+  PetscScalar marker_sums[2] = {0, 0}, grid_sums[2] = {0, 0};
+  NS2D_CHECK(VecStrideSumAll(forces, marker_sums));
+  NS2D_CHECK(VecStrideSumAll(density, grid_sums));
+  for (int c = 0; c < 2; ++c)
+    EXPECT_NEAR(grid_sums[c] * grid.hx() * grid.hy(), marker_sums[c] * segment, 1e-12) << c;
+}
+
+TEST(Ns2dImmersedBoundary, OneAndTwoRanksInterpolateAlike) {
+  const GridSpec s = unit_cavity(30);
+  const StaggeredGrid split(PETSC_COMM_WORLD, s), whole(PETSC_COMM_SELF, s);
+  const Markers markers = circle(37);
+  const auto f = [](int c, double x, double y) { return std::sin(2 * x + c) * std::cos(3 * y); };
+  const OwnedMat Es = create_interpolation(split, markers), Ew = create_interpolation(whole, markers);
+  OwnedVec as, aw;
+  NS2D_CHECK(MatCreateVecs(Es, nullptr, as.out()));
+  NS2D_CHECK(MatCreateVecs(Ew, nullptr, aw.out()));
+  NS2D_CHECK(MatMult(Es, velocity_vector(split, f), as));
+  NS2D_CHECK(MatMult(Ew, velocity_vector(whole, f), aw));
+  PetscInt first = 0, last = 0;
+  NS2D_CHECK(VecGetOwnershipRange(as, &first, &last));
+  const PetscScalar *a = nullptr, *b = nullptr;
+  NS2D_CHECK(VecGetArrayRead(as, &a));
+  NS2D_CHECK(VecGetArrayRead(aw, &b));
+  double worst = 0;
+  for (PetscInt row = first; row < last; ++row) worst = std::max(worst, std::abs(a[row - first] - b[row]));
+  NS2D_CHECK(VecRestoreArrayRead(aw, &b));
+  NS2D_CHECK(VecRestoreArrayRead(as, &a));
+  EXPECT_LE(testing::global_max(split, worst), 1e-14);
+}
+
+TEST(Ns2dImmersedBoundary, RefusesMarkersNearAWall) {
+  const StaggeredGrid grid(PETSC_COMM_WORLD, unit_cavity(20));
+  EXPECT_THROW(create_interpolation(grid, {{0.5, 0.05}}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace fsidoe::ns2d

@@ -4,6 +4,9 @@
 // -ns2d_L_mat_view, -ns2d_G_mat_view ::ascii_info. Faces pinned on a wall have zero rows.
 #pragma once
 
+#include <array>
+#include <vector>
+
 #include "fluid/ns2d/grid.hpp"
 
 namespace fsidoe::ns2d {
@@ -32,5 +35,24 @@ enum class ConvectionScheme { central, quick };
 // Convection N(u) = div(u u) in conservative form: a shell matrix whose MatMult(N, u, y) evaluates the
 // nonlinear N(u) into y; the grid must outlive it. Prefix ns2d_N_ (-ns2d_N_mat_view shows the shell).
 OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme);
+
+// The regularized delta kernel of the immersed boundary: the three-point function of Roma, Peskin &
+// Berger (1999, J. Comput. Phys. 153), of r in grid spacings. Its shifts sum to one and have zero first
+// moment, so that interpolation with it is exact on linear fields.
+double roma_delta(double r);
+
+// Lagrangian markers of an immersed boundary, (x, y) each; they must lie two cells or more inside any
+// wall (the kernel reaches 1.5 cells), anywhere in a periodic direction.
+using Markers = std::vector<std::array<double, 2>>;
+
+// Interpolation E: velocity -> marker velocities (u_0, v_0, u_1, v_1, ...), the faces' values weighted
+// by delta(dx / hx) delta(dy / hy). Its rows are split over the ranks as PETSc decides, whatever the
+// markers' positions. Prefix ns2d_E_.
+OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers);
+
+// Spreading H: marker forces -> force density on the faces, the adjoint of E for marker forces that each
+// act on a boundary segment of length `segment`: H = E^T segment / (hx hy), so that the total force is
+// kept. Prefix ns2d_H_.
+OwnedMat create_spreading(const StaggeredGrid& grid, const Markers& markers, double segment);
 
 }  // namespace fsidoe::ns2d

@@ -1,0 +1,69 @@
+// Interpolation of the staggered velocity to Lagrangian markers with the regularized delta of Roma,
+// Peskin & Berger (1999), as in the direct-forcing immersed boundary of Uhlmann (2005, J. Comput. Phys.
+// 209): each marker takes the 3 x 3 faces of each component around it. Markers are rows, split over the
+// ranks independently of the grid, so the columns are set by global (PETSc-ordered) indices: the grid's
+// natural numbering mapped through the DMDA's application ordering.
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "fluid/ns2d/operators/assembly.hpp"
+#include "fluid/ns2d/operators/operators.hpp"
+
+namespace fsidoe::ns2d {
+
+OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers) {
+  const GridSpec& s = grid.spec();
+  const double hx = grid.hx(), hy = grid.hy();
+  for (const auto& m : markers) {
+    const bool inside_x = s.periodic_x || (m[0] >= 2 * hx && m[0] <= s.lx - 2 * hx);
+    const bool inside_y = s.periodic_y || (m[1] >= 2 * hy && m[1] <= s.ly - 2 * hy);
+    if (!inside_x || !inside_y)
+      throw std::invalid_argument("ns2d interpolation: a marker lies within two cells of a wall");
+  }
+  const PetscInt rows = 2 * static_cast<PetscInt>(markers.size()), columns = 2 * s.nx * s.ny;
+  PetscInt local_columns = 0;
+  {
+    OwnedVec v;
+    NS2D_CHECK(DMCreateGlobalVector(grid.velocity_dm(), v.out()));
+    NS2D_CHECK(VecGetLocalSize(v, &local_columns));
+  }
+  OwnedMat E;
+  NS2D_CHECK(MatCreate(grid.comm(), E.out()));
+  NS2D_CHECK(MatSetSizes(E, PETSC_DECIDE, local_columns, rows, columns));
+  NS2D_CHECK(MatSetType(E, MATAIJ));
+  NS2D_CHECK(MatSetOptionsPrefix(E, "ns2d_E_"));
+  // A marker's 9 faces may all belong to other ranks.
+  NS2D_CHECK(MatSeqAIJSetPreallocation(E, 9, nullptr));
+  NS2D_CHECK(MatMPIAIJSetPreallocation(E, 9, nullptr, 9, nullptr));
+  PetscInt first = 0, last = 0;
+  NS2D_CHECK(MatGetOwnershipRange(E, &first, &last));
+  AO ordering = nullptr;
+  NS2D_CHECK(DMDAGetAO(grid.velocity_dm(), &ordering));
+  const auto wrap = [](int k, int n) { return ((k % n) + n) % n; };
+  for (PetscInt row = first; row < last; ++row) {
+    const int c = static_cast<int>(row % 2);
+    const auto& m = markers[row / 2];
+    // Face k of component c sits at (k + offset) h: the nearest one and its two neighbours.
+    const double ox = c == 0 ? 1.0 : 0.5, oy = c == 1 ? 1.0 : 0.5;
+    const int ci = static_cast<int>(std::lround(m[0] / hx - ox)),
+              cj = static_cast<int>(std::lround(m[1] / hy - oy));
+    PetscInt cols[9];
+    PetscScalar weights[9];
+    PetscInt count = 0;
+    for (int j = cj - 1; j <= cj + 1; ++j) {
+      for (int i = ci - 1; i <= ci + 1; ++i) {
+        const double w = roma_delta((i + ox) - m[0] / hx) * roma_delta((j + oy) - m[1] / hy);
+        if (w == 0) continue;
+        cols[count] = (static_cast<PetscInt>(wrap(j, s.ny)) * s.nx + wrap(i, s.nx)) * 2 + c;
+        weights[count++] = w;
+      }
+    }
+    NS2D_CHECK(AOApplicationToPetsc(ordering, count, cols));
+    NS2D_CHECK(MatSetValues(E, 1, &row, count, cols, weights, ADD_VALUES));
+  }
+  detail::finish_operator_matrix(E);
+  return E;
+}
+
+}  // namespace fsidoe::ns2d
