@@ -97,10 +97,11 @@ TEST_P(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
   }
   const Sample du = largest_deviation(centreline(grid, solver.velocity(), 0, n / 2 - 1, 0, 1), kGhiaU);
   const Sample dv = largest_deviation(centreline(grid, solver.velocity(), 1, n / 2 - 1, 0, 0), kGhiaV);
-  PetscPrintf(PETSC_COMM_WORLD,
-              "cavity Re 100, %d^2: steady at t = %.1f (%d steps, rate %.1e); largest deviation from Ghia: u "
-              "%.4f at y = %.4f, v %.4f at x = %.4f\n",
-              n, solver.time(), solver.steps(), rate, du.velocity, du.position, dv.velocity, dv.position);
+  NS2D_CHECK(PetscPrintf(
+      PETSC_COMM_WORLD,
+      "cavity Re 100, %d^2: steady at t = %.1f (%d steps, rate %.1e); largest deviation from Ghia: u "
+      "%.4f at y = %.4f, v %.4f at x = %.4f\n",
+      n, solver.time(), solver.steps(), rate, du.velocity, du.position, dv.velocity, dv.position));
   EXPECT_LE(rate, 1e-4);
   EXPECT_LE(du.velocity, 0.02);
   EXPECT_LE(dv.velocity, 0.02);

@@ -54,8 +54,9 @@ TEST_F(Ns2dCheckpoint, RestoredRunContinuesTheCheckpointedOne) {
   EXPECT_EQ(testing::max_difference(split, original.velocity(), split, same_ranks.velocity(), true), 0.0);
   EXPECT_EQ(testing::max_difference(split, original.pressure(), split, same_ranks.pressure(), false), 0.0);
   const double across = testing::max_difference(split, original.velocity(), whole, one_rank.velocity(), true);
-  PetscPrintf(PETSC_COMM_WORLD, "restored on one rank from a two-rank checkpoint: velocity differs by %.2e\n",
-              across);
+  NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD,
+                         "restored on one rank from a two-rank checkpoint: velocity differs by %.2e\n",
+                         across));
   EXPECT_LE(across, 1e-8);
 }
 

@@ -43,8 +43,8 @@ OwnedVec apply(Mat A, Vec x, DM range) {
 void expect_order(const std::vector<double>& errors, double at_least, const char* what) {
   for (size_t k = 1; k < errors.size(); ++k) {
     const double order = std::log2(errors[k - 1] / errors[k]);
-    PetscPrintf(PETSC_COMM_WORLD, "%s: error %.3e -> %.3e, order %.2f\n", what, errors[k - 1], errors[k],
-                order);
+    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "%s: error %.3e -> %.3e, order %.2f\n", what, errors[k - 1],
+                           errors[k], order));
     EXPECT_GE(order, at_least) << what;
   }
 }

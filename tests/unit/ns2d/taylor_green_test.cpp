@@ -92,15 +92,16 @@ TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
     // The pressure lives at t - dt/2.
     pressure_errors.push_back(testing::max_error_up_to_constant(
         grid, solver.pressure(), pressure_at(solver.time() - 0.5 * dt, c.carried)));
-    PetscPrintf(PETSC_COMM_WORLD, "Taylor-Green %d^2, %s, U = %g: velocity error rms %.3e, max %.3e\n", n,
-                c.scheme == ConvectionScheme::central ? "central" : "QUICK", c.carried, errors.back(),
-                max_error(grid, solver.velocity(), exact));
+    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD,
+                           "Taylor-Green %d^2, %s, U = %g: velocity error rms %.3e, max %.3e\n", n,
+                           c.scheme == ConvectionScheme::central ? "central" : "QUICK", c.carried,
+                           errors.back(), max_error(grid, solver.velocity(), exact)));
   }
   for (size_t k = 1; k < errors.size(); ++k) {
     const double order = std::log2(errors[k - 1] / errors[k]);
     const double pressure_order = std::log2(pressure_errors[k - 1] / pressure_errors[k]);
-    PetscPrintf(PETSC_COMM_WORLD, "order %.2f (pressure, max norm: %.3e -> %.3e, order %.2f)\n", order,
-                pressure_errors[k - 1], pressure_errors[k], pressure_order);
+    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "order %.2f (pressure, max norm: %.3e -> %.3e, order %.2f)\n",
+                           order, pressure_errors[k - 1], pressure_errors[k], pressure_order));
     EXPECT_GE(order, c.order_at_least);
     EXPECT_GE(pressure_order, c.order_at_least);
   }
@@ -131,8 +132,9 @@ TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {
     // |D u| ~ 0.3 / h ~ 2 before the first projection; the solve takes that down by its relative tolerance.
     EXPECT_LE(largest, 1e-10) << "step " << k + 1 << ", " << solver.poisson_iterations() << " iterations";
     if (k == 0)
-      PetscPrintf(PETSC_COMM_WORLD, "first projection: max |D u| %.2e after %d GMRES+Jacobi iterations\n",
-                  largest, static_cast<int>(solver.poisson_iterations()));
+      NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD,
+                             "first projection: max |D u| %.2e after %d GMRES+Jacobi iterations\n", largest,
+                             static_cast<int>(solver.poisson_iterations())));
   }
 }
 
@@ -150,7 +152,7 @@ TEST(Ns2dTaylorGreen, OneAndTwoRanksGiveTheSameFlow) {
     b.step();
   }
   const double du = testing::max_difference(split, a.velocity(), whole, b.velocity(), true);
-  PetscPrintf(PETSC_COMM_WORLD, "1 vs 2 ranks after 10 steps: velocity differs by %.2e\n", du);
+  NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "1 vs 2 ranks after 10 steps: velocity differs by %.2e\n", du));
   EXPECT_LE(du, 1e-10);
 }
 
@@ -172,8 +174,8 @@ TEST(Ns2dTaylorGreen, PressurePreconditionerFromTheOptionsDatabase) {
     EXPECT_TRUE(matches) << pc;
     start_perturbed(grid, solver);
     solver.step();
-    PetscPrintf(PETSC_COMM_WORLD, "first projection with -ns2d_pc_type %s: %d iterations\n", pc,
-                static_cast<int>(solver.poisson_iterations()));
+    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "first projection with -ns2d_pc_type %s: %d iterations\n", pc,
+                           static_cast<int>(solver.poisson_iterations())));
     NS2D_CHECK(VecDuplicate(solver.velocity(), velocity.out()));
     NS2D_CHECK(VecCopy(solver.velocity(), velocity));
     return solver.poisson_iterations();
