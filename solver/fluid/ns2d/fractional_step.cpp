@@ -1,10 +1,18 @@
 #include "fluid/ns2d/fractional_step.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 namespace fsidoe::ns2d {
+namespace {
+
+// Passes of the direct forcing a step. On the cylinder test (64^2, markers one h apart) the markers'
+// slip after the projection is 15 % of the stream with one pass, 2 % with three, no less with five.
+constexpr int kForcingPasses = 3;
+
+}  // namespace
 
 FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, double dt,
                                ConvectionScheme convection)
@@ -78,6 +86,19 @@ void FractionalStep::step() {
   if (reason < 0)
     throw std::runtime_error("ns2d: the momentum solve diverged (reason " + std::to_string(reason) + ")");
 
+  if (interpolation_ != nullptr) {
+    // Multi-direct forcing (Luo, Wang, Wang & Lin 2007; Breugem 2012): the markers' kernels overlap, so
+    // one pass leaves slip; each pass forces what is left of it, and the forces add up.
+    NS2D_CHECK(VecSet(marker_force_, 0));
+    for (int pass = 0; pass < kForcingPasses; ++pass) {
+      NS2D_CHECK(MatMult(interpolation_, velocity_, marker_slip_));
+      NS2D_CHECK(VecAYPX(marker_slip_, -1, marker_velocity_));
+      NS2D_CHECK(VecAXPY(marker_force_, 1 / dt_, marker_slip_));
+      NS2D_CHECK(MatMult(spreading_, marker_slip_, scratch_));
+      NS2D_CHECK(VecAXPY(velocity_, 1, scratch_));
+    }
+  }
+
   // Projection of u* on the divergence-free fields.
   NS2D_CHECK(MatMult(divergence_, velocity_, poisson_rhs_));
   NS2D_CHECK(VecScale(poisson_rhs_, 1 / dt_));
@@ -93,6 +114,17 @@ void FractionalStep::step() {
   NS2D_CHECK(VecAXPY(velocity_, -dt_, scratch_));
   NS2D_CHECK(VecAXPY(pressure_, 1, increment_));
   ++steps_;
+}
+
+void FractionalStep::set_immersed_boundary(const Markers& markers, double segment) {
+  marker_volume_ = segment * std::sqrt(grid_.hx() * grid_.hy());
+  interpolation_ = create_interpolation(grid_, markers);
+  spreading_ = create_spreading(grid_, markers, marker_volume_);
+  NS2D_CHECK(MatCreateVecs(interpolation_, nullptr, marker_velocity_.out()));
+  NS2D_CHECK(VecDuplicate(marker_velocity_, marker_force_.out()));
+  NS2D_CHECK(VecDuplicate(marker_velocity_, marker_slip_.out()));
+  NS2D_CHECK(VecSet(marker_velocity_, 0));
+  NS2D_CHECK(VecSet(marker_force_, 0));
 }
 
 namespace {

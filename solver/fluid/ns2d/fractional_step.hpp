@@ -34,9 +34,22 @@ class FractionalStep {
 
   void step();
 
+  // Immersed boundary by direct forcing (Uhlmann 2005, J. Comput. Phys. 209): after the momentum
+  // predictor, the force per unit density F = (U_b - E u*)/dt at the markers is spread, u* += dt H F,
+  // before the projection, in three passes (multi-direct forcing). `segment` is the boundary length each
+  // marker stands for (about h); its fluid volume is segment * h, h = sqrt(hx hy). A new call replaces the
+  // markers (a moving body) and resets U_b to zero.
+  void set_immersed_boundary(const Markers& markers, double segment);
+  // The markers' velocities U_b, (u, v) per marker, to be set before a step; and the force F of the last
+  // step on the fluid (the body feels -F marker_volume() from each marker, per unit density).
+  Vec marker_velocity() const { return marker_velocity_; }
+  Vec marker_force() const { return marker_force_; }
+  double marker_volume() const { return marker_volume_; }
+
   // Checkpoint: the state a step needs (step count, velocity, pressure, last convection term) in one
   // PETSc binary file, vectors in the grid's natural ordering, so that a run restored on any number of
-  // ranks continues where it stopped. restore() refuses a file of another grid, viscosity or dt.
+  // ranks continues where it stopped. restore() refuses a file of another grid, viscosity or dt. The
+  // immersed boundary is not in the file: the caller sets it up again, as it does each step.
   void checkpoint(const std::string& path) const;
   void restore(const std::string& path);
   int steps() const { return steps_; }
@@ -58,6 +71,9 @@ class FractionalStep {
   OwnedVec wall_terms_, velocity_, pressure_, increment_, convected_, convected_before_, rhs_, scratch_,
       poisson_rhs_;
   OwnedNullSpace constants_;
+  OwnedMat interpolation_, spreading_;  // null without an immersed boundary
+  OwnedVec marker_velocity_, marker_force_, marker_slip_;
+  double marker_volume_ = 0;
   OwnedKSP velocity_ksp_, poisson_ksp_;
 };
 

@@ -291,14 +291,14 @@ TEST(Ns2dImmersedBoundary, InterpolationIsExactOnLinearFieldsAndSecondOrder) {
   expect_order(errors, 1.9, "delta interpolation");
 }
 
-// Spreading keeps the total force: sum over faces of (H F) hx hy = sum over markers of F ds, on a
+// Spreading keeps the total force: sum over faces of (H F) hx hy = sum over markers of F dV, on a
 // periodic box where the markers may straddle the boundary.
 TEST(Ns2dImmersedBoundary, SpreadingKeepsTheTotalForce) {
   const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(40));
   Markers markers = circle(50);
   for (auto& m : markers) m = {m[0] * 2 * kPi - 2.9, m[1] * 2 * kPi - 3.2};  // across x = 0 and y = 0
-  const double segment = 0.04;
-  const OwnedMat H = create_spreading(grid, markers, segment);
+  const double volume = 0.04 * grid.hx();
+  const OwnedMat H = create_spreading(grid, markers, volume);
   OwnedVec forces, density;
   NS2D_CHECK(MatCreateVecs(H, forces.out(), density.out()));
   PetscInt first = 0, last = 0;
@@ -313,7 +313,7 @@ TEST(Ns2dImmersedBoundary, SpreadingKeepsTheTotalForce) {
   NS2D_CHECK(VecStrideSumAll(forces, marker_sums));
   NS2D_CHECK(VecStrideSumAll(density, grid_sums));
   for (int c = 0; c < 2; ++c)
-    EXPECT_NEAR(grid_sums[c] * grid.hx() * grid.hy(), marker_sums[c] * segment, 1e-12) << c;
+    EXPECT_NEAR(grid_sums[c] * grid.hx() * grid.hy(), marker_sums[c] * volume, 1e-12) << c;
 }
 
 TEST(Ns2dImmersedBoundary, OneAndTwoRanksInterpolateAlike) {

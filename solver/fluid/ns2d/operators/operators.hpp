@@ -50,9 +50,10 @@ using Markers = std::vector<std::array<double, 2>>;
 // markers' positions. Prefix ns2d_E_.
 OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers);
 
-// Spreading H: marker forces -> force density on the faces, the adjoint of E for marker forces that each
-// act on a boundary segment of length `segment`: H = E^T segment / (hx hy), so that the total force is
-// kept. Prefix ns2d_H_.
-OwnedMat create_spreading(const StaggeredGrid& grid, const Markers& markers, double segment);
+// Spreading H: marker forces -> force density on the faces, the adjoint of E for markers that each
+// stand for a piece of the fluid of `volume` (Uhlmann 2005: the marker's boundary segment times the grid
+// spacing; an area in 2D): H = E^T volume / (hx hy), so that the total force is kept,
+// sum(H F) hx hy = sum(F) volume. Prefix ns2d_H_.
+OwnedMat create_spreading(const StaggeredGrid& grid, const Markers& markers, double volume);
 
 }  // namespace fsidoe::ns2d
