@@ -75,7 +75,8 @@ nlohmann::json openapi() {
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
     "/api/campaigns/{name}/surrogates": {"get": {"summary": "per objective the current WAS surrogate: version, members' RMS PRESS (standardized) and weights, every stored version",
       "description": "A surrogate is fitted (a new version in the store) when the done training points differ from those of the newest stored version; test points never train it.",
-      "parameters": [{"$ref": "#/components/parameters/name"}],
+      "parameters": [{"$ref": "#/components/parameters/name"},
+        {"name": "objective", "in": "query", "schema": {"type": "string"}, "description": "only this objective (404 if the campaign has none such)"}],
       "responses": {"200": {"description": "surrogates", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "surrogates"],
         "properties": {"campaign": {"type": "string"}, "surrogates": {"type": "array", "items": {"$ref": "#/components/schemas/Surrogate"}}}}}}},

@@ -255,7 +255,8 @@ void Server::Impl::routes() {
   http.Get(R"(/api/campaigns/([^/]+)/surrogates)",
            handle([this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
-             reply(response, 200, surrogates->list(store, request.matches[1]));
+             reply(response, 200,
+                   surrogates->list(store, request.matches[1], request.get_param_value("objective")));
            }));
   // A read: it needs no token (a POST only because a batch of points does not fit in a URL).
   http.Post(R"(/api/campaigns/([^/]+)/surrogates/([^/]+)/predict)",

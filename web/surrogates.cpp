@@ -224,10 +224,12 @@ std::shared_ptr<const SurrogateService::Model> SurrogateService::fit(
   return model;
 }
 
-json SurrogateService::list(store::Store& reader, const std::string& name) {
+json SurrogateService::list(store::Store& reader, const std::string& name, const std::string& only) {
   const auto k = known(reader, name);
+  if (!only.empty()) require_objective(*k, only);
   json objectives = json::array();
   for (const auto& objective : k->campaign.objectives) {
+    if (!only.empty() && objective != only) continue;
     json entry = {{"objective", objective}};
     try {
       const auto m = model(reader, *k, objective);

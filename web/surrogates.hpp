@@ -21,8 +21,9 @@ class SurrogateService {
   ~SurrogateService();
 
   // GET …/surrogates: per objective the current version (fitted now if the training set changed since
-  // the last fit), its members' PRESS and weights, and every stored version.
-  nlohmann::json list(store::Store& reader, const std::string& campaign);
+  // the last fit), its members' PRESS and weights, and every stored version. A non-empty `only` names the
+  // one objective to list (and fit), 404 when the campaign has no such objective.
+  nlohmann::json list(store::Store& reader, const std::string& campaign, const std::string& only);
   // POST …/surrogates/{objective}/predict with {"points": [{variable: value, ...}, ...]}: mean,
   // uncertainty and each member's value per point, points outside the design box flagged.
   nlohmann::json predict(store::Store& reader, const std::string& campaign, const std::string& objective,

@@ -205,13 +205,16 @@ async function selectPoint(id) {
   const history = await getJson(`${base}/history`);
   if (id !== view.point) return;
   const t = history.columns.t;
-  // Three stacked panels over one time axis: C_T, the tip's deflection, the coupling's sub-iterations.
-  const panels = [
-    ['C_T', 'y', [0.7, 1]], ['tip_deflection', 'y2', [0.37, 0.63]], ['n_fsi', 'y3', [0, 0.3]]
-  ].filter(([name]) => history.columns[name]);
+  // Stacked panels over one time axis: C_T, the tip's deflection, bending and twist, and the coupling's
+  // sub-iterations per step; the columns the solver wrote, in this order.
+  const names =
+      ['C_T', 'tip_deflection', 'bending_deg', 'twist_deg', 'n_fsi'].filter((n) => history.columns[n]);
+  const height = 1 / names.length;
+  const panels = names.map(
+      (name, i) => [name, i === 0 ? 'y' : `y${i + 1}`, [1 - (i + 1) * height + 0.03, 1 - i * height - 0.03]]);
   const layout = {
-    title: {text: `${id}: C_T(t), tip deflection, sub-iterations per step`},
-    xaxis: {title: {text: 't'}, anchor: 'y3'},
+    title: {text: `${id}: C_T(t), deflection, bending, twist, sub-iterations per step`},
+    xaxis: {title: {text: 't'}, anchor: panels.length ? panels[panels.length - 1][1] : 'y'},
     margin: {t: 40},
     showlegend: false,
   };
@@ -245,7 +248,8 @@ async function showSurrogate() {
   const name = view.campaign;
   const objective = document.getElementById('objective').value;
   const base = `/api/campaigns/${encodeURIComponent(name)}/surrogates`;
-  const {surrogates} = await getJson(base);
+  // Only the objective shown: each one listed is fitted first when its training points changed.
+  const {surrogates} = await getJson(`${base}?objective=${encodeURIComponent(objective)}`);
   if (name !== view.campaign || objective !== document.getElementById('objective').value) return;
   const entry = surrogates.find((s) => s.objective === objective);
   const members = document.querySelector('#surrogate-members tbody');

@@ -705,6 +705,11 @@ TEST_F(SurrogateTest, ListingShowsMembersPressWeightsAndVersions) {
     EXPECT_NEAR(total, 1.0, 1e-12);
     EXPECT_EQ(s["versions"].size(), 1u);
   }
+  const auto one = get("/api/campaigns/plunging-airfoil/surrogates?objective=n_fsi", 200);
+  ASSERT_EQ(one["surrogates"].size(), 1u);
+  EXPECT_EQ(one["surrogates"][0]["objective"], "n_fsi");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/surrogates?objective=lift", 404)["path"],
+            "/api/campaigns/plunging-airfoil/surrogates/lift");
 }
 
 TEST_F(SurrogateTest, BadPredictionRequestsAre400NamingTheField) {
