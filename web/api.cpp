@@ -93,13 +93,13 @@ json campaign(store::Store& store, const std::string& name) {
   const auto c = require_campaign(store, name);
   const auto counts = store.counts(c.id);
   // ETA from the mean wall time of the finished points, as many at a time as the slots hold ranks.
-  double wall = 0;
-  int finished = 0;
-  for (const auto& p : store.points(c.id))
-    if (auto r = store.result(p.id)) {
-      wall += r->wall_s;
-      ++finished;
-    }
+  auto walls = store.database().prepare(
+      "SELECT COUNT(*), COALESCE(SUM(r.wall_s), 0) FROM results r JOIN points p ON p.id = r.point_id "
+      "WHERE p.campaign_id = ?");
+  walls.bind(1, c.id);
+  walls.step();
+  const auto finished = walls.integer(0);
+  const double wall = walls.real(1);
   const int slots = c.spec.value("/executor/slots"_json_pointer, 1);
   const int ranks = c.spec.value("/solver/ranks"_json_pointer, 1);
   const int concurrent = std::max(1, ranks > 0 ? slots / ranks : 1);
