@@ -102,7 +102,15 @@ struct Server::Impl {
     }
   }
 
+  struct EventCursor {
+    store::Id after;
+    std::optional<store::Id> only;  // ?campaign
+    Clock::time_point end, heartbeat;
+    bool started = false;
+    std::map<store::Id, std::string> names;
+  };
   void events(const httplib::Request& request, httplib::Response& response);
+  bool pump(store::Store& store, EventCursor& cursor, httplib::DataSink& sink);
   void routes();
 };
 
@@ -130,65 +138,54 @@ void Server::Impl::events(const httplib::Request& request, httplib::Response& re
     ~Slot() { --count; }
   };
   auto slot = std::shared_ptr<Slot>(new Slot{streams});  // no temporary Slot: its destructor counts
-  struct Cursor {
-    store::Id after;
-    Clock::time_point end, heartbeat;
-    bool started = false;
-    std::map<store::Id, std::string> names;
-  };
   const auto now = Clock::now();
   const auto lifetime =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.event_stream_s));
-  auto cursor = std::make_shared<Cursor>(Cursor{after, now + lifetime, now, false, {}});
+  auto cursor = std::make_shared<EventCursor>(EventCursor{after, only, now + lifetime, now, false, {}});
   response.set_header("Cache-Control", "no-cache");
   response.set_chunked_content_provider("text/event-stream",
-                                        [this, store, slot, cursor, only](size_t, httplib::DataSink& sink) {
+                                        [this, store, slot, cursor](size_t, httplib::DataSink& sink) {
                                           // httplib does not catch what a provider throws: a store error ends
                                           // this stream, nothing else.
                                           try {
-                                            if (!cursor->started) {
-                                              cursor->started = true;
-                                              const std::string hello = "retry: 1000\n\n";
-                                              if (!sink.write(hello.data(), hello.size())) return false;
-                                            }
-                                            const auto batch = store->events_after(cursor->after, 200);
-                                            for (const auto& event : batch) {
-                                              cursor->after = event.id;
-                                              if (only && event.campaign_id != only) continue;
-                                              std::string name;
-                                              if (event.campaign_id) {
-                                                auto known = cursor->names.find(*event.campaign_id);
-                                                if (known == cursor->names.end()) {
-                                                  for (const auto& c : store->campaigns())
-                                                    cursor->names[c.id] = c.name;
-                                                  known = cursor->names.find(*event.campaign_id);
-                                                }
-                                                if (known != cursor->names.end()) name = known->second;
-                                              }
-                                              const std::string text = api::sse_event(event, name);
-                                              if (!sink.write(text.data(), text.size())) return false;
-                                            }
-                                            const auto t = Clock::now();
-                                            // A comment now and then finds clients that went away without
-                                            // closing.
-                                            if (t - cursor->heartbeat > std::chrono::seconds(10)) {
-                                              cursor->heartbeat = t;
-                                              const std::string comment = ": keep-alive\n\n";
-                                              if (!sink.write(comment.data(), comment.size())) return false;
-                                            }
-                                            if (t >= cursor->end) {
-                                              sink.done();
-                                              return true;
-                                            }
-                                            if (batch.empty() && wait_or_stop(0.1)) {
-                                              sink.done();
-                                              return true;
-                                            }
-                                            return true;
+                                            return pump(*store, *cursor, sink);
                                           } catch (const std::exception&) {
                                             return false;
                                           }
                                         });
+}
+
+// One turn of an event stream: what is new since the cursor, else a short wait. False when the client
+// is gone; the stream ends (sink.done) at its deadline or when the server stops.
+bool Server::Impl::pump(store::Store& store, EventCursor& cursor, httplib::DataSink& sink) {
+  const auto write = [&sink](const std::string& text) { return sink.write(text.data(), text.size()); };
+  if (!cursor.started) {
+    cursor.started = true;
+    if (!write("retry: 1000\n\n")) return false;
+  }
+  const auto batch = store.events_after(cursor.after, 200);
+  for (const auto& event : batch) {
+    cursor.after = event.id;
+    if (cursor.only && event.campaign_id != cursor.only) continue;
+    std::string name;
+    if (event.campaign_id) {
+      auto known = cursor.names.find(*event.campaign_id);
+      if (known == cursor.names.end()) {  // a campaign created since the stream began
+        for (const auto& c : store.campaigns()) cursor.names[c.id] = c.name;
+        known = cursor.names.find(*event.campaign_id);
+      }
+      if (known != cursor.names.end()) name = known->second;
+    }
+    if (!write(api::sse_event(event, name))) return false;
+  }
+  const auto now = Clock::now();
+  // A comment now and then finds clients that went away without closing.
+  if (now - cursor.heartbeat > std::chrono::seconds(10)) {
+    cursor.heartbeat = now;
+    if (!write(": keep-alive\n\n")) return false;
+  }
+  if (now >= cursor.end || (batch.empty() && wait_or_stop(0.1))) sink.done();
+  return true;
 }
 
 void Server::Impl::routes() {
