@@ -1,8 +1,7 @@
 // Time stepping of the incompressible Navier-Stokes equations on the staggered grid by the fractional-step
 // projection of Kim & Moin (1985, J. Comput. Phys. 59) in its incremental-pressure form (van Kan 1986,
 // SIAM J. Sci. Stat. Comput. 7): Adams-Bashforth 2 for convection (Euler on the first step; central or
-// QUICK, see operators.hpp),
-// Crank-Nicolson for diffusion, second order in time for the velocity.
+// QUICK, see operators.hpp), Crank-Nicolson for diffusion; second order in time.
 //
 //   (u* - u^n)/dt = -(3/2 N(u^n) - 1/2 N(u^(n-1))) + nu/2 (L u* + L u^n) + nu b_wall - G p^(n-1/2)
 //   D G phi = D u* / dt,    u^(n+1) = u* - dt G phi,    p^(n+1/2) = p^(n-1/2) + phi
@@ -23,7 +22,8 @@ namespace fsidoe::ns2d {
 class FractionalStep {
  public:
   // The grid must outlive the solver. Velocity and pressure start at zero. Central convection by
-  // default: QUICK converges at order 1.5 only on the Taylor-Green vortex (see its test), not yet 2.
+  // default: QUICK converges at order 2 on the carried Taylor-Green vortex but 1.5 on the one at rest
+  // (see its test), not yet explained.
   FractionalStep(const StaggeredGrid& grid, double viscosity, double dt,
                  ConvectionScheme convection = ConvectionScheme::central);
 
