@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 
 #include "surrogates/ensemble.hpp"
 #include "surrogates/power_law.hpp"
@@ -254,6 +255,27 @@ json SurrogateService::list(store::Store& reader, const std::string& name, const
     objectives.push_back(entry);
   }
   return {{"campaign", k->row.name}, {"surrogates", objectives}};
+}
+
+void SurrogateService::refit_finished(store::Store& reader, store::Id& cursor) {
+  std::set<store::Id> touched;
+  for (auto batch = reader.events_after(cursor, 1000); !batch.empty();
+       batch = reader.events_after(cursor, 1000))
+    for (const auto& event : batch) {
+      cursor = event.id;
+      if (event.kind == "point_state" && event.campaign_id && event.payload.value("state", "") != "running")
+        touched.insert(*event.campaign_id);
+    }
+  if (touched.empty()) return;
+  for (const auto& c : reader.campaigns()) {
+    if (!touched.count(c.id)) continue;
+    auto unfinished = reader.database().prepare(
+        "SELECT COUNT(*) FROM points WHERE campaign_id = ? AND role != 'test' AND state IN ('pending', "
+        "'running')");
+    unfinished.bind(1, c.id);
+    unfinished.step();
+    if (unfinished.integer(0) == 0) list(reader, c.name, "");  // fits what changed; errors stay in the list
+  }
 }
 
 json SurrogateService::predict(store::Store& reader, const std::string& name, const std::string& objective,

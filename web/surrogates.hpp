@@ -31,6 +31,11 @@ class SurrogateService {
   // GET …/scaling: <C_T>/(Π1·St) against γ_thrust and <N_FSI> against γ_FSI, with the points behind them.
   nlohmann::json scaling(store::Store& reader, const std::string& campaign);
 
+  // Fits the surrogates of campaigns whose training points have all finished since `cursor` (an event id,
+  // moved on): the automatic fit once a campaign's training is done, and again after points are added
+  // or retried. The server calls it from a thread of its own.
+  void refit_finished(store::Store& reader, store::Id& cursor);
+
   static constexpr std::size_t kMaxPredictPoints = 100000;
 
  private:

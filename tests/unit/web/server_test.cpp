@@ -672,8 +672,10 @@ TEST_F(SurrogateTest, PredictFitsOnceStoresTheVersionAndFlagsExtrapolation) {
   EXPECT_EQ(post(kPredict, R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]})", {}, 200)["version"], 1);
   EXPECT_EQ(stored_versions("thrust"), 1);
   const auto events = event_data(read_stream("/api/events?after=0"));
-  EXPECT_EQ(events.back()["kind"], "surrogate_version");
-  EXPECT_EQ(events.back()["objective"], "thrust");
+  EXPECT_EQ(std::count_if(
+                events.begin(), events.end(),
+                [](const json& e) { return e["kind"] == "surrogate_version" && e["objective"] == "thrust"; }),
+            1);
 }
 
 TEST_F(SurrogateTest, ANewDoneTrainingPointMakesANewVersionAndARestartReusesTheStoredOne) {
@@ -778,4 +780,18 @@ TEST_F(SurrogateTest, ScalingLawsFitTheDonePoints) {
                    thrust_at(p.scaled) / (p.nondim["Pi1"].get<double>() * p.nondim["St"].get<double>()));
   EXPECT_EQ(get("/api/campaigns/nope/scaling", 404)["path"], "/api/campaigns/nope");
   EXPECT_EQ(get("/api/campaigns/nope/surrogates", 404)["path"], "/api/campaigns/nope");
+}
+
+TEST_F(SurrogateTest, SurrogatesAreFittedOnceTheTrainingPointsHaveFinished) {
+  finish_training(9);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  EXPECT_EQ(stored_versions("thrust"), 0);  // p0010 still pending: not yet
+  finish("p0010");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (stored_versions("n_fsi") == 0 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  for (const char* objective : {"thrust", "bending_deg", "twist_deg", "n_fsi"})
+    EXPECT_EQ(stored_versions(objective), 1) << objective;
+  EXPECT_EQ(
+      get("/api/campaigns/plunging-airfoil/surrogates?objective=thrust", 200)["surrogates"][0]["version"], 1);
 }
