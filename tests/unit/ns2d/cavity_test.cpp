@@ -95,13 +95,20 @@ TEST_P(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
     NS2D_CHECK(VecNorm(before, NORM_INFINITY, &change));
     rate = change / dt;
   }
-  const Sample du = largest_deviation(centreline(grid, solver.velocity(), 0, n / 2 - 1, 0, 1), kGhiaU);
-  const Sample dv = largest_deviation(centreline(grid, solver.velocity(), 1, n / 2 - 1, 0, 0), kGhiaV);
+  const std::vector<Sample> u = centreline(grid, solver.velocity(), 0, n / 2 - 1, 0, 1);
+  const std::vector<Sample> v = centreline(grid, solver.velocity(), 1, n / 2 - 1, 0, 0);
+  const Sample du = largest_deviation(u, kGhiaU), dv = largest_deviation(v, kGhiaV);
+  const auto by_velocity = [](const Sample& a, const Sample& b) { return a.velocity < b.velocity; };
+  const Sample u_min = *std::min_element(u.begin(), u.end(), by_velocity);
+  const Sample v_min = *std::min_element(v.begin(), v.end(), by_velocity);
+  const Sample v_max = *std::max_element(v.begin(), v.end(), by_velocity);
   NS2D_CHECK(PetscPrintf(
       PETSC_COMM_WORLD,
-      "cavity Re 100, %d^2: steady at t = %.1f (%d steps, rate %.1e); largest deviation from Ghia: u "
-      "%.4f at y = %.4f, v %.4f at x = %.4f\n",
-      n, solver.time(), solver.steps(), rate, du.velocity, du.position, dv.velocity, dv.position));
+      "cavity Re 100, %d^2: steady at t = %.1f (%d steps, rate %.1e); largest deviation from "
+      "Ghia: u %.4f at y = %.4f, v %.4f at x = %.4f; extremes on the faces: u min %.4f at "
+      "y = %.3f, v min %.4f at x = %.3f, v max %.4f at x = %.3f\n",
+      n, solver.time(), solver.steps(), rate, du.velocity, du.position, dv.velocity, dv.position,
+      u_min.velocity, u_min.position, v_min.velocity, v_min.position, v_max.velocity, v_max.position));
   EXPECT_LE(rate, 1e-4);
   EXPECT_LE(du.velocity, 0.02);
   EXPECT_LE(dv.velocity, 0.02);
