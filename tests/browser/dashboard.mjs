@@ -46,7 +46,9 @@ writeFileSync(campaignFile, JSON.stringify({
     timeout_s: 60,
   },
   objectives: ['thrust', 'bending_deg', 'twist_deg', 'n_fsi'],
-  executor: {backend: 'local', slots: 1, retries: 0},
+  // Retries: fsi-solve here crashes (SIGSEGV) on about one point in thirty, not reproducibly; the
+  // scheduler's retry of crashed attempts is what makes such a campaign complete.
+  executor: {backend: 'local', slots: 1, retries: 3},
 }));
 
 const children = [];
@@ -121,21 +123,33 @@ try {
   await page.waitForSelector('#connection[data-state="live"]', {timeout: 10000});
   await page.waitForSelector(`#progress-text[data-total="${TOTAL}"]`, {timeout: 20000});
 
-  // Watch the done count: it must take several values on the way to 14, all in this one page load.
+  // Watch the done count: it must take several values on the way, all in this one page load, until every
+  // point has finished (a failed one fails the test below, with fsidoe's output).
   const seen = new Set();
-  await until('every point done on the page', async () => {
-    const done = await page.$eval('#progress-text', (e) => Number(e.dataset.done));
+  await until('every point finished on the page', async () => {
+    const [done, finished] =
+        await page.$eval('#progress-text', (e) => [e.dataset.done, e.dataset.finished].map(Number));
     seen.add(done);
-    return done === TOTAL;
-  }, 45000);
+    return finished === TOTAL;
+  }, 40000);
   if (!(await page.evaluate(() => window.notReloaded === true))) throw new Error('the page reloaded');
   if (seen.size < 2) throw new Error(`progress did not advance live: saw done = ${[...seen].join(', ')}`);
   console.log(`done counts seen live: ${[...seen].sort((a, b) => a - b).join(' ')}`);
   const runCode = await run.exited;
   if (runCode !== 0) throw new Error(`fsidoe run exited ${runCode}:\n${run.output}`);
 
-  const states = await page.$$eval('#points tbody tr', (rows) => rows.map((r) => r.dataset.state));
-  if (states.length !== TOTAL || states.some((s) => s !== 'done')) throw new Error(`table states: ${states}`);
+  // The table and the design plot follow the progress bar by one refresh.
+  await page
+      .waitForFunction(
+          (total) => {
+            const states = [...document.querySelectorAll('#points tbody tr')].map((r) => r.dataset.state);
+            return states.length === total && states.every((s) => s === 'done');
+          },
+          TOTAL, {timeout: 5000})
+      .catch(async () => {
+        const states = await page.$$eval('#points tbody tr', (rows) => rows.map((r) => r.dataset.state));
+        throw new Error(`table states: ${states}`);
+      });
   const designPoints = await page.$eval('#design-plot', (e) => e.data.reduce((n, t) => n + t.x.length, 0));
   if (designPoints !== TOTAL) throw new Error(`the design plot shows ${designPoints} points`);
   const axisType = await page.$eval('#design-plot', (e) => e.layout.yaxis.type);
@@ -165,8 +179,9 @@ try {
     const plot = document.getElementById('history-plot');
     return plot.data && plot.data.some((t) => t.name === 'C_T' && t.y.length > 10);
   }, null, {timeout: 10000});
-  const attempts = await page.$$eval('#attempts tbody tr', (rows) => rows.length);
-  if (attempts !== 1) throw new Error(`p0001 shows ${attempts} attempts`);
+  const outcomes = await page.$$eval('#attempts tbody tr', (rows) => rows.map((r) => r.cells[1].textContent));
+  if (outcomes.length < 1 || outcomes[outcomes.length - 1] !== 'done')
+    throw new Error(`p0001's attempts: ${outcomes.join(', ')}`);
   await page.screenshot({path: join(directory, 'point.png'), fullPage: true});
 
   if (foreign.length > 0) throw new Error(`requests outside the server: ${foreign.join(', ')}`);
