@@ -3,10 +3,10 @@
 // `fsidoe run --no-serve` runs a quick campaign while `fsidoe serve` serves the same store (the scheduler
 // writes, the server only reads); headless chromium opens the dashboard and must see the progress advance
 // to done without a reload, the design plot hold every point, the surrogate's contour map and the scaling
-// plots hold data, and a point's C_T(t). Screenshots land in
-// the test's temporary directory, printed at the end.
-import {spawn} from 'node:child_process';
-import {existsSync, mkdtempSync, rmSync, writeFileSync} from 'node:fs';
+// plots hold data, and a point's C_T(t); then cancels the campaign with the token `fsidoe token` prints.
+// Screenshots land in the test's temporary directory, printed at the end.
+import {spawn, spawnSync} from 'node:child_process';
+import {existsSync, mkdtempSync, rmSync, statSync, writeFileSync} from 'node:fs';
 import {tmpdir} from 'node:os';
 import {join, resolve} from 'node:path';
 import {chromium} from 'playwright-core';
@@ -185,6 +185,20 @@ try {
   await page.screenshot({path: join(directory, 'point.png'), fullPage: true});
 
   if (foreign.length > 0) throw new Error(`requests outside the server: ${foreign.join(', ')}`);
+
+  // The writing endpoints with the token `fsidoe token` prints: the one the server created beside the
+  // store, owner-only.
+  const mode = statSync(`${db}.token`).mode & 0o777;
+  if (mode !== 0o600) throw new Error(`the token file has mode ${mode.toString(8)}`);
+  const token = spawnSync(fsidoe, ['token', '--db', db], {encoding: 'utf8'}).stdout.trim();
+  if (!/^[0-9a-f]{64}$/.test(token)) throw new Error(`fsidoe token printed "${token}"`);
+  const cancel = `${url}/api/campaigns/browser-quick/cancel`;
+  const refused = await fetch(cancel, {method: 'POST'});
+  if (refused.status !== 401) throw new Error(`cancel without the token: ${refused.status}`);
+  const cancelled = await fetch(cancel, {method: 'POST', headers: {Authorization: `Bearer ${token}`}});
+  const body = await cancelled.json();
+  if (cancelled.status !== 200 || body.state !== 'cancelled')
+    throw new Error(`cancel: ${JSON.stringify(body)}`);
   if (pageErrors.length > 0) throw new Error(`errors in the page: ${pageErrors.join('; ')}`);
   console.log(
       `dashboard test passed in ${((Date.now() - started) / 1000).toFixed(1)} s; screenshots: ${directory}`);
