@@ -13,6 +13,15 @@ namespace fsidoe::ns2d::testing {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The doubly periodic box [0, side]² of n × n cells (2π by default: the Taylor–Green period).
+inline GridSpec periodic_box(int n, double side = 2 * kPi) {
+  GridSpec s;
+  s.nx = s.ny = n;
+  s.lx = s.ly = side;
+  s.periodic_x = s.periodic_y = true;
+  return s;
+}
+
 // f(component, x, y) on the unknown faces, zero on the pinned ones.
 using VelocityField = std::function<double(int, double, double)>;
 using ScalarField = std::function<double(double, double)>;

@@ -15,14 +15,6 @@ using testing::kPi;
 
 constexpr double kBox = 4, kDiameter = 1;
 
-GridSpec periodic_box(int n) {
-  GridSpec s;
-  s.nx = s.ny = n;
-  s.lx = s.ly = kBox;
-  s.periodic_x = s.periodic_y = true;
-  return s;
-}
-
 // Markers on the cylinder, one per grid spacing of arc.
 Markers cylinder(const StaggeredGrid& grid, double& segment) {
   const int count = static_cast<int>(std::round(kPi * kDiameter / grid.hx()));
@@ -43,7 +35,7 @@ double momentum_x(const StaggeredGrid& grid, Vec velocity) {
 }
 
 TEST(Ns2dImmersedBoundary, FixedCylinderInAUniformStream) {
-  const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(64));
+  const StaggeredGrid grid(PETSC_COMM_WORLD, testing::periodic_box(64, kBox));
   double segment = 0;
   const Markers markers = cylinder(grid, segment);
   const double dt = 0.4 * grid.hx();      // CFL 0.4 in the unit stream
@@ -84,7 +76,7 @@ TEST(Ns2dImmersedBoundary, FixedCylinderInAUniformStream) {
 }
 
 TEST(Ns2dImmersedBoundary, OneAndTwoRanksForceAlike) {
-  const GridSpec s = periodic_box(32);
+  const GridSpec s = testing::periodic_box(32, kBox);
   const StaggeredGrid split(PETSC_COMM_WORLD, s), whole(PETSC_COMM_SELF, s);
   double segment = 0;
   const Markers markers = cylinder(split, segment);

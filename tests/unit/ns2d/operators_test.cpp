@@ -15,16 +15,9 @@ namespace {
 
 using testing::kPi;
 using testing::max_error;
+using testing::periodic_box;
 using testing::pressure_vector;
 using testing::velocity_vector;
-
-GridSpec periodic_box(int n) {
-  GridSpec s;
-  s.nx = s.ny = n;
-  s.lx = s.ly = 2 * kPi;
-  s.periodic_x = s.periodic_y = true;
-  return s;
-}
 
 GridSpec unit_cavity(int n) {
   GridSpec s;

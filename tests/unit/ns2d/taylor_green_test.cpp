@@ -15,16 +15,9 @@ namespace {
 
 using testing::kPi;
 using testing::max_error;
+using testing::periodic_box;
 
 constexpr double kViscosity = 0.05;
-
-GridSpec periodic_box(int n) {
-  GridSpec s;
-  s.nx = s.ny = n;
-  s.lx = s.ly = 2 * kPi;
-  s.periodic_x = s.periodic_y = true;
-  return s;
-}
 
 // u = U + sin x' cos y F, v = -cos x' sin y F, p = (cos 2x' + cos 2y) F^2 / 4, with x' = x - U t and
 // F = exp(-2 nu t): the vortex carried at U along x (Galilean invariance), at rest for U = 0.
