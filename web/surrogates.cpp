@@ -159,20 +159,14 @@ std::shared_ptr<const SurrogateService::Model> SurrogateService::fit(
     store::Store& reader, const Known& k, const std::string& objective,
     const std::vector<std::string>& training) {
   auto model = std::make_shared<Model>();
-  auto newest = reader.database().prepare(
-      "SELECT version, model, summary, created_at FROM surrogates WHERE campaign_id = ? AND objective = ? "
-      "ORDER BY version DESC LIMIT 1");
-  newest.bind(1, k.row.id).bind(2, objective);
   bool reused = false;
-  if (newest.step()) {
-    const auto summary = json::parse(newest.text(2));
-    if (summary.value("training", json::array()) == json(training)) {
-      model->version = static_cast<int>(newest.integer(0));
-      model->ensemble = sg::Ensemble::from_json(json::parse(newest.text(1)));
-      model->summary = summary;
-      model->created_at = newest.real(3);
-      reused = true;
-    }
+  if (const auto newest = reader.latest_surrogate(k.row.id, objective);
+      newest && newest->summary.value("training", json::array()) == json(training)) {
+    model->version = newest->version;
+    model->ensemble = sg::Ensemble::from_json(json::parse(newest->model));
+    model->summary = newest->summary;
+    model->created_at = newest->created_at;
+    reused = true;
   }
   if (!reused) {
     const auto data = training_set(reader, k.campaign, k.row.id, objective);
@@ -193,31 +187,9 @@ std::shared_ptr<const SurrogateService::Model> SurrogateService::fit(
     const double fit_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     model->summary = summary_of(model->ensemble, training, fit_s);
     model->created_at = store::now_seconds();
-    // The store has no surrogate API yet: the versioned table is its schema's (version 2), written here
-    // in one transaction that also takes the next version number.
     store::Store writer(db_);
-    {
-      store::Transaction t(writer.database());
-      auto next = writer.database().prepare(
-          "SELECT COALESCE(MAX(version), 0) + 1 FROM surrogates WHERE campaign_id = ? AND objective = ?");
-      next.bind(1, k.row.id).bind(2, objective);
-      next.step();
-      model->version = static_cast<int>(next.integer(0));
-      writer.database()
-          .prepare(
-              "INSERT INTO surrogates (campaign_id, objective, version, model, summary, created_at) "
-              "VALUES (?, ?, ?, ?, ?, ?)")
-          .bind(1, k.row.id)
-          .bind(2, objective)
-          .bind(3, model->version)
-          .bind(4, model->ensemble.to_json().dump())
-          .bind(5, model->summary.dump())
-          .bind(6, model->created_at)
-          .run();
-      t.commit();
-    }
-    writer.add_event(k.row.id, std::nullopt, "surrogate_version",
-                     {{"objective", objective}, {"version", model->version}, {"points", training.size()}});
+    model->version = writer.add_surrogate(k.row.id, objective, model->ensemble.to_json().dump(),
+                                          model->summary, model->created_at);
   }
   model->training = training;
   std::lock_guard<std::mutex> lock(cache_mutex_);
@@ -242,15 +214,9 @@ json SurrogateService::list(store::Store& reader, const std::string& name, const
       entry["error"] = e.what();
     }
     json versions = json::array();
-    auto s = reader.database().prepare(
-        "SELECT version, created_at, summary FROM surrogates WHERE campaign_id = ? AND objective = ? "
-        "ORDER BY version");
-    s.bind(1, k->row.id).bind(2, objective);
-    while (s.step()) {
-      const auto summary = json::parse(s.text(2));
+    for (const auto& v : reader.surrogates(k->row.id, objective))
       versions.push_back(
-          {{"version", s.integer(0)}, {"created_at", s.real(1)}, {"points", summary["points"]}});
-    }
+          {{"version", v.version}, {"created_at", v.created_at}, {"points", v.summary["points"]}});
     entry["versions"] = versions;
     objectives.push_back(entry);
   }

@@ -499,6 +499,50 @@ std::string Store::campaign_state(Id campaign_id) {
   return s.text(0);
 }
 
+int Store::add_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
+                         const json& summary, double created_at) {
+  Transaction t(db_);
+  auto next = db_.prepare(
+      "SELECT COALESCE(MAX(version), 0) + 1 FROM surrogates WHERE campaign_id = ? AND objective = ?");
+  next.bind(1, campaign_id).bind(2, objective);
+  next.step();
+  const int version = static_cast<int>(next.integer(0));
+  db_.prepare(
+         "INSERT INTO surrogates (campaign_id, objective, version, model, summary, created_at) "
+         "VALUES (?, ?, ?, ?, ?, ?)")
+      .bind(1, campaign_id)
+      .bind(2, objective)
+      .bind(3, version)
+      .bind(4, model)
+      .bind(5, summary.dump())
+      .bind(6, created_at)
+      .run();
+  insert_event(campaign_id, std::nullopt, "surrogate_version",
+               {{"objective", objective}, {"version", version}, {"points", summary.value("points", json())}});
+  t.commit();
+  return version;
+}
+
+std::optional<SurrogateRow> Store::latest_surrogate(Id campaign_id, const std::string& objective) {
+  auto s = db_.prepare(
+      "SELECT version, model, summary, created_at FROM surrogates WHERE campaign_id = ? AND objective = ? "
+      "ORDER BY version DESC LIMIT 1");
+  s.bind(1, campaign_id).bind(2, objective);
+  if (!s.step()) return std::nullopt;
+  return SurrogateRow{static_cast<int>(s.integer(0)), s.text(1), json::parse(s.text(2)), s.real(3)};
+}
+
+std::vector<SurrogateRow> Store::surrogates(Id campaign_id, const std::string& objective) {
+  std::vector<SurrogateRow> rows;
+  auto s = db_.prepare(
+      "SELECT version, model, summary, created_at FROM surrogates WHERE campaign_id = ? AND objective = ? "
+      "ORDER BY version");
+  s.bind(1, campaign_id).bind(2, objective);
+  while (s.step())
+    rows.push_back({static_cast<int>(s.integer(0)), s.text(1), json::parse(s.text(2)), s.real(3)});
+  return rows;
+}
+
 std::vector<EventRow> Store::events_after(Id after, int limit) {
   std::vector<EventRow> rows;
   auto s = db_.prepare(

@@ -86,6 +86,14 @@ struct AttemptEnd {
   std::optional<ResultRow> result;
 };
 
+// One fitted surrogate version: the serialized model and what it was fitted on.
+struct SurrogateRow {
+  int version = 0;
+  std::string model;  // the ensemble's JSON text
+  nlohmann::json summary;
+  double created_at = 0;
+};
+
 struct Counts {
   int pending = 0, running = 0, done = 0, failed = 0, timeout = 0, cancelled = 0;
   int total() const { return pending + running + done + failed + timeout + cancelled; }
@@ -130,6 +138,13 @@ class Store {
   // Failed, timed-out and cancelled points (or the listed ones) back to pending; the campaign active again.
   int retry(Id campaign_id, const std::vector<std::string>& labels);
   std::string campaign_state(Id campaign_id);
+
+  // Surrogate versions per campaign and objective. Adding one takes the next version number and records a
+  // surrogate_version event in the same transaction; returns the version.
+  int add_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
+                    const nlohmann::json& summary, double created_at);
+  std::optional<SurrogateRow> latest_surrogate(Id campaign_id, const std::string& objective);
+  std::vector<SurrogateRow> surrogates(Id campaign_id, const std::string& objective);  // oldest first
 
   std::vector<EventRow> events_after(Id after, int limit);
   void add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,

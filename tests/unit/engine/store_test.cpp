@@ -216,3 +216,24 @@ TEST_F(StoreTest, ReadersAreNotBlockedByAnOpenWriteTransaction) {
   open.commit();
   EXPECT_EQ(reader.counts(c.id).running, 12);
 }
+
+TEST_F(StoreTest, SurrogateVersionsAreNumberedPerObjectiveWithTheirEvent) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  EXPECT_FALSE(s.latest_surrogate(c.id, "thrust"));
+  EXPECT_EQ(s.add_surrogate(c.id, "thrust", "{\"m\": 1}", {{"points", 9}}, 10.0), 1);
+  EXPECT_EQ(s.add_surrogate(c.id, "thrust", "{\"m\": 2}", {{"points", 10}}, 20.0), 2);
+  EXPECT_EQ(s.add_surrogate(c.id, "n_fsi", "{\"m\": 3}", {{"points", 10}}, 30.0), 1);
+  const auto latest = s.latest_surrogate(c.id, "thrust");
+  ASSERT_TRUE(latest);
+  EXPECT_EQ(latest->version, 2);
+  EXPECT_EQ(latest->model, "{\"m\": 2}");
+  EXPECT_EQ(latest->summary["points"], 10);
+  const auto versions = s.surrogates(c.id, "thrust");
+  ASSERT_EQ(versions.size(), 2u);
+  EXPECT_EQ(versions[0].created_at, 10.0);
+  const auto events = s.events_after(0, 100);
+  EXPECT_EQ(events.back().kind, "surrogate_version");
+  EXPECT_EQ(events.back().payload["objective"], "n_fsi");
+  EXPECT_EQ(events.back().payload["version"], 1);
+}
