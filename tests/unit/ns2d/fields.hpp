@@ -58,35 +58,32 @@ inline double global_max(const StaggeredGrid& grid, double local) {
   return global;
 }
 
-// Largest |v - f| over all faces (f taken as zero on the pinned ones), over all ranks.
-inline double max_error(const StaggeredGrid& grid, Vec v, const VelocityField& f) {
+// Calls visit(v - f) for every velocity face this rank owns (f taken as zero on the pinned ones).
+template <class Visit>
+void for_each_face_error(const StaggeredGrid& grid, Vec v, const VelocityField& f, Visit visit) {
   const DMDALocalInfo g = grid.owned();
   const PetscScalar*** a = nullptr;
   NS2D_CHECK(DMDAVecGetArrayDOFRead(grid.velocity_dm(), v, &a));
-  double worst = 0;
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
       for (int c = 0; c < 2; ++c) {
         const double exact = grid.is_pinned(c, i, j) ? 0.0 : f(c, grid.face_x(c, i), grid.face_y(c, j));
-        worst = std::max(worst, std::abs(a[j][i][c] - exact));
+        visit(a[j][i][c] - exact);
       }
   NS2D_CHECK(DMDAVecRestoreArrayDOFRead(grid.velocity_dm(), v, &a));
+}
+
+// Largest |v - f| over all faces (f taken as zero on the pinned ones), over all ranks.
+inline double max_error(const StaggeredGrid& grid, Vec v, const VelocityField& f) {
+  double worst = 0;
+  for_each_face_error(grid, v, f, [&](double e) { worst = std::max(worst, std::abs(e)); });
   return global_max(grid, worst);
 }
 
 // Root mean square of v - f over all faces of all ranks (f taken as zero on the pinned ones).
 inline double rms_error(const StaggeredGrid& grid, Vec v, const VelocityField& f) {
-  const DMDALocalInfo g = grid.owned();
-  const PetscScalar*** a = nullptr;
-  NS2D_CHECK(DMDAVecGetArrayDOFRead(grid.velocity_dm(), v, &a));
   double sum = 0;
-  for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
-    for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
-      for (int c = 0; c < 2; ++c) {
-        const double exact = grid.is_pinned(c, i, j) ? 0.0 : f(c, grid.face_x(c, i), grid.face_y(c, j));
-        sum += (a[j][i][c] - exact) * (a[j][i][c] - exact);
-      }
-  NS2D_CHECK(DMDAVecRestoreArrayDOFRead(grid.velocity_dm(), v, &a));
+  for_each_face_error(grid, v, f, [&](double e) { sum += e * e; });
   double total = 0;
   MPI_Allreduce(&sum, &total, 1, MPI_DOUBLE, MPI_SUM, grid.comm());
   return std::sqrt(total / (2.0 * grid.spec().nx * grid.spec().ny));
