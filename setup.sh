@@ -11,6 +11,8 @@ APT_PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-sklearn
   chromium
+  slurm-wlm slurmctld slurmd slurm-client munge
+  wrk
 )
 # Node.js may already come from elsewhere (e.g. NodeSource); Debian's packages only where it is missing.
 command -v npm >/dev/null 2>&1 || APT_PACKAGES+=(nodejs npm)
