@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,7 +22,9 @@
 #include "doe/design.hpp"
 #include "executors/local/local_executor.hpp"
 #include "nondim/nondim.hpp"
+#include "scheduler/run_lock.hpp"
 #include "scheduler/scheduler.hpp"
+#include "scheduler/stop.hpp"
 #include "store/store.hpp"
 #include "web/server.hpp"
 #include "web/token.hpp"
@@ -120,25 +121,6 @@ std::vector<std::string> solver_command(const std::string& requested) {
   return {fs::absolute(solver).string()};
 }
 
-// One runner per campaign and store: an exclusive lock that dies with its holder, even under kill -9.
-class RunLock {
- public:
-  explicit RunLock(const fs::path& path) {
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0 || ::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      if (fd_ >= 0) ::close(fd_);
-      fd_ = -1;
-    }
-  }
-  ~RunLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  bool held() const { return fd_ >= 0; }
-
- private:
-  int fd_ = -1;
-};
-
 // The solver validates its own settings (`fsi-solve --check`): one implementation of those rules. Its
 // messages name paths in the point file; in the campaign they sit under /solver.
 std::vector<campaign::Issue> solver_settings_issues(const campaign::Campaign& campaign,
@@ -226,7 +208,7 @@ int run(const RunOptions& options) {
     store::Store store(options.db);
     const fs::path runs = fs::absolute(options.db).parent_path() / "runs";
     fs::create_directories(runs / campaign.name);
-    RunLock lock(runs / campaign.name / ".lock");
+    scheduler::RunLock lock(runs / campaign.name / ".lock");
     if (!lock.held()) {
       std::cerr << "error: campaign \"" << campaign.name << "\" is being run by another fsidoe on "
                 << options.db << "\n";
@@ -419,22 +401,13 @@ int cancel(const std::string& db, const std::string& name) {
     auto row = find_campaign(*store, name);
     if (!row) return 2;
     const int cancelled = store->cancel(row->id);
-    // A running `fsidoe run` stops its solvers within a second; without one, stop them here.
-    const fs::path runs = fs::absolute(db).parent_path() / "runs" / row->name;
-    RunLock lock(runs / ".lock");
-    int stopped = 0;
-    if (lock.held()) {
-      executors::LocalExecutor executor("/proc/self/exe");
-      for (const auto& [point, attempt] : store->running_attempts(row->id)) {
-        if (auto job = executor.adopt({runs / point.label, attempt.number})) {
-          executor.terminate(*job);
-          ++stopped;
-        }
-      }
-    }
+    executors::LocalExecutor executor("/proc/self/exe");
+    const auto stop = scheduler::stop_orphaned_attempts(
+        *store, *row, fs::absolute(db).parent_path() / "runs" / row->name, executor);
     std::cout << "cancelled " << row->name << ": " << cancelled << " pending points cancelled"
-              << (lock.held() ? ", " + std::to_string(stopped) + " running solvers sent SIGTERM"
-                              : "; the running fsidoe stops the running points")
+              << (stop.runner_alive
+                      ? "; the running fsidoe stops the running points"
+                      : ", " + std::to_string(stop.terminated) + " running solvers sent SIGTERM")
               << "\n";
     return 0;
   } catch (const std::exception& e) {

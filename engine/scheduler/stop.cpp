@@ -1,0 +1,23 @@
+#include "scheduler/stop.hpp"
+
+#include "scheduler/run_lock.hpp"
+
+namespace fsidoe::scheduler {
+
+StopReport stop_orphaned_attempts(store::Store& store, const store::CampaignRow& campaign,
+                                  const std::filesystem::path& campaign_runs, executors::Executor& executor) {
+  StopReport report;
+  std::filesystem::create_directories(campaign_runs);
+  const RunLock lock(campaign_runs / ".lock");
+  report.runner_alive = !lock.held();
+  if (report.runner_alive) return report;
+  for (const auto& [point, attempt] : store.running_attempts(campaign.id)) {
+    if (auto job = executor.adopt({campaign_runs / point.label, attempt.number})) {
+      executor.terminate(*job);
+      ++report.terminated;
+    }
+  }
+  return report;
+}
+
+}  // namespace fsidoe::scheduler

@@ -1,0 +1,22 @@
+// Cancelling a campaign from outside its runner (`fsidoe cancel`, POST .../cancel): a live `fsidoe run`
+// sees the cancel in the store and stops its own solvers; when no runner holds the campaign's lock, the
+// solvers it left running are signalled here.
+#pragma once
+
+#include <filesystem>
+
+#include "executors/executor.hpp"
+#include "store/store.hpp"
+
+namespace fsidoe::scheduler {
+
+struct StopReport {
+  bool runner_alive = false;  // a runner holds the lock and will stop its solvers itself
+  int terminated = 0;         // running attempts sent SIGTERM here (none when a runner is alive)
+};
+
+// `campaign_runs` is runs/CAMPAIGN beside the store, where the point directories live.
+StopReport stop_orphaned_attempts(store::Store& store, const store::CampaignRow& campaign,
+                                  const std::filesystem::path& campaign_runs, executors::Executor& executor);
+
+}  // namespace fsidoe::scheduler
