@@ -127,6 +127,25 @@ void FractionalStep::set_immersed_boundary(const Markers& markers, double segmen
   NS2D_CHECK(VecSet(marker_force_, 0));
 }
 
+void FractionalStep::save(State& state) const {
+  const std::pair<Vec, OwnedVec*> copies[] = {{velocity_, &state.velocity},
+                                              {pressure_, &state.pressure},
+                                              {convected_before_, &state.convected_before}};
+  for (const auto& [from, to] : copies) {
+    if (*to == nullptr) NS2D_CHECK(VecDuplicate(from, to->out()));
+    NS2D_CHECK(VecCopy(from, *to));
+  }
+  state.steps = steps_;
+}
+
+void FractionalStep::rewind(const State& state) {
+  if (state.velocity == nullptr) throw std::logic_error("ns2d: rewind to a state that was never saved");
+  NS2D_CHECK(VecCopy(state.velocity, velocity_));
+  NS2D_CHECK(VecCopy(state.pressure, pressure_));
+  NS2D_CHECK(VecCopy(state.convected_before, convected_before_));
+  steps_ = state.steps;
+}
+
 namespace {
 
 // First entry of a checkpoint: refuses files that are not ns2d checkpoints.

@@ -46,6 +46,18 @@ class FractionalStep {
   Vec marker_force() const { return marker_force_; }
   double marker_volume() const { return marker_volume_; }
 
+  // The state a step starts from (step count, velocity, pressure, last convection term), kept in memory
+  // so that a step can be taken again from it with the markers moved: the sub-iterations of an implicitly
+  // coupled FSI step each repeat the same fluid step.
+  struct State {
+    OwnedVec velocity, pressure, convected_before;
+    int steps = 0;
+  };
+  // Copies the current state into `state` (its vectors are created on first use).
+  void save(State& state) const;
+  // Returns to a saved state; the immersed boundary and the markers' velocities stay as they are.
+  void rewind(const State& state);
+
   // Checkpoint: the state a step needs (step count, velocity, pressure, last convection term) in one
   // PETSc binary file, vectors in the grid's natural ordering, so that a run restored on any number of
   // ranks continues where it stopped. restore() refuses a file of another grid, viscosity or dt. The

@@ -1,6 +1,7 @@
 // Checkpoint and restore of the fractional-step solver: a restored run continues exactly where the
 // checkpointed one went on, on the same ranks bit for bit, on one rank from a two-rank file to the solver
-// tolerance; a checkpoint of another set-up is refused.
+// tolerance; a checkpoint of another set-up is refused. A step repeated from a saved state in memory (FSI
+// sub-iterations) with the markers moved and moved back gives the first try's result bit for bit.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -73,6 +74,58 @@ TEST_F(Ns2dCheckpoint, RefusesAnotherSetUp) {
   const StaggeredGrid other_grid(PETSC_COMM_WORLD, finer);
   FractionalStep on_other_grid(other_grid, 0.01, 0.02);
   EXPECT_THROW(on_other_grid.restore(path_), std::runtime_error);
+}
+
+// A plate of markers across the cavity at height y, one per grid spacing.
+Markers plate(const StaggeredGrid& grid, double y) {
+  Markers markers;
+  for (double x = 0.3; x <= 0.7; x += grid.hx()) markers.push_back({x, y});
+  return markers;
+}
+
+TEST(Ns2dRewind, RepeatedStepWithMovedMarkersReturnsToTheFirstTry) {
+  GridSpec s;
+  s.nx = s.ny = 24;
+  s.walls.north_u = 1;
+  const StaggeredGrid grid(PETSC_COMM_WORLD, s);
+  FractionalStep solver(grid, 0.01, 0.02, ConvectionScheme::quick);
+  for (int k = 0; k < 4; ++k) solver.step();
+  FractionalStep::State start;
+  solver.save(start);
+
+  solver.set_immersed_boundary(plate(grid, 0.5), grid.hx());
+  solver.step();
+  OwnedVec first_try;
+  NS2D_CHECK(VecDuplicate(solver.velocity(), first_try.out()));
+  NS2D_CHECK(VecCopy(solver.velocity(), first_try));
+  EXPECT_EQ(solver.steps(), 5);
+
+  solver.rewind(start);
+  EXPECT_EQ(solver.steps(), 4);
+  solver.set_immersed_boundary(plate(grid, 0.45), grid.hx());
+  solver.step();
+  const double moved = testing::max_difference(grid, first_try, grid, solver.velocity(), true);
+  EXPECT_GT(moved, 1e-3);  // the moved plate changes the step
+
+  solver.rewind(start);
+  solver.set_immersed_boundary(plate(grid, 0.5), grid.hx());
+  solver.step();
+  EXPECT_EQ(testing::max_difference(grid, first_try, grid, solver.velocity(), true), 0.0);
+}
+
+TEST(Ns2dRewind, RefusesAStateNeverSaved) {
+  GridSpec s;
+  s.nx = s.ny = 8;
+  s.periodic_x = s.periodic_y = true;
+  const StaggeredGrid grid(PETSC_COMM_WORLD, s);
+  FractionalStep solver(grid, 0.01, 0.02);
+  const FractionalStep::State never_saved;
+  try {
+    solver.rewind(never_saved);
+    FAIL() << "rewind to an empty state";
+  } catch (const std::logic_error& e) {
+    EXPECT_STREQ(e.what(), "ns2d: rewind to a state that was never saved");
+  }
 }
 
 }  // namespace
