@@ -4,6 +4,9 @@
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "fluid/ns2d/operators/assembly.hpp"
 
 namespace fsidoe::ns2d {
 namespace {
@@ -19,7 +22,7 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
     : grid_(grid), viscosity_(viscosity), dt_(dt) {
   if (!(viscosity > 0) || !(dt > 0)) throw std::invalid_argument("ns2d: viscosity and dt must be positive");
   gradient_ = create_gradient(grid);
-  divergence_ = create_divergence(grid);
+  divergence_ = create_divergence(grid, inflow_terms_);
   laplacian_ = create_laplacian(grid, wall_terms_);
   convection_ = create_convection(grid, convection);
 
@@ -32,14 +35,28 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
   NS2D_CHECK(MatDuplicate(laplacian_, MAT_COPY_VALUES, momentum_.out()));
   NS2D_CHECK(MatScale(momentum_, -0.5 * viscosity));
   NS2D_CHECK(MatShift(momentum_, 1 / dt));
+  if (grid.spec().free_stream) {
+    // The outlet's velocity is known before the solve (convective condition): its columns go to the
+    // right-hand side, so that the momentum matrix stays symmetric for CG.
+    const DMDALocalInfo g = grid.owned();
+    std::vector<PetscInt> outlet;
+    if (g.xs + g.xm == g.mx)
+      for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) outlet.push_back(detail::local_index(g, g.mx - 1, j, 0));
+    NS2D_CHECK(MatZeroRowsColumnsLocal(momentum_, static_cast<PetscInt>(outlet.size()), outlet.data(), 1 / dt,
+                                       nullptr, nullptr));
+  }
   NS2D_CHECK(MatSetOptionsPrefix(momentum_, "ns2d_velocity_"));
   NS2D_CHECK(MatViewFromOptions(momentum_, nullptr, "-mat_view"));
 
-  for (OwnedVec* v : {&velocity_, &convected_, &convected_before_, &rhs_, &scratch_})
+  for (OwnedVec* v : {&velocity_, &convected_, &convected_before_, &rhs_, &scratch_, &outlet_})
     NS2D_CHECK(DMCreateGlobalVector(grid.velocity_dm(), v->out()));
+  NS2D_CHECK(DMCreateLocalVector(grid.velocity_dm(), local_.out()));
   for (OwnedVec* v : {&pressure_, &increment_, &poisson_rhs_})
     NS2D_CHECK(DMCreateGlobalVector(grid.pressure_dm(), v->out()));
   NS2D_CHECK(VecSet(velocity_, 0));
+  NS2D_CHECK(VecSet(outlet_, 0));
+  // A free stream starts uniform, outlet included: the impulsive start of a body placed in it.
+  if (grid.spec().free_stream) NS2D_CHECK(VecStrideSet(velocity_, 0, grid.spec().free_stream_u));
   NS2D_CHECK(VecSet(pressure_, 0));
   NS2D_CHECK(VecSet(increment_, 0));
 
@@ -80,11 +97,20 @@ void FractionalStep::step() {
   NS2D_CHECK(VecAXPBYPCZ(rhs_, viscosity_, -1, 1, wall_terms_, scratch_));
   NS2D_CHECK(MatMult(gradient_, pressure_, scratch_));
   NS2D_CHECK(VecAXPY(rhs_, -1, scratch_));
+  if (grid_.spec().free_stream) {
+    advance_outlet();
+    // Crank-Nicolson's new half of the outlet's column of L; the outlet rows hold u^(n+1) there.
+    NS2D_CHECK(MatMult(laplacian_, outlet_, scratch_));
+    NS2D_CHECK(VecAXPY(rhs_, 0.5 * viscosity_, scratch_));
+    set_outlet(rhs_, 1 / dt_);
+  }
   NS2D_CHECK(KSPSolve(velocity_ksp_, rhs_, velocity_));
   KSPConvergedReason reason;
   NS2D_CHECK(KSPGetConvergedReason(velocity_ksp_, &reason));
   if (reason < 0)
     throw std::runtime_error("ns2d: the momentum solve diverged (reason " + std::to_string(reason) + ")");
+  // The solve gives the outlet only to its tolerance: exact values, so that the mass balance is exact.
+  if (grid_.spec().free_stream) set_outlet(velocity_, 1);
 
   if (interpolation_ != nullptr) {
     // Multi-direct forcing (Luo, Wang, Wang & Lin 2007; Breugem 2012): the markers' kernels overlap, so
@@ -100,7 +126,7 @@ void FractionalStep::step() {
   }
 
   // Projection of u* on the divergence-free fields.
-  NS2D_CHECK(MatMult(divergence_, velocity_, poisson_rhs_));
+  divergence(velocity_, poisson_rhs_);
   NS2D_CHECK(VecScale(poisson_rhs_, 1 / dt_));
   NS2D_CHECK(MatNullSpaceRemove(constants_, poisson_rhs_));
   const double start = MPI_Wtime();
@@ -114,6 +140,52 @@ void FractionalStep::step() {
   NS2D_CHECK(VecAXPY(velocity_, -dt_, scratch_));
   NS2D_CHECK(VecAXPY(pressure_, 1, increment_));
   ++steps_;
+}
+
+void FractionalStep::divergence(Vec velocity, Vec result) const {
+  NS2D_CHECK(MatMult(divergence_, velocity, result));
+  NS2D_CHECK(VecAXPY(result, 1, inflow_terms_));
+}
+
+void FractionalStep::advance_outlet() {
+  // Orlanski's (1976) convective condition du/dt + U du/dx = 0 at the outlet face, explicit and upwind
+  // (PetIBM's), then one uniform shift so that the outflow equals the inflow: the Poisson problem with
+  // its Neumann boundaries is then exactly compatible.
+  const GridSpec& s = grid_.spec();
+  const double courant = s.free_stream_u * dt_ / grid_.hx();
+  grid_.velocity_to_local(velocity_, local_);
+  const DMDALocalInfo g = grid_.owned();
+  const PetscScalar*** w = nullptr;
+  PetscScalar*** b = nullptr;
+  NS2D_CHECK(DMDAVecGetArrayDOFRead(grid_.velocity_dm(), local_, &w));
+  NS2D_CHECK(DMDAVecGetArrayDOF(grid_.velocity_dm(), outlet_, &b));
+  double flux = 0;
+  if (g.xs + g.xm == g.mx) {
+    const PetscInt i = g.mx - 1;
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
+      b[j][i][0] = w[j][i][0] - courant * (w[j][i][0] - w[j][i - 1][0]);
+      flux += b[j][i][0] * grid_.hy();
+    }
+  }
+  double total = 0;
+  MPI_Allreduce(&flux, &total, 1, MPI_DOUBLE, MPI_SUM, grid_.comm());
+  const double shift = s.free_stream_u - total / s.ly;
+  if (g.xs + g.xm == g.mx)
+    for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) b[j][g.mx - 1][0] += shift;
+  NS2D_CHECK(DMDAVecRestoreArrayDOF(grid_.velocity_dm(), outlet_, &b));
+  NS2D_CHECK(DMDAVecRestoreArrayDOFRead(grid_.velocity_dm(), local_, &w));
+}
+
+void FractionalStep::set_outlet(Vec v, double scale) const {
+  const DMDALocalInfo g = grid_.owned();
+  if (g.xs + g.xm != g.mx) return;
+  const PetscScalar*** b = nullptr;
+  PetscScalar*** a = nullptr;
+  NS2D_CHECK(DMDAVecGetArrayDOFRead(grid_.velocity_dm(), outlet_, &b));
+  NS2D_CHECK(DMDAVecGetArrayDOF(grid_.velocity_dm(), v, &a));
+  for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) a[j][g.mx - 1][0] = scale * b[j][g.mx - 1][0];
+  NS2D_CHECK(DMDAVecRestoreArrayDOF(grid_.velocity_dm(), v, &a));
+  NS2D_CHECK(DMDAVecRestoreArrayDOFRead(grid_.velocity_dm(), outlet_, &b));
 }
 
 void FractionalStep::set_immersed_boundary(const Markers& markers, double segment) {

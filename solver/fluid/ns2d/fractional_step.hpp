@@ -28,11 +28,15 @@ class FractionalStep {
                  ConvectionScheme convection = ConvectionScheme::central);
 
   // The state, to be set before the first step: the velocity must be divergence-free and zero on the
-  // pinned wall faces; the pressure is the one at t = -dt/2 (any constant may be added).
+  // pinned wall faces; the pressure is the one at t = -dt/2 (any constant may be added). A free stream
+  // starts uniform (u = U on every u face, the outlet's included), any other flow at rest.
   Vec velocity() const { return velocity_; }
   Vec pressure() const { return pressure_; }
 
   void step();
+
+  // The divergence of `velocity` into the pressure vector `result`: D u plus a free stream's inflow.
+  void divergence(Vec velocity, Vec result) const;
 
   // Immersed boundary by direct forcing (Uhlmann 2005, J. Comput. Phys. 209): after the momentum
   // predictor, the force per unit density F = (U_b - E u*)/dt at the markers is spread, u* += dt H F,
@@ -80,8 +84,13 @@ class FractionalStep {
   long poisson_iterations_total_ = 0;
   double poisson_seconds_total_ = 0;
   OwnedMat gradient_, divergence_, laplacian_, convection_, poisson_, momentum_;
-  OwnedVec wall_terms_, velocity_, pressure_, increment_, convected_, convected_before_, rhs_, scratch_,
-      poisson_rhs_;
+  // The outlet's convective condition: advance_outlet() puts u^(n+1) at the outlet faces of outlet_ (zero
+  // elsewhere); set_outlet() copies them, times `scale`, into v's outlet faces.
+  void advance_outlet();
+  void set_outlet(Vec v, double scale) const;
+
+  OwnedVec wall_terms_, inflow_terms_, outlet_, local_, velocity_, pressure_, increment_, convected_,
+      convected_before_, rhs_, scratch_, poisson_rhs_;
   OwnedNullSpace constants_;
   OwnedMat interpolation_, spreading_;  // null without an immersed boundary
   OwnedVec marker_velocity_, marker_force_, marker_slip_;

@@ -7,6 +7,10 @@ namespace fsidoe::ns2d {
 StaggeredGrid::StaggeredGrid(MPI_Comm comm, const GridSpec& spec) : spec_(spec) {
   if (spec.nx < 3 || spec.ny < 3 || !(spec.lx > 0) || !(spec.ly > 0))
     throw std::invalid_argument("ns2d grid: at least 3 x 3 cells and positive lengths");
+  if (spec.free_stream && spec.periodic_x)
+    throw std::invalid_argument("ns2d grid: a free stream needs a non-periodic x direction");
+  if (spec.free_stream && !(spec.free_stream_u > 0))
+    throw std::invalid_argument("ns2d grid: the free stream must flow towards +x (free_stream_u > 0)");
   const DMBoundaryType bx = spec.periodic_x ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
   const DMBoundaryType by = spec.periodic_y ? DM_BOUNDARY_PERIODIC : DM_BOUNDARY_GHOSTED;
   // Box stencil: the convective flux of u through a cell corner needs the diagonal neighbour's v. Two
@@ -53,36 +57,61 @@ void StaggeredGrid::velocity_to_local(Vec global, Vec local) const {
   PetscScalar*** w = nullptr;
   NS2D_CHECK(DMDAVecGetArrayDOF(velocity_, local, &w));
   const WallVelocities& walls = spec_.walls;
-  // The x walls first over the whole ghosted height, then the y walls over the whole ghosted width: the
-  // corner ghosts then hold finite values, though no stencil reads them. The second layer mirrors the
-  // second face inside: a reflection about the wall value, zero for the normal component.
-  if (!spec_.periodic_x) {
+  // The x boundaries first over the whole ghosted height, then the y boundaries over the whole ghosted
+  // width: the corner ghosts then hold finite values, though no stencil reads them. The second layer
+  // mirrors the second face inside: a reflection about the boundary value (zero for a wall's normal
+  // component), or a copy where the gradient is zero.
+  if (g.xs == 0) {
     for (PetscInt j = g.gys; j < g.gys + g.gym; ++j) {
-      if (g.xs == 0) {
+      if (west() == Boundary::wall) {
         w[j][-1][0] = 0;
         w[j][-2][0] = -w[j][0][0];
         w[j][-1][1] = 2 * walls.west_v - w[j][0][1];
         w[j][-2][1] = 2 * walls.west_v - w[j][1][1];
-      }
-      if (g.xs + g.xm == g.mx) {
-        w[j][g.mx][0] = -w[j][g.mx - 2][0];
-        w[j][g.mx][1] = 2 * walls.east_v - w[j][g.mx - 1][1];
-        w[j][g.mx + 1][1] = 2 * walls.east_v - w[j][g.mx - 2][1];
+      } else if (west() == Boundary::inflow) {
+        w[j][-1][0] = w[j][-2][0] = spec_.free_stream_u;
+        w[j][-1][1] = -w[j][0][1];
+        w[j][-2][1] = -w[j][1][1];
       }
     }
   }
-  if (!spec_.periodic_y) {
+  if (g.xs + g.xm == g.mx) {
+    for (PetscInt j = g.gys; j < g.gys + g.gym; ++j) {
+      if (east() == Boundary::wall) {
+        w[j][g.mx][0] = -w[j][g.mx - 2][0];
+        w[j][g.mx][1] = 2 * walls.east_v - w[j][g.mx - 1][1];
+        w[j][g.mx + 1][1] = 2 * walls.east_v - w[j][g.mx - 2][1];
+      } else if (east() == Boundary::outflow) {
+        w[j][g.mx][0] = w[j][g.mx - 1][0];
+        w[j][g.mx][1] = w[j][g.mx + 1][1] = w[j][g.mx - 1][1];
+      }
+    }
+  }
+  if (g.ys == 0) {
     for (PetscInt i = g.gxs; i < g.gxs + g.gxm; ++i) {
-      if (g.ys == 0) {
+      if (south() == Boundary::wall) {
         w[-1][i][1] = 0;
         w[-2][i][1] = -w[0][i][1];
         w[-1][i][0] = 2 * walls.south_u - w[0][i][0];
         w[-2][i][0] = 2 * walls.south_u - w[1][i][0];
+      } else if (south() == Boundary::free_slip) {
+        w[-1][i][1] = 0;
+        w[-2][i][1] = -w[0][i][1];
+        w[-1][i][0] = w[0][i][0];
+        w[-2][i][0] = w[1][i][0];
       }
-      if (g.ys + g.ym == g.my) {
+    }
+  }
+  if (g.ys + g.ym == g.my) {
+    for (PetscInt i = g.gxs; i < g.gxs + g.gxm; ++i) {
+      if (north() == Boundary::wall) {
         w[g.my][i][1] = -w[g.my - 2][i][1];
         w[g.my][i][0] = 2 * walls.north_u - w[g.my - 1][i][0];
         w[g.my + 1][i][0] = 2 * walls.north_u - w[g.my - 2][i][0];
+      } else if (north() == Boundary::free_slip) {
+        w[g.my][i][1] = -w[g.my - 2][i][1];
+        w[g.my][i][0] = w[g.my - 1][i][0];
+        w[g.my + 1][i][0] = w[g.my - 2][i][0];
       }
     }
   }

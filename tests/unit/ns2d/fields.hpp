@@ -22,7 +22,7 @@ inline GridSpec periodic_box(int n, double side = 2 * kPi) {
   return s;
 }
 
-// f(component, x, y) on the unknown faces, zero on the pinned ones.
+// f(component, x, y) on the unknown faces and a free stream's outlet, zero on the other pinned ones.
 using VelocityField = std::function<double(int, double, double)>;
 using ScalarField = std::function<double(double, double)>;
 
@@ -35,7 +35,9 @@ inline OwnedVec velocity_vector(const StaggeredGrid& grid, const VelocityField& 
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
       for (int c = 0; c < 2; ++c)
-        a[j][i][c] = grid.is_pinned(c, i, j) ? 0.0 : f(c, grid.face_x(c, i), grid.face_y(c, j));
+        a[j][i][c] = grid.is_pinned(c, i, j) && !grid.is_outflow(c, i)
+                         ? 0.0
+                         : f(c, grid.face_x(c, i), grid.face_y(c, j));
   NS2D_CHECK(DMDAVecRestoreArrayDOF(grid.velocity_dm(), v, &a));
   return v;
 }
@@ -47,7 +49,7 @@ inline OwnedVec pressure_vector(const StaggeredGrid& grid, const ScalarField& f)
   PetscScalar** a = nullptr;
   NS2D_CHECK(DMDAVecGetArray(grid.pressure_dm(), p, &a));
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
-    for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) a[j][i] = f((i + 0.5) * grid.hx(), (j + 0.5) * grid.hy());
+    for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) a[j][i] = f(grid.centre_x(i), grid.centre_y(j));
   NS2D_CHECK(DMDAVecRestoreArray(grid.pressure_dm(), p, &a));
   return p;
 }
@@ -58,7 +60,8 @@ inline double global_max(const StaggeredGrid& grid, double local) {
   return global;
 }
 
-// Calls visit(v - f) for every velocity face this rank owns (f taken as zero on the pinned ones).
+// Calls visit(v - f) for every velocity face this rank owns (f taken as zero on the pinned ones but
+// a free stream's outlet).
 template <class Visit>
 void for_each_face_error(const StaggeredGrid& grid, Vec v, const VelocityField& f, Visit visit) {
   const DMDALocalInfo g = grid.owned();
@@ -67,7 +70,9 @@ void for_each_face_error(const StaggeredGrid& grid, Vec v, const VelocityField& 
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
       for (int c = 0; c < 2; ++c) {
-        const double exact = grid.is_pinned(c, i, j) ? 0.0 : f(c, grid.face_x(c, i), grid.face_y(c, j));
+        const double exact = grid.is_pinned(c, i, j) && !grid.is_outflow(c, i)
+                                 ? 0.0
+                                 : f(c, grid.face_x(c, i), grid.face_y(c, j));
         visit(a[j][i][c] - exact);
       }
   NS2D_CHECK(DMDAVecRestoreArrayDOFRead(grid.velocity_dm(), v, &a));
@@ -96,7 +101,7 @@ inline double max_error(const StaggeredGrid& grid, Vec p, const ScalarField& f) 
   double worst = 0;
   for (PetscInt j = g.ys; j < g.ys + g.ym; ++j)
     for (PetscInt i = g.xs; i < g.xs + g.xm; ++i)
-      worst = std::max(worst, std::abs(a[j][i] - f((i + 0.5) * grid.hx(), (j + 0.5) * grid.hy())));
+      worst = std::max(worst, std::abs(a[j][i] - f(grid.centre_x(i), grid.centre_y(j))));
   NS2D_CHECK(DMDAVecRestoreArrayRead(grid.pressure_dm(), p, &a));
   return global_max(grid, worst);
 }

@@ -56,7 +56,8 @@ TEST(Ns2dOperators, GradientIsExactOnLinearPressure) {
 TEST(Ns2dOperators, DivergenceIsMinusTransposedGradient) {
   for (const GridSpec& s : {periodic_box(9), unit_cavity(10)}) {
     const StaggeredGrid grid(PETSC_COMM_WORLD, s);
-    const OwnedMat G = create_gradient(grid), D = create_divergence(grid);
+    OwnedVec inflow;
+    const OwnedMat G = create_gradient(grid), D = create_divergence(grid, inflow);
     OwnedMat GT;
     NS2D_CHECK(MatTranspose(G, MAT_INITIAL_MATRIX, GT.out()));
     NS2D_CHECK(MatAXPY(GT, 1, D, DIFFERENT_NONZERO_PATTERN));
@@ -70,7 +71,8 @@ TEST(Ns2dOperators, DivergenceIsMinusTransposedGradient) {
 TEST(Ns2dOperators, DivergenceOfGradientIsThePressureLaplacian) {
   for (const GridSpec& s : {periodic_box(12), unit_cavity(11)}) {
     const StaggeredGrid grid(PETSC_COMM_WORLD, s);
-    const OwnedMat G = create_gradient(grid), D = create_divergence(grid);
+    OwnedVec inflow;
+    const OwnedMat G = create_gradient(grid), D = create_divergence(grid, inflow);
     OwnedMat P;
     NS2D_CHECK(MatMatMult(D, G, MAT_INITIAL_MATRIX, PETSC_DEFAULT, P.out()));
     const auto f = [](double x, double y) { return std::sin(x + 0.3) * std::cos(2 * y) + x * y; };
@@ -202,7 +204,8 @@ TEST(Ns2dOperators, OneAndTwoRanksGiveTheSameResult) {
     OwnedVec walls_s, walls_w;
     const OwnedMat Ls = create_laplacian(split, walls_s), Lw = create_laplacian(whole, walls_w);
     const OwnedMat Gs = create_gradient(split), Gw = create_gradient(whole);
-    const OwnedMat Ds = create_divergence(split), Dw = create_divergence(whole);
+    OwnedVec inflow_s, inflow_w;
+    const OwnedMat Ds = create_divergence(split, inflow_s), Dw = create_divergence(whole, inflow_w);
     const OwnedMat Ns = create_convection(split, ConvectionScheme::quick),
                    Nw = create_convection(whole, ConvectionScheme::quick);
     using testing::max_difference;

@@ -114,12 +114,11 @@ TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {
   FractionalStep solver(grid, kViscosity, dt);
   NS2D_CHECK(KSPSetTolerances(solver.poisson_solver(), 1e-12, 1e-50, PETSC_DEFAULT, PETSC_DEFAULT));
   start_perturbed(grid, solver);
-  const OwnedMat D = create_divergence(grid);
   OwnedVec divergence;
   NS2D_CHECK(DMCreateGlobalVector(grid.pressure_dm(), divergence.out()));
   for (int k = 0; k < 5; ++k) {
     solver.step();
-    NS2D_CHECK(MatMult(D, solver.velocity(), divergence));
+    solver.divergence(solver.velocity(), divergence);
     PetscReal largest = 0;
     NS2D_CHECK(VecNorm(divergence, NORM_INFINITY, &largest));
     // |D u| ~ 0.3 / h ~ 2 before the first projection; the solve takes that down by its relative tolerance.

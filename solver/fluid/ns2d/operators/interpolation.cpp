@@ -16,8 +16,9 @@ OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers)
   const GridSpec& s = grid.spec();
   const double hx = grid.hx(), hy = grid.hy();
   for (const auto& m : markers) {
-    const bool inside_x = s.periodic_x || (m[0] >= 2 * hx && m[0] <= s.lx - 2 * hx);
-    const bool inside_y = s.periodic_y || (m[1] >= 2 * hy && m[1] <= s.ly - 2 * hy);
+    const double x = m[0] - s.x0, y = m[1] - s.y0;
+    const bool inside_x = s.periodic_x || (x >= 2 * hx && x <= s.lx - 2 * hx);
+    const bool inside_y = s.periodic_y || (y >= 2 * hy && y <= s.ly - 2 * hy);
     if (!inside_x || !inside_y)
       throw std::invalid_argument("ns2d interpolation: a marker lies within two cells of a wall");
   }
@@ -43,17 +44,17 @@ OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers)
   const auto wrap = [](int k, int n) { return ((k % n) + n) % n; };
   for (PetscInt row = first; row < last; ++row) {
     const int c = static_cast<int>(row % 2);
-    const auto& m = markers[row / 2];
+    // In grid spacings from the origin.
+    const double mx = (markers[row / 2][0] - s.x0) / hx, my = (markers[row / 2][1] - s.y0) / hy;
     // Face k of component c sits at (k + offset) h: the nearest one and its two neighbours.
     const double ox = c == 0 ? 1.0 : 0.5, oy = c == 1 ? 1.0 : 0.5;
-    const int ci = static_cast<int>(std::lround(m[0] / hx - ox)),
-              cj = static_cast<int>(std::lround(m[1] / hy - oy));
+    const int ci = static_cast<int>(std::lround(mx - ox)), cj = static_cast<int>(std::lround(my - oy));
     PetscInt cols[9];
     PetscScalar weights[9];
     PetscInt count = 0;
     for (int j = cj - 1; j <= cj + 1; ++j) {
       for (int i = ci - 1; i <= ci + 1; ++i) {
-        const double w = roma_delta((i + ox) - m[0] / hx) * roma_delta((j + oy) - m[1] / hy);
+        const double w = roma_delta((i + ox) - mx) * roma_delta((j + oy) - my);
         if (w == 0) continue;
         cols[count] = (static_cast<PetscInt>(wrap(j, s.ny)) * s.nx + wrap(i, s.nx)) * 2 + c;
         weights[count++] = w;

@@ -1,7 +1,10 @@
 // Vector Laplacian on the staggered grid: the 5-point stencil on each velocity component (Harlow & Welch
 // 1965). Next to a wall, the tangential component's ghost half a cell outside is the reflection
 // 2 u_wall - u_inside: the -u_inside part folds into the diagonal, the 2 u_wall part goes to the wall
-// terms; the normal component's wall neighbour is zero and drops out. The matrix so stays symmetric.
+// terms; the normal component's wall neighbour is zero and drops out. At a free-slip wall or an outlet
+// the tangential ghost is a copy (zero gradient) and folds into the diagonal the other way; the inlet's
+// normal velocity goes to the wall terms, the outlet's is a column (a boundary value in the vector, not
+// an unknown). The matrix so stays symmetric on the unknowns.
 #include "fluid/ns2d/operators/assembly.hpp"
 #include "fluid/ns2d/operators/operators.hpp"
 
@@ -40,14 +43,30 @@ OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms) {
             values[count++] = n.w;
             continue;
           }
-          // Outside the domain or pinned: the neighbour is across a wall. Tangential if the step is
-          // across the component's own direction, in which case it is the reflected ghost.
+          // The outlet's velocity is a value in the vector: a column like an unknown's.
+          if (grid.is_outflow(c, n.i)) {
+            columns[count] = detail::local_index(v, n.i, n.j, c);
+            values[count++] = n.w;
+            continue;
+          }
+          // Outside the domain or pinned: the neighbour is across a boundary. Tangential if the step is
+          // across the component's own direction, in which case it is the ghost.
           const bool step_in_x = n.i != i;
+          const Boundary side =
+              step_in_x ? (n.i < i ? grid.west() : grid.east()) : (n.j < j ? grid.south() : grid.north());
           if (step_in_x == (c == 1)) {
-            const double wall = c == 0 ? (n.j < j ? s.walls.south_u : s.walls.north_u)
-                                       : (n.i < i ? s.walls.west_v : s.walls.east_v);
-            values[0] -= n.w;
-            b[j][i][c] += 2 * n.w * wall;
+            if (side == Boundary::outflow || side == Boundary::free_slip) {
+              values[0] += n.w;  // zero gradient: the ghost copies the inside value
+            } else {
+              // Reflection about the wall's velocity (zero at an inlet).
+              const double wall = side == Boundary::inflow ? 0.0
+                                  : c == 0                 ? (n.j < j ? s.walls.south_u : s.walls.north_u)
+                                                           : (n.i < i ? s.walls.west_v : s.walls.east_v);
+              values[0] -= n.w;
+              b[j][i][c] += 2 * n.w * wall;
+            }
+          } else if (side == Boundary::inflow) {
+            b[j][i][c] += n.w * s.free_stream_u;  // the inlet's normal velocity
           }
         }
         detail::add_row(L, row, count, columns, values);

@@ -15,13 +15,18 @@ namespace fsidoe::ns2d {
 // Prefix ns2d_G_.
 OwnedMat create_gradient(const StaggeredGrid& grid);
 
-// Divergence D: velocity -> pressure, the net outflow of cell (i, j) over its area. D = -G^T; the wall
-// faces carry no flux. Prefix ns2d_D_.
-OwnedMat create_divergence(const StaggeredGrid& grid);
+// Divergence D: velocity -> pressure, the net outflow of cell (i, j) over its area. The wall faces carry
+// no flux; on a free stream the outlet's faces, pinned, carry theirs, the inlet's constant flux comes out
+// in `inflow_terms` (a pressure vector created here): the divergence is D u + inflow_terms. On the
+// unknowns D = -G^T (G has no rows on pinned faces), so D G stays the symmetric pressure Laplacian.
+// Prefix ns2d_D_.
+OwnedMat create_divergence(const StaggeredGrid& grid, OwnedVec& inflow_terms);
 
 // Vector Laplacian L: velocity -> velocity, the 5-point stencil on each component. The walls' tangential
-// velocities, which enter through the ghosts' reflection, are not part of L: they come out in `wall_terms`
-// (a velocity vector created here), so that the viscous term is L u + wall_terms. Prefix ns2d_L_.
+// velocities, which enter through the ghosts' reflection, and a free stream's inflow are not part of L:
+// they come out in `wall_terms` (a velocity vector created here), so that the viscous term is
+// L u + wall_terms. The outlet's velocity, a boundary value in the vector, is a column of L (rows next
+// to the outlet only: L is symmetric on the unknowns). Prefix ns2d_L_.
 OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms);
 
 // How convection interpolates the transported velocity to the faces of a momentum cell: the average of
@@ -42,7 +47,7 @@ OwnedMat create_convection(const StaggeredGrid& grid, ConvectionScheme scheme);
 double roma_delta(double r);
 
 // Lagrangian markers of an immersed boundary, (x, y) each; they must lie two cells or more inside any
-// wall (the kernel reaches 1.5 cells), anywhere in a periodic direction.
+// boundary (the kernel reaches 1.5 cells), anywhere in a periodic direction.
 using Markers = std::vector<std::array<double, 2>>;
 
 // Interpolation E: velocity -> marker velocities (u_0, v_0, u_1, v_1, ...), the faces' values weighted
