@@ -2,11 +2,18 @@
 #pragma once
 
 #include <iosfwd>
+#include <stdexcept>
 #include <string>
 
 #include "fluid/panel2d/panel2d.hpp"
 
 namespace fsidoe::cases {
+
+// The coupling or a solver diverged: the message says where and how.
+class DivergenceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class FluidModel {
  public:

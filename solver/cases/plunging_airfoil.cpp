@@ -35,15 +35,19 @@ std::unique_ptr<structure::StructuralModel> make_beam(const io::PointSpec& spec)
 
 }  // namespace
 
+double PlungingAirfoil::time_step(const io::PointSpec& spec) {
+  return kPi / spec.scaling.k / spec.time.steps_per_cycle;
+}
+
 PlungingAirfoil::PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<FluidModel> fluid)
     : spec_(spec), fluid_(std::move(fluid)) {
   omega_ = 2.0 * spec.scaling.k;
-  dt_ = 2.0 * kPi / omega_ / spec.time.steps_per_cycle;
+  dt_ = time_step(spec);
   steps_ = spec.time.cycles * spec.time.steps_per_cycle;
   beam_ = make_beam(spec);
   integrator_ = std::make_unique<structure::TimeIntegrator>(*beam_, spec.structure.integrator, dt_);
 
-  const int panels = spec.fluid.panel2d.panels;
+  const int panels = spec.fluid.panels();
   const double x_root = beam_->section().x_root;
   std::vector<double> points;
   first_elastic_node_ = panels + 1;
@@ -81,7 +85,7 @@ Eigen::VectorXd PlungingAirfoil::interface_values(const structure::StructuralSta
 }
 
 fluid::CamberLine PlungingAirfoil::body(const Eigen::VectorXd& x, double t) const {
-  const int panels = spec_.fluid.panel2d.panels;
+  const int panels = spec_.fluid.panels();
   const Eigen::Index m = 2 * map_->points();
   fluid::CamberLine line;
   line.x.resize(panels + 1);

@@ -21,12 +21,6 @@
 
 namespace fsidoe::cases {
 
-// The coupling or a solver diverged: the message says where and how.
-class DivergenceError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
 struct Objectives {
   double thrust = 0;       // mean C_T over the averaged cycles
   double bending_deg = 0;  // max |bending angle| over them
@@ -37,6 +31,9 @@ struct Objectives {
 class PlungingAirfoil {
  public:
   PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<FluidModel> fluid);
+
+  // The coupling step of `spec`: one period over steps_per_cycle.
+  static double time_step(const io::PointSpec& spec);
 
   int steps() const { return steps_; }
   int step() const { return static_cast<int>(history_.size()); }

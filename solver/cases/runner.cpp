@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
+#include "cases/ns2d_fluid.hpp"
 #include "cases/panel2d_fluid.hpp"
 #include "cases/plunging_airfoil.hpp"
 #include "coupling/config/coupling_config.hpp"
@@ -42,6 +44,19 @@ void write_outputs(const RunContext& c, const PlungingAirfoil& airfoil, const nl
   io::write_atomically(c.dir + "/result.json", result.dump(2) + "\n");
 }
 
+std::unique_ptr<FluidModel> make_fluid(const io::PointSpec& spec, MPI_Comm comm) {
+  if (spec.fluid.model != "ns2d") return std::make_unique<Panel2dFluid>(spec.fluid.panel2d, comm);
+  Ns2dFluidOptions options;
+  options.config = spec.fluid.ns2d;
+  options.Re = spec.scaling.Re;
+  options.coupling_dt = PlungingAirfoil::time_step(spec);
+  // The plate's fastest plunge, ω h_a = 2 k h_a*, on top of the free stream.
+  const double plunge_speed = 2 * spec.scaling.k * spec.scaling.h_a_star;
+  options.velocity_scale =
+      (spec.fluid.ns2d.boundaries == io::Ns2dConfig::Boundaries::free_stream ? 1.0 : 0.0) + plunge_speed;
+  return std::make_unique<Ns2dFluid>(options, comm);
+}
+
 }  // namespace
 
 int check_point(const std::string& point_file, std::ostream& errors) {
@@ -76,13 +91,13 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     return kInvalidInput;
   }
   const RunContext context{request, spec, rank, ranks, request.out_dir};
+  // Before any fluid object, so that it ends after them.
+  std::optional<PetscSession> petsc;
+  if (spec.fluid.model == "ns2d") petsc.emplace();
   if (rank == 0) std::filesystem::create_directories(request.out_dir);
   MPI_Barrier(request.comm);
 
-  auto fresh_case = [&] {
-    return std::make_unique<PlungingAirfoil>(
-        spec, std::make_unique<Panel2dFluid>(spec.fluid.panel2d, request.comm));
-  };
+  auto fresh_case = [&] { return std::make_unique<PlungingAirfoil>(spec, make_fluid(spec, request.comm)); };
   std::unique_ptr<PlungingAirfoil> owned = fresh_case();
   const std::uint64_t hash = io::fnv1a_hash(point_bytes);
   const std::string checkpoint_path = request.out_dir + "/checkpoint.bin";
@@ -124,10 +139,11 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     int stop = request.stop_requested && request.stop_requested() ? 1 : 0;
     MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, request.comm);
     if (stop && !airfoil.finished()) {
+      // Every rank: a distributed fluid gathers its fields collectively.
+      std::ostringstream state;
+      io::binary::write(state, wall_s());
+      airfoil.save(state);
       if (rank == 0) {
-        std::ostringstream state;
-        io::binary::write(state, wall_s());
-        airfoil.save(state);
         io::write_checkpoint(checkpoint_path, hash, state.str());
         io::write_atomically(request.out_dir + "/history.csv", io::history_csv(airfoil.history()));
         errors << "stopped at step " << airfoil.step() << " of " << airfoil.steps()

@@ -1,14 +1,69 @@
 #include "io/point_file.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
+#include <utility>
 
 namespace fsidoe::io {
 namespace {
 
+// [min, max] with min < max, at `path`.
+std::pair<double, double> parse_interval(const nlohmann::json& value, const std::string& path) {
+  if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number() ||
+      !(value[0].get<double>() < value[1].get<double>()))
+    throw ConfigError(path, "expected [min, max] with min < max");
+  return {value[0].get<double>(), value[1].get<double>()};
+}
+
+// The whole number of cells of `length` chords; the box's sides must fall on cell faces.
+int cells_along(double length, int cells_per_chord, const std::string& path) {
+  const double cells = length * cells_per_chord;
+  if (std::abs(cells - std::round(cells)) > 1e-6)
+    throw ConfigError(path, "the length times cells_per_chord must be a whole number of cells");
+  return static_cast<int>(std::lround(cells));
+}
+
+Ns2dConfig parse_ns2d(JsonObjectReader& reader) {
+  Ns2dConfig n;
+  n.cells_per_chord = reader.integer("cells_per_chord", n.cells_per_chord, 8, 1024);
+  n.panels = reader.integer("panels", n.panels, 2, 10000);
+  if (reader.has("domain")) {
+    JsonObjectReader domain = reader.object("domain", false);
+    if (domain.has("x"))
+      std::tie(n.x_min, n.x_max) = parse_interval(domain.raw("x"), child_path(domain.path(), "x"));
+    if (domain.has("y"))
+      std::tie(n.y_min, n.y_max) = parse_interval(domain.raw("y"), child_path(domain.path(), "y"));
+    domain.reject_unknown_keys();
+    cells_along(n.x_max - n.x_min, n.cells_per_chord, child_path(domain.path(), "x"));
+    cells_along(n.y_max - n.y_min, n.cells_per_chord, child_path(domain.path(), "y"));
+  }
+  if (reader.has("cfl") && reader.has("dt"))
+    throw ConfigError(child_path(reader.path(), "dt"),
+                      "given together with cfl (give only one of cfl or dt)");
+  n.cfl = reader.number(
+      "cfl", n.cfl, [](double v) { return v > 0 && v <= 2; }, "a number in (0, 2]");
+  n.dt = reader.number(
+      "dt", n.dt, [](double v) { return v > 0 && v < 10; }, "a number in (0, 10)");
+  n.boundaries = reader.choice("boundaries", "free_stream", {"free_stream", "walls"}) == "free_stream"
+                     ? Ns2dConfig::Boundaries::free_stream
+                     : Ns2dConfig::Boundaries::walls;
+  n.convection = reader.choice("convection", "central", {"central", "quick"}) == "central"
+                     ? Ns2dConfig::Convection::central
+                     : Ns2dConfig::Convection::quick;
+  if (reader.has("petsc_options")) n.petsc_options = reader.string("petsc_options", std::nullopt);
+  return n;
+}
+
 FluidConfig parse_fluid(JsonObjectReader reader) {
   FluidConfig f;
-  f.model = reader.choice("model", std::nullopt, {"panel2d"});
+  f.model = reader.choice("model", std::nullopt, {"panel2d", "ns2d"});
+  if (f.model == "ns2d") {
+    f.ns2d = parse_ns2d(reader);
+    reader.reject_unknown_keys();
+    return f;
+  }
   fluid::Panel2dOptions& p = f.panel2d;
   p.panels = reader.integer("panels", p.panels, 2, 10000);
   p.core_radius = reader.number(
@@ -18,6 +73,19 @@ FluidConfig parse_fluid(JsonObjectReader reader) {
   p.skin_friction = reader.boolean("skin_friction", p.skin_friction);
   reader.reject_unknown_keys();
   return f;
+}
+
+// The plate's path must lie inside the box, half a chord from its sides (the immersed boundary's
+// kernel must stay clear of the walls, and a bending plate needs room).
+void check_ns2d_domain(const Ns2dConfig& n, double h_a_star) {
+  constexpr double kClearance = 0.5;
+  const double y_reach = h_a_star + kClearance;
+  if (n.x_min > -kClearance || n.x_max < 1 + kClearance || n.y_min > -y_reach || n.y_max < y_reach) {
+    std::ostringstream s;
+    s << "the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] and y over ["
+      << -y_reach << ", " << y_reach << "] at least";
+    throw ConfigError("/fluid/domain", s.str());
+  }
 }
 
 StructureConfig parse_structure(JsonObjectReader reader) {
@@ -80,6 +148,7 @@ PointSpec parse_point(const nlohmann::json& document) {
     throw ConfigError(child_path("/parameters", e.parameter()), message);
   }
   spec.fluid.panel2d.Re = spec.scaling.Re;
+  if (spec.fluid.model == "ns2d") check_ns2d_domain(spec.fluid.ns2d, spec.scaling.h_a_star);
   root.reject_unknown_keys();
   return spec;
 }
@@ -100,6 +169,11 @@ PointSpec read_point_file(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return parse_point_text(text.str());
+}
+
+int ns2d_cells(const Ns2dConfig& n, int axis) {
+  const double length = axis == 0 ? n.x_max - n.x_min : n.y_max - n.y_min;
+  return static_cast<int>(std::lround(length * n.cells_per_chord));
 }
 
 }  // namespace fsidoe::io

@@ -13,9 +13,30 @@
 
 namespace fsidoe::io {
 
+// The Navier–Stokes fluid (fluid/ns2d through cases/ns2d_fluid), non-dimensional in c, U, ρ_f: the
+// plate lies from x = 0 (leading edge) to 1 at rest.
+struct Ns2dConfig {
+  enum class Boundaries { free_stream, walls };  // walls: still fluid in a closed box (hover)
+  enum class Convection { central, quick };
+  int cells_per_chord = 32;      // uniform grid spacing h = 1 / cells_per_chord
+  double x_min = -2, x_max = 6;  // the box, in chords
+  double y_min = -3, y_max = 3;
+  int panels = 40;  // camber-line panels: the beam's interface nodes and the loads' panels
+  // Fluid steps per coupling step: the fewest that keep dt_f (U + ω h_a) / h <= cfl, or dt_f <= dt when
+  // dt is given (dt = 0: from cfl).
+  double cfl = 0.5;
+  double dt = 0;
+  Boundaries boundaries = Boundaries::free_stream;
+  Convection convection = Convection::central;
+  std::string petsc_options;  // added to PETSc's options database (after PETSC_OPTIONS)
+};
+
 struct FluidConfig {
   std::string model = "panel2d";
   fluid::Panel2dOptions panel2d;  // Re is filled in from the parameters
+  Ns2dConfig ns2d;
+  // Panels of the camber line that the case hands the fluid.
+  int panels() const { return model == "ns2d" ? ns2d.panels : panel2d.panels; }
 };
 
 struct StructureConfig {
@@ -41,6 +62,9 @@ struct PointSpec {
   nondim::ParameterValues parameters;
   nondim::Scaling scaling;  // resolved from the parameters by nondim
 };
+
+// Cells of the ns2d box along x (axis 0) or y (axis 1).
+int ns2d_cells(const Ns2dConfig& config, int axis);
 
 // Throws ConfigError.
 PointSpec parse_point(const nlohmann::json& document);

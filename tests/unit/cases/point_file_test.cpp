@@ -89,7 +89,7 @@ TEST(PointFile, ErrorsNameTheJsonPath) {
   EXPECT_EQ(error_with("/point", 7), "/point: expected a non-empty string");
   EXPECT_EQ(error_with("/case", "flapping"), "/case: expected one of \"plunging_airfoil\"");
   EXPECT_EQ(error_with("/fluid", nullptr), "/fluid: missing (expected an object)");
-  EXPECT_EQ(error_with("/fluid/model", "ns3d"), "/fluid/model: expected one of \"panel2d\"");
+  EXPECT_EQ(error_with("/fluid/model", "ns3d"), "/fluid/model: expected one of \"panel2d\", \"ns2d\"");
   EXPECT_EQ(error_with("/fluid/panels", 1), "/fluid/panels: expected an integer in [2, 10000]");
   EXPECT_EQ(error_with("/fluid/free_wake", "yes"), "/fluid/free_wake: expected true or false");
   EXPECT_EQ(error_with("/fluid/viscosity", 1), "/fluid/viscosity: unknown key");
@@ -112,6 +112,79 @@ TEST(PointFile, ErrorsNameTheJsonPath) {
             "/parameters/Mach: not a parameter of case plunging_airfoil");
   EXPECT_EQ(error_with("/extra", 1), "/extra: unknown key");
   EXPECT_EQ(error_of(nlohmann::json::array()), "/: expected an object");
+}
+
+TEST(PointFile, Ns2dDefaultsAndEverySetting) {
+  nlohmann::json point = valid_point();
+  point["fluid"] = {{"model", "ns2d"}};
+  const Ns2dConfig defaults = parse_point(point).fluid.ns2d;
+  EXPECT_EQ(defaults.cells_per_chord, 32);
+  EXPECT_EQ(defaults.x_min, -2);
+  EXPECT_EQ(defaults.x_max, 6);
+  EXPECT_EQ(defaults.y_min, -3);
+  EXPECT_EQ(defaults.y_max, 3);
+  EXPECT_EQ(ns2d_cells(defaults, 0), 256);
+  EXPECT_EQ(ns2d_cells(defaults, 1), 192);
+  EXPECT_EQ(defaults.cfl, 0.5);
+  EXPECT_EQ(defaults.dt, 0);
+  EXPECT_EQ(defaults.boundaries, Ns2dConfig::Boundaries::free_stream);
+  EXPECT_EQ(defaults.convection, Ns2dConfig::Convection::central);
+  EXPECT_EQ(defaults.petsc_options, "");
+  EXPECT_EQ(parse_point(point).fluid.panels(), 40);
+
+  point["fluid"] = {{"model", "ns2d"},
+                    {"cells_per_chord", 20},
+                    {"panels", 30},
+                    {"domain", {{"x", {-1.5, 4}}, {"y", {-2, 2.5}}}},
+                    {"dt", 0.01},
+                    {"boundaries", "walls"},
+                    {"convection", "quick"},
+                    {"petsc_options", "-ns2d_pc_type gamg"}};
+  const PointSpec spec = parse_point(point);
+  const Ns2dConfig& n = spec.fluid.ns2d;
+  EXPECT_EQ(spec.fluid.model, "ns2d");
+  EXPECT_EQ(n.cells_per_chord, 20);
+  EXPECT_EQ(spec.fluid.panels(), 30);
+  EXPECT_EQ(ns2d_cells(n, 0), 110);
+  EXPECT_EQ(ns2d_cells(n, 1), 90);
+  EXPECT_EQ(n.dt, 0.01);
+  EXPECT_EQ(n.boundaries, Ns2dConfig::Boundaries::walls);
+  EXPECT_EQ(n.convection, Ns2dConfig::Convection::quick);
+  EXPECT_EQ(n.petsc_options, "-ns2d_pc_type gamg");
+}
+
+TEST(PointFile, Ns2dErrorsNameTheJsonPath) {
+  auto ns2d_error = [](const nlohmann::json& fluid) {
+    nlohmann::json point = valid_point();
+    point["fluid"] = fluid;
+    point["fluid"]["model"] = "ns2d";
+    return error_of(point);
+  };
+  EXPECT_EQ(ns2d_error({{"cells_per_chord", 4}}), "/fluid/cells_per_chord: expected an integer in [8, 1024]");
+  EXPECT_EQ(ns2d_error({{"core_radius", 0.1}}), "/fluid/core_radius: unknown key");
+  EXPECT_EQ(ns2d_error({{"domain", {{"x", {3, -1}}}}}),
+            "/fluid/domain/x: expected [min, max] with min < max");
+  EXPECT_EQ(ns2d_error({{"domain", {{"y", "wide"}}}}), "/fluid/domain/y: expected [min, max] with min < max");
+  EXPECT_EQ(ns2d_error({{"domain", {{"z", {0, 1}}}}}), "/fluid/domain/z: unknown key");
+  EXPECT_EQ(ns2d_error({{"cells_per_chord", 10}, {"domain", {{"x", {-2.05, 6}}}}}),
+            "/fluid/domain/x: the length times cells_per_chord must be a whole number of cells");
+  EXPECT_EQ(
+      ns2d_error({{"domain", {{"y", {-0.5, 3}}}}}),
+      "/fluid/domain: the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
+      "and y over [-0.694, 0.694] at least");
+  EXPECT_EQ(
+      ns2d_error({{"domain", {{"x", {0, 6}}}}}),
+      "/fluid/domain: the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
+      "and y over [-0.694, 0.694] at least");
+  EXPECT_EQ(ns2d_error({{"cfl", 0}}), "/fluid/cfl: expected a number in (0, 2]");
+  EXPECT_EQ(ns2d_error({{"dt", -1}}), "/fluid/dt: expected a number in (0, 10)");
+  EXPECT_EQ(ns2d_error({{"cfl", 0.5}, {"dt", 0.01}}),
+            "/fluid/dt: given together with cfl (give only one of cfl or dt)");
+  EXPECT_EQ(ns2d_error({{"boundaries", "periodic"}}),
+            "/fluid/boundaries: expected one of \"free_stream\", \"walls\"");
+  EXPECT_EQ(ns2d_error({{"convection", "upwind"}}),
+            "/fluid/convection: expected one of \"central\", \"quick\"");
+  EXPECT_EQ(ns2d_error({{"petsc_options", 3}}), "/fluid/petsc_options: expected a non-empty string");
 }
 
 }  // namespace

@@ -1,0 +1,248 @@
+#include "cases/ns2d_fluid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/binary_io.hpp"
+
+namespace fsidoe::cases {
+namespace {
+
+using OwnedScatter = ns2d::Owned<VecScatter, VecScatterDestroy>;
+
+// The markers' kernel reaches 1.5 cells: they must stay two cells inside the box.
+constexpr double kWallCells = 2.0;
+
+// Every entry of the distributed `v`, on every rank.
+Eigen::VectorXd gather_to_all(Vec v) {
+  OwnedScatter scatter;
+  ns2d::OwnedVec all;
+  NS2D_CHECK(VecScatterCreateToAll(v, scatter.out(), all.out()));
+  NS2D_CHECK(VecScatterBegin(scatter, v, all, INSERT_VALUES, SCATTER_FORWARD));
+  NS2D_CHECK(VecScatterEnd(scatter, v, all, INSERT_VALUES, SCATTER_FORWARD));
+  PetscInt n = 0;
+  NS2D_CHECK(VecGetLocalSize(all, &n));
+  const PetscScalar* a = nullptr;
+  NS2D_CHECK(VecGetArrayRead(all, &a));
+  const Eigen::VectorXd values = Eigen::Map<const Eigen::VectorXd>(a, n);
+  NS2D_CHECK(VecRestoreArrayRead(all, &a));
+  return values;
+}
+
+// A grid vector in the DMDA's natural (rank-independent) ordering, whole on every rank.
+Eigen::VectorXd to_natural(DM dm, Vec global) {
+  ns2d::OwnedVec natural;
+  NS2D_CHECK(DMDACreateNaturalVector(dm, natural.out()));
+  NS2D_CHECK(DMDAGlobalToNaturalBegin(dm, global, INSERT_VALUES, natural));
+  NS2D_CHECK(DMDAGlobalToNaturalEnd(dm, global, INSERT_VALUES, natural));
+  return gather_to_all(natural);
+}
+
+void from_natural(DM dm, const Eigen::VectorXd& values, Vec global) {
+  ns2d::OwnedVec natural;
+  NS2D_CHECK(DMDACreateNaturalVector(dm, natural.out()));
+  PetscInt size = 0, low = 0, high = 0;
+  NS2D_CHECK(VecGetSize(natural, &size));
+  if (size != values.size()) throw std::runtime_error("checkpoint: ns2d fields of another grid");
+  NS2D_CHECK(VecGetOwnershipRange(natural, &low, &high));
+  PetscScalar* a = nullptr;
+  NS2D_CHECK(VecGetArray(natural, &a));
+  for (PetscInt i = low; i < high; ++i) a[i - low] = values[i];
+  NS2D_CHECK(VecRestoreArray(natural, &a));
+  NS2D_CHECK(DMDANaturalToGlobalBegin(dm, natural, INSERT_VALUES, global));
+  NS2D_CHECK(DMDANaturalToGlobalEnd(dm, natural, INSERT_VALUES, global));
+}
+
+void write_line(std::ostream& out, const fluid::CamberLine& line) {
+  for (const Eigen::VectorXd* v : {&line.x, &line.y, &line.vx, &line.vy}) io::binary::write(out, *v);
+}
+
+void read_line(std::istream& in, fluid::CamberLine& line) {
+  for (Eigen::VectorXd* v : {&line.x, &line.y, &line.vx, &line.vy}) io::binary::read(in, *v);
+}
+
+ns2d::GridSpec grid_spec(const io::Ns2dConfig& c) {
+  ns2d::GridSpec g;
+  g.nx = io::ns2d_cells(c, 0);
+  g.ny = io::ns2d_cells(c, 1);
+  g.lx = c.x_max - c.x_min;
+  g.ly = c.y_max - c.y_min;
+  return g;
+}
+
+}  // namespace
+
+PetscSession::PetscSession() {
+  PetscBool initialized = PETSC_FALSE;
+  NS2D_CHECK(PetscInitialized(&initialized));
+  if (initialized) return;
+  // Allowed before PetscInitialize; PETSc's handler would otherwise take SIGTERM from fsi-solve.
+  NS2D_CHECK(PetscOptionsSetValue(nullptr, "-no_signal_handler", nullptr));
+  NS2D_CHECK(PetscInitializeNoArguments());
+  owner_ = true;
+}
+
+PetscSession::~PetscSession() {
+  if (owner_) PetscFinalize();
+}
+
+Ns2dFluid::Ns2dFluid(const Ns2dFluidOptions& options, MPI_Comm comm) : options_(options) {
+  const io::Ns2dConfig& c = options.config;
+  if (!(options.Re > 0) || !(options.coupling_dt > 0) || !(options.velocity_scale > 0))
+    throw std::invalid_argument("Ns2dFluid: Re, coupling_dt and velocity_scale must be positive");
+  if (!c.petsc_options.empty()) NS2D_CHECK(PetscOptionsInsertString(nullptr, c.petsc_options.c_str()));
+  grid_ = std::make_unique<ns2d::StaggeredGrid>(comm, grid_spec(c));
+  const double h = 1.0 / c.cells_per_chord;
+  const double steps =
+      c.dt > 0 ? options.coupling_dt / c.dt : options.coupling_dt * options.velocity_scale / (c.cfl * h);
+  // The tolerance keeps an exact ratio (dt = coupling_dt / 4) from rounding up to one sub-step more.
+  substeps_ = std::max(1, static_cast<int>(std::ceil(steps * (1 - 1e-12))));
+  flow_ = std::make_unique<ns2d::FractionalStep>(*grid_, 1.0 / options.Re, options.coupling_dt / substeps_,
+                                                 c.convection == io::Ns2dConfig::Convection::quick
+                                                     ? ns2d::ConvectionScheme::quick
+                                                     : ns2d::ConvectionScheme::central);
+  // Markers one cell apart along the chord at rest, as Uhlmann (2005) recommends.
+  markers_ = c.cells_per_chord;
+  flow_->save(accepted_);
+}
+
+std::vector<Ns2dFluid::MarkerPlace> Ns2dFluid::place_markers(const fluid::CamberLine& body,
+                                                             double& segment) const {
+  const Eigen::Index panels = body.x.size() - 1;
+  std::vector<double> arc(panels + 1, 0.0);
+  for (Eigen::Index i = 0; i < panels; ++i)
+    arc[i + 1] = arc[i] + std::hypot(body.x[i + 1] - body.x[i], body.y[i + 1] - body.y[i]);
+  segment = arc.back() / markers_;
+  // Each marker at the middle of its equal piece of the line.
+  std::vector<MarkerPlace> places(markers_);
+  int panel = 0;
+  for (int m = 0; m < markers_; ++m) {
+    const double s = (m + 0.5) * segment;
+    while (panel < panels - 1 && arc[panel + 1] < s) ++panel;
+    places[m] = {panel, (s - arc[panel]) / (arc[panel + 1] - arc[panel])};
+  }
+  return places;
+}
+
+void Ns2dFluid::set_markers(const fluid::CamberLine& before, const fluid::CamberLine& after,
+                            double fraction) {
+  const auto blend = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) -> Eigen::VectorXd {
+    return (1 - fraction) * a + fraction * b;
+  };
+  const fluid::CamberLine body{blend(before.x, after.x), blend(before.y, after.y), blend(before.vx, after.vx),
+                               blend(before.vy, after.vy)};
+  double segment = 0;
+  places_ = place_markers(body, segment);
+  const io::Ns2dConfig& c = options_.config;
+  const double margin = kWallCells * grid_->hx();
+  ns2d::Markers markers(markers_);
+  Eigen::VectorXd velocities(2 * markers_);
+  for (int m = 0; m < markers_; ++m) {
+    const auto [i, a] = places_[m];
+    const double x = (1 - a) * body.x[i] + a * body.x[i + 1], y = (1 - a) * body.y[i] + a * body.y[i + 1];
+    if (!(x > c.x_min + margin && x < c.x_max - margin && y > c.y_min + margin && y < c.y_max - margin)) {
+      std::ostringstream s;
+      s << "ns2d: the plate left the fluid box (a marker at x = " << x << ", y = " << y << ")";
+      throw DivergenceError(s.str());
+    }
+    markers[m] = {x - c.x_min, y - c.y_min};
+    velocities[2 * m] = (1 - a) * body.vx[i] + a * body.vx[i + 1];
+    velocities[2 * m + 1] = (1 - a) * body.vy[i] + a * body.vy[i + 1];
+  }
+  flow_->set_immersed_boundary(markers, segment);
+  Vec target = flow_->marker_velocity();
+  PetscInt low = 0, high = 0;
+  NS2D_CHECK(VecGetOwnershipRange(target, &low, &high));
+  PetscScalar* a = nullptr;
+  NS2D_CHECK(VecGetArray(target, &a));
+  for (PetscInt k = low; k < high; ++k) a[k - low] = velocities[k];
+  NS2D_CHECK(VecRestoreArray(target, &a));
+}
+
+fluid::Loads Ns2dFluid::solve(const fluid::CamberLine& body, double dt) {
+  if (std::abs(dt - options_.coupling_dt) > 1e-12 * options_.coupling_dt)
+    throw std::logic_error("Ns2dFluid: solve() with another step than coupling_dt");
+  if (body.x.size() < 2) throw std::invalid_argument("Ns2dFluid: a camber line needs two nodes or more");
+  flow_->rewind(accepted_);
+  // The first step starts impulsively: the body stands where the step ends.
+  const fluid::CamberLine& before = accepted_body_.x.size() == body.x.size() ? accepted_body_ : body;
+  for (int q = 1; q <= substeps_; ++q) {
+    set_markers(before, body, static_cast<double>(q) / substeps_);
+    try {
+      flow_->step();
+    } catch (const std::runtime_error& e) {
+      throw DivergenceError(e.what());
+    }
+    ++fluid_steps_;
+  }
+  trial_body_ = body;
+  return loads(body);
+}
+
+// Force per unit span on the body from marker m: −F_m times its volume (ρ_f = 1), split between the
+// end nodes of its panel by its place along it; the panel's normal share is its pressure jump.
+fluid::Loads Ns2dFluid::loads(const fluid::CamberLine& body) const {
+  const Eigen::VectorXd force = gather_to_all(flow_->marker_force());
+  const double volume = flow_->marker_volume();
+  const Eigen::Index panels = body.x.size() - 1;
+  fluid::Loads loads;
+  loads.fx = Eigen::VectorXd::Zero(panels + 1);
+  loads.fy = Eigen::VectorXd::Zero(panels + 1);
+  Eigen::VectorXd normal_force = Eigen::VectorXd::Zero(panels);
+  for (int m = 0; m < markers_; ++m) {
+    const auto [i, a] = places_[m];
+    const double fx = -force[2 * m] * volume, fy = -force[2 * m + 1] * volume;
+    loads.fx[i] += (1 - a) * fx;
+    loads.fx[i + 1] += a * fx;
+    loads.fy[i] += (1 - a) * fy;
+    loads.fy[i + 1] += a * fy;
+    const double length = std::hypot(body.x[i + 1] - body.x[i], body.y[i + 1] - body.y[i]);
+    // Along the normal (−t_y, t_x): from the lower to the upper side, as panel2d's Δp.
+    normal_force[i] += (-fx * (body.y[i + 1] - body.y[i]) + fy * (body.x[i + 1] - body.x[i])) / length;
+  }
+  loads.pressure_jump.resize(panels);
+  for (Eigen::Index i = 0; i < panels; ++i)
+    loads.pressure_jump[i] =
+        2 * normal_force[i] / std::hypot(body.x[i + 1] - body.x[i], body.y[i + 1] - body.y[i]);
+  loads.thrust_coefficient = -2 * loads.fx.sum();
+  loads.lift_coefficient = 2 * loads.fy.sum();
+  return loads;
+}
+
+void Ns2dFluid::advance() {
+  if (trial_body_.x.size() == 0) throw std::logic_error("Ns2dFluid: advance() before solve()");
+  flow_->save(accepted_);
+  accepted_body_ = trial_body_;
+}
+
+void Ns2dFluid::save(std::ostream& out) const {
+  io::binary::write(out, static_cast<std::int64_t>(accepted_.steps));
+  io::binary::write(out, static_cast<std::int64_t>(fluid_steps_));
+  write_line(out, accepted_body_);
+  io::binary::write(out, to_natural(grid_->velocity_dm(), accepted_.velocity));
+  io::binary::write(out, to_natural(grid_->pressure_dm(), accepted_.pressure));
+  io::binary::write(out, to_natural(grid_->velocity_dm(), accepted_.convected_before));
+}
+
+void Ns2dFluid::load(std::istream& in) {
+  std::int64_t steps = 0, fluid_steps = 0;
+  io::binary::read(in, steps);
+  io::binary::read(in, fluid_steps);
+  if (steps < 0 || fluid_steps < 0) throw std::runtime_error("checkpoint: corrupt ns2d state");
+  read_line(in, accepted_body_);
+  Eigen::VectorXd field;
+  io::binary::read(in, field);
+  from_natural(grid_->velocity_dm(), field, accepted_.velocity);
+  io::binary::read(in, field);
+  from_natural(grid_->pressure_dm(), field, accepted_.pressure);
+  io::binary::read(in, field);
+  from_natural(grid_->velocity_dm(), field, accepted_.convected_before);
+  accepted_.steps = static_cast<int>(steps);
+  fluid_steps_ = fluid_steps;
+  trial_body_ = fluid::CamberLine{};
+  flow_->rewind(accepted_);
+}
+
+}  // namespace fsidoe::cases
