@@ -1,5 +1,5 @@
 // Kernels of the SVR members (Clarke, Griebsch & Simpson 2005, "Analysis of support vector regression
-// for approximation of complex engineering analyses"), evaluated in bulk with Eigen.
+// for approximation of complex engineering analyses"), evaluated in batches by batch_kernels.hpp.
 #pragma once
 
 #include <Eigen/Core>

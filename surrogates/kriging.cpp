@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "surrogates/batch_kernels.hpp"
 #include "surrogates/json_eigen.hpp"
 #include "surrogates/kriging_detail.hpp"
 
@@ -14,16 +15,12 @@ namespace {
 
 // Below this reciprocal condition number the solves lose more than ~6 of 16 digits: add a nugget.
 constexpr double kMinRcond = 1e-10;
-// Prediction works on blocks of points so that the block-by-training-points matrices stay in cache.
+// The variance works on blocks of points so that the block-by-training-points matrices stay in cache.
 constexpr Eigen::Index kBlock = 256;
 
 Eigen::MatrixXd correlation(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
                             const Eigen::VectorXd& theta) {
-  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(A.rows(), B.rows());
-  for (Eigen::Index j = 0; j < B.rows(); ++j)
-    for (Eigen::Index k = 0; k < A.cols(); ++k)
-      D.col(j).array() += theta[k] * (A.col(k).array() - B(j, k)).square();
-  return (-D.array()).exp();
+  return detail::kernel_block({KernelType::gaussian, theta}, A, B);
 }
 
 Eigen::MatrixXd trend_basis(const Eigen::MatrixXd& U) {
@@ -174,13 +171,8 @@ Eigen::MatrixXd Kriging::cross_correlation(const Eigen::MatrixXd& U) const {
 }
 
 Eigen::VectorXd Kriging::predict_standardized(const Eigen::MatrixXd& U) const {
-  Eigen::VectorXd out(U.rows());
-  for (Eigen::Index b = 0; b < U.rows(); b += kBlock) {
-    const Eigen::Index m = std::min(kBlock, U.rows() - b);
-    const Eigen::MatrixXd Ub = U.middleRows(b, m);
-    out.segment(b, m) = trend_basis(Ub) * beta_ + cross_correlation(Ub) * weights_;
-  }
-  return out;
+  const Eigen::VectorXd trend = (U * beta_.tail(U.cols())).array() + beta_[0];
+  return trend + detail::kernel_sum({KernelType::gaussian, theta_}, U, points_, weights_);
 }
 
 Eigen::VectorXd Kriging::variance_standardized(const Eigen::MatrixXd& U) const {

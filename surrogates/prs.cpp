@@ -1,6 +1,7 @@
 #include "surrogates/prs.hpp"
 
 #include <Eigen/QR>
+#include <algorithm>
 #include <stdexcept>
 
 #include "surrogates/json_eigen.hpp"
@@ -72,7 +73,14 @@ Eigen::VectorXd Prs::fit_standardized(const Eigen::MatrixXd& U, const Eigen::Vec
 }
 
 Eigen::VectorXd Prs::predict_standardized(const Eigen::MatrixXd& U) const {
-  return quadratic_basis(U) * coefficients_;
+  // Block by block, so that the basis (15 columns in 4D) stays in cache instead of going through memory.
+  constexpr Eigen::Index kBlock = 256;
+  Eigen::VectorXd out(U.rows());
+  for (Eigen::Index b = 0; b < U.rows(); b += kBlock) {
+    const Eigen::Index m = std::min(kBlock, U.rows() - b);
+    out.segment(b, m) = quadratic_basis(U.middleRows(b, m)) * coefficients_;
+  }
+  return out;
 }
 
 nlohmann::json Prs::model_to_json() const {

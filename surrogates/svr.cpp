@@ -8,13 +8,12 @@
 #include <random>
 #include <stdexcept>
 
+#include "surrogates/batch_kernels.hpp"
 #include "surrogates/json_eigen.hpp"
 
 namespace fsidoe::surrogates {
 
 namespace {
-
-constexpr Eigen::Index kBlock = 256;
 
 // A Dlib kernel over sample indices into one precomputed Gram matrix of the member's kernel. Dlib's SMO
 // then never evaluates the kernel itself, and the n leave-one-out refits share one Gram matrix.
@@ -197,14 +196,8 @@ Eigen::VectorXd Svr::fit_standardized(const Eigen::MatrixXd& U, const Eigen::Vec
 }
 
 Eigen::VectorXd Svr::predict_standardized(const Eigen::MatrixXd& U) const {
-  Eigen::VectorXd out(U.rows());
-  for (Eigen::Index b = 0; b < U.rows(); b += kBlock) {
-    const Eigen::Index m = std::min(kBlock, U.rows() - b);
-    out.segment(b, m) =
-        (kernel_matrix(kernel(), U.middleRows(b, m), support_vectors_, sigma_) * coefficients_).array() +
-        bias_;
-  }
-  return out;
+  const detail::WeightedKernel k = detail::svr_kernel(kernel(), sigma_, U.cols());
+  return (detail::kernel_sum(k, U, support_vectors_, coefficients_).array() + bias_).matrix();
 }
 
 nlohmann::json Svr::model_to_json() const {
