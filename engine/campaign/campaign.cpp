@@ -18,7 +18,7 @@ using nlohmann::json;
 const std::vector<std::string> kObjectives = {"thrust", "bending_deg", "twist_deg", "n_fsi"};
 const std::vector<std::string> kMembers = {"KRG", "PRS", "SVR1", "SVR2", "SVR3", "SVR4", "SVR5", "SVR6"};
 const std::vector<std::string> kFluidModels = {"panel2d"};
-const std::vector<std::string> kBackends = {"local"};
+const std::vector<std::string> kBackends = {"local", "slurm"};
 const std::vector<std::string> kWeightings = {"pws", "best_press", "inverse_variance"};
 
 std::string quoted_list(const std::vector<std::string>& names) {
@@ -404,9 +404,27 @@ void parse_surrogates(Checker& c, const json& doc, Campaign& campaign) {
 
 void parse_executor(Checker& c, const json& doc, Campaign& campaign) {
   const json* executor = c.member(doc, "executor", "", false);
-  if (!executor || !c.object(*executor, "/executor", {"backend", "slots", "retries", "kill_grace_s"})) return;
+  if (!executor ||
+      !c.object(*executor, "/executor",
+                {"backend", "slots", "retries", "kill_grace_s", "partition", "account", "max_queued"}))
+    return;
   auto& e = campaign.executor;
   e.backend = c.choice(*executor, "backend", "/executor", false, kBackends).value_or("local");
+  // Slurm names: letters, digits and _ . - (no spaces or shell characters: they go into a job script).
+  static const std::regex slurm_name("[A-Za-z0-9_.-]{1,64}");
+  for (const char* key : {"partition", "account"}) {
+    const auto value = c.string(*executor, key, "/executor", false);
+    if (!value) continue;
+    if (e.backend != "slurm")
+      c.fail(std::string("/executor/") + key, "only for \"backend\": \"slurm\"");
+    else if (!std::regex_match(*value, slurm_name))
+      c.fail(std::string("/executor/") + key, "expected 1–64 letters, digits, '_', '.' or '-'");
+    else
+      (std::string(key) == "partition" ? e.partition : e.account) = *value;
+  }
+  e.max_queued = c.integer(*executor, "max_queued", "/executor", false, 1);
+  if (executor->contains("max_queued") && e.backend != "slurm")
+    c.fail("/executor/max_queued", "only for \"backend\": \"slurm\"");
   e.slots = c.integer(*executor, "slots", "/executor", false, 1).value_or(1);
   e.retries = c.integer(*executor, "retries", "/executor", false, 0).value_or(1);
   e.kill_grace_s = c.positive(*executor, "kill_grace_s", "/executor", false).value_or(10);
@@ -540,6 +558,13 @@ Campaign parse(const json& doc) {
         {"slots", e.slots},
         {"retries", e.retries},
         {"kill_grace_s", e.kill_grace_s}}}};
+  // Slurm's settings only where they apply: a local campaign's normalized form stays what it was.
+  if (e.backend == "slurm") {
+    auto& normalized = campaign.normalized["executor"];
+    if (!e.partition.empty()) normalized["partition"] = e.partition;
+    if (!e.account.empty()) normalized["account"] = e.account;
+    if (e.max_queued) normalized["max_queued"] = *e.max_queued;
+  }
   if (campaign.surrogates.best) campaign.normalized["surrogates"]["best"] = *campaign.surrogates.best;
   return campaign;
 }

@@ -49,6 +49,9 @@ struct Executor {
   int slots = 1;
   int retries = 1;
   double kill_grace_s = 10;  // between SIGTERM (checkpoint and stop) and SIGKILL
+  // Slurm only: where the jobs go (empty: the cluster's defaults) and how many may wait in the queue.
+  std::string partition, account;
+  std::optional<int> max_queued;
 };
 
 struct Surrogates {

@@ -20,7 +20,7 @@
 #include "campaign/campaign.hpp"
 #include "cli/progress.hpp"
 #include "doe/design.hpp"
-#include "executors/local/local_executor.hpp"
+#include "executors/make_executor.hpp"
 #include "nondim/nondim.hpp"
 #include "scheduler/run_lock.hpp"
 #include "scheduler/scheduler.hpp"
@@ -174,6 +174,7 @@ web::ServerOptions server_options(const std::string& db, const std::string& bind
   options.check_solver = [solver](const campaign::Campaign& campaign, const doe::DesignPoint& point) {
     return solver_settings_issues(campaign, point, solver);
   };
+  options.runner = {"/proc/self/exe", solver.front()};  // campaigns posted or retried get a runner
   return options;
 }
 
@@ -219,8 +220,9 @@ int run(const RunOptions& options) {
       std::cerr << "campaign \"" << campaign.name << "\" was cancelled; `fsidoe retry " << campaign.name
                 << "` makes its points pending again\n";
     }
-    // The executor blocks SIGCHLD before the server's threads exist, so that they inherit the mask.
-    executors::LocalExecutor executor("/proc/self/exe");
+    // The executor (the campaign's backend) is made before the server's threads exist: the local one
+    // blocks SIGCHLD, and they inherit the mask.
+    const auto executor = executors::make_executor(campaign.executor, "/proc/self/exe");
     std::optional<web::Server> server;
     if (options.serve) {
       server.emplace(server_options(options.db, options.bind, options.port, solver));
@@ -236,7 +238,7 @@ int run(const RunOptions& options) {
     scheduler_options.runs_directory = runs;
     scheduler_options.solver = solver;
     Progress progress(campaign, store.counts(row.id), ::isatty(STDOUT_FILENO) != 0);
-    scheduler::Scheduler scheduler(store, campaign, row, executor, scheduler_options, progress.observer());
+    scheduler::Scheduler scheduler(store, campaign, row, *executor, scheduler_options, progress.observer());
     const auto counts = scheduler.run();
     progress.finish(counts);
     std::cout << "store: " << fs::absolute(options.db).string()
@@ -401,13 +403,16 @@ int cancel(const std::string& db, const std::string& name) {
     auto row = find_campaign(*store, name);
     if (!row) return 2;
     const int cancelled = store->cancel(row->id);
-    executors::LocalExecutor executor("/proc/self/exe");
+    const auto settings = campaign::parse(row->spec).executor;
+    const auto executor = executors::make_executor(settings, "/proc/self/exe");
     const auto stop = scheduler::stop_orphaned_attempts(
-        *store, *row, fs::absolute(db).parent_path() / "runs" / row->name, executor);
+        *store, *row, fs::absolute(db).parent_path() / "runs" / row->name, *executor);
     std::cout << "cancelled " << row->name << ": " << cancelled << " pending points cancelled"
               << (stop.runner_alive
                       ? "; the running fsidoe stops the running points"
-                      : ", " + std::to_string(stop.terminated) + " running solvers sent SIGTERM")
+                      : ", " + std::to_string(stop.terminated) +
+                            (settings.backend == "slurm" ? " running Slurm jobs sent SIGTERM (scancel)"
+                                                         : " running solvers sent SIGTERM"))
               << "\n";
     return 0;
   } catch (const std::exception& e) {

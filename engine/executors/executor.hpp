@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,13 @@ struct AttemptFiles {
   std::filesystem::path err() const { return directory / ("attempt-" + std::to_string(attempt) + ".err"); }
   std::filesystem::path pid() const { return directory / ("attempt-" + std::to_string(attempt) + ".pid"); }
   std::filesystem::path exit() const { return directory / ("attempt-" + std::to_string(attempt) + ".exit"); }
+  // What a batch system's executor adds: the job script and the job id it got.
+  std::filesystem::path script() const {
+    return directory / ("attempt-" + std::to_string(attempt) + ".sbatch");
+  }
+  std::filesystem::path job_id() const {
+    return directory / ("attempt-" + std::to_string(attempt) + ".jobid");
+  }
 };
 
 struct LaunchSpec {
@@ -26,17 +34,31 @@ struct LaunchSpec {
   std::string job_name;              // campaign + point key: unique, stable across restarts
   std::vector<std::string> command;  // the full argv (mpirun ... fsi-solve POINT.json --out DIR)
   int ranks = 1;
+  double time_limit_s =
+      0;  // a batch system's limit for the job (0: none); the scheduler's timeout comes first
 };
 
 // A running attempt as the executor knows it; `process` is what terminate/kill act on.
 struct Job {
   AttemptFiles files;
   std::int64_t process = 0;  // local: the supervisor's pid (also its process group)
+  std::string job_id;        // a batch system's job id; empty locally
 };
 
 struct ExitStatus {
   std::optional<int> exit_code;  // the solver's exit code when it exited
   std::optional<int> signal;     // the signal that ended it otherwise
+  bool time_limit = false;       // a batch system ended it at its time limit
+  std::string cause;             // a batch system's state for a job that ended without an exit record
+};
+
+// The exit record DIR/attempt-N.exit: "exit CODE" or "signal N". Nothing while it is missing or partial.
+std::optional<ExitStatus> read_exit_file(const std::filesystem::path& path);
+
+// Thrown by launch when the backend cannot take the job now (a batch controller that does not answer):
+// the point stays pending and is tried again later, never marked failed for it.
+struct Unavailable : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 class Executor {
@@ -44,6 +66,14 @@ class Executor {
   virtual ~Executor() = default;
   virtual std::string name() const = 0;
   virtual std::string host() const = 0;
+
+  // Whether the executor starts the MPI ranks itself (srun): then the command carries no mpirun.
+  virtual bool launches_ranks() const { return false; }
+  // Whether one more job may be launched now (a batch queue's limit on pending jobs).
+  virtual bool can_launch() { return true; }
+  // How long after an attempt's row was written it may still turn out to have been started (was_started):
+  // after a kill -9, a restart waits that long before it calls an attempt lost and runs the point again.
+  virtual double start_grace_s(const AttemptFiles&) const { return 2.0; }
 
   virtual Job launch(const LaunchSpec& spec) = 0;
   // After a restart: the job of an attempt whose files say it was started and is still alive.

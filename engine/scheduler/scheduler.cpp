@@ -33,6 +33,15 @@ std::string read_file(const std::filesystem::path& path) {
 Classification classify(const executors::ExitStatus& status, bool gone, bool timed_out, bool cancelled) {
   if (cancelled) return {Outcome::cancelled, false, "cancelled"};
   if (timed_out) return {Outcome::timeout, true, "exceeded the campaign's timeout_s"};
+  if (status.time_limit)
+    return {Outcome::timeout, true, "the batch system stopped it at its time limit (" + status.cause + ")"};
+  if (gone && status.cause == "CANCELLED")
+    return {Outcome::crashed, true,
+            "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status"};
+  if (gone && status.cause == "OUT_OF_MEMORY")
+    return {Outcome::crashed, true, "the job ran out of memory (OUT_OF_MEMORY)"};
+  if (gone && !status.cause.empty())
+    return {Outcome::crashed, true, "the job ended as " + status.cause + " without recording an exit status"};
   if (gone) return {Outcome::crashed, true, "the solver vanished without recording an exit status"};
   if (status.signal) return {Outcome::crashed, true, "killed by signal " + std::to_string(*status.signal)};
   switch (status.exit_code.value_or(-1)) {
@@ -144,10 +153,12 @@ store::Counts Scheduler::run() {
       next_state_check = now + 0.5;
     }
     const int free_slots = campaign_.executor.slots - slots_in_use();
-    if (!cancelling && free_slots >= campaign_.solver.ranks) {
+    if (!cancelling && free_slots >= campaign_.solver.ranks && now >= launch_paused_until_) {
       for (const auto& point :
-           store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks))
+           store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks)) {
+        if (!executor_.can_launch() || store::now_seconds() < launch_paused_until_) break;
         launch(point);
+      }
     }
     for (auto it = running_.begin(); it != running_.end();) {
       follow(it->second);
@@ -174,7 +185,7 @@ void Scheduler::recover() {
     const executors::AttemptFiles files{point_directory(point), attempt.number};
     // A supervisor forked just before fsidoe died may not have written its pid file yet: give it a moment
     // before calling the attempt lost, or the point would run twice.
-    const double settle_until = attempt.started_at + kStartGrace_s;
+    const double settle_until = attempt.started_at + executor_.start_grace_s(files);
     while (!executor_.was_started(files) && store::now_seconds() < settle_until)
       executor_.wait_for_activity(0.05);
     if (!executor_.was_started(files)) {
@@ -188,10 +199,13 @@ void Scheduler::recover() {
     Running r;
     r.point = point;
     r.attempt = attempt;
-    r.job = {files, attempt.pid.value_or(0)};
+    r.job = {files, attempt.pid.value_or(0), attempt.job_id.value_or("")};
     r.deadline = attempt.started_at + campaign_.solver.timeout_s;
     if (auto job = executor_.adopt(files)) {
       r.job = *job;
+      // Killed between the submission and the store's write: the job id is known now.
+      if (!attempt.job_id && !job->job_id.empty())
+        store_.set_attempt_process(attempt.id, job->process, job->job_id);
       running_.emplace(attempt.id, std::move(r));
     } else {
       finish(r, executors::ExitStatus{}, true);
@@ -237,7 +251,8 @@ void Scheduler::launch(const store::PointRow& point) {
   spec.files = {directory, attempt.number};
   spec.job_name = campaign_.name + "-" + point.key;
   spec.ranks = campaign_.solver.ranks;
-  if (spec.ranks > 1) {
+  spec.time_limit_s = campaign_.solver.timeout_s + campaign_.executor.kill_grace_s;
+  if (spec.ranks > 1 && !executor_.launches_ranks()) {
     spec.command = options_.mpirun;
     spec.command.insert(spec.command.end(), {"-np", std::to_string(spec.ranks)});
   }
@@ -250,6 +265,15 @@ void Scheduler::launch(const store::PointRow& point) {
   r.deadline = attempt.started_at + campaign_.solver.timeout_s;
   try {
     r.job = executor_.launch(spec);
+  } catch (const executors::Unavailable& e) {
+    // Nothing was submitted: the point waits for the backend, it did not fail.
+    store::AttemptEnd end;
+    end.outcome = Outcome::lost;
+    end.point_state = PointState::pending;
+    end.message = std::string("could not launch, will try again: ") + e.what();
+    store_.end_attempt(attempt, end);
+    launch_paused_until_ = store::now_seconds() + kLaunchBackoff_s;
+    return;
   } catch (const std::exception& e) {
     store::AttemptEnd end;
     end.outcome = Outcome::crashed;
@@ -259,7 +283,8 @@ void Scheduler::launch(const store::PointRow& point) {
     if (observer_.on_end) observer_.on_end(point, attempt, end);
     return;
   }
-  store_.set_attempt_process(attempt.id, r.job.process, std::nullopt);
+  store_.set_attempt_process(attempt.id, r.job.process,
+                             r.job.job_id.empty() ? std::nullopt : std::optional<std::string>(r.job.job_id));
   if (observer_.on_start) observer_.on_start(point, attempt);
   running_.emplace(attempt.id, std::move(r));
 }

@@ -48,8 +48,8 @@ nlohmann::json point_file(const campaign::Campaign& campaign, const store::Point
 
 class Scheduler {
  public:
-  // Longest time between an attempt's row and its supervisor's pid file.
-  static constexpr double kStartGrace_s = 2.0;
+  // The wait before launching again after the backend could not take a job (a silent batch controller).
+  static constexpr double kLaunchBackoff_s = 5.0;
 
   Scheduler(store::Store& store, const campaign::Campaign& campaign, store::CampaignRow row,
             executors::Executor& executor, Options options, Observer observer = {});
@@ -87,6 +87,7 @@ class Scheduler {
   Options options_;
   Observer observer_;
   std::map<store::Id, Running> running_;  // by attempt id
+  double launch_paused_until_ = 0;
 };
 
 // The last `max_bytes` of a file (the stderr tail kept with an attempt).

@@ -20,19 +20,6 @@ extern char** environ;
 namespace fsidoe::executors {
 namespace {
 
-std::optional<ExitStatus> read_exit_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::string kind;
-  int value = 0;
-  if (!(in >> kind >> value)) return std::nullopt;
-  ExitStatus status;
-  if (kind == "exit")
-    status.exit_code = value;
-  else
-    status.signal = value;
-  return status;
-}
-
 std::optional<std::pair<std::int64_t, unsigned long long>> read_pid_file(const std::filesystem::path& path) {
   std::ifstream in(path);
   std::int64_t pid = 0;
@@ -165,7 +152,7 @@ Job LocalExecutor::launch(const LaunchSpec& spec) {
   if (error != 0)
     throw std::runtime_error("cannot start the supervisor " + supervisor_.string() + ": " +
                              std::strerror(error));
-  return Job{f, pid};
+  return Job{f, pid, ""};
 }
 
 bool LocalExecutor::was_started(const AttemptFiles& files) const {
@@ -177,7 +164,7 @@ std::optional<Job> LocalExecutor::adopt(const AttemptFiles& files) {
   if (!pid) return std::nullopt;
   if (!same_process_alive(pid->first, pid->second) && !std::filesystem::exists(files.exit()))
     return std::nullopt;
-  return Job{files, pid->first};
+  return Job{files, pid->first, ""};
 }
 
 std::optional<ExitStatus> LocalExecutor::poll(const Job& job, bool& gone) {
@@ -197,7 +184,8 @@ std::optional<ExitStatus> LocalExecutor::poll(const Job& job, bool& gone) {
   if (alive) return std::nullopt;
   if (auto late = read_exit_file(job.files.exit())) return late;
   gone = true;
-  return ExitStatus{std::nullopt, WIFSIGNALED(status) ? std::optional<int>(WTERMSIG(status)) : std::nullopt};
+  return ExitStatus{std::nullopt, WIFSIGNALED(status) ? std::optional<int>(WTERMSIG(status)) : std::nullopt,
+                    false, ""};
 }
 
 void LocalExecutor::terminate(const Job& job) {

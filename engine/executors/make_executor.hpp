@@ -1,0 +1,19 @@
+// The one place that turns a campaign's "executor" block into an executor, for `fsidoe run`, `fsidoe cancel`
+// and the web server's cancel alike.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "campaign/campaign.hpp"
+#include "executors/executor.hpp"
+
+namespace fsidoe::executors {
+
+// `fsidoe_executable` is what the local executor runs as the supervisor (`fsidoe __supervise ...`):
+// /proc/self/exe in fsidoe itself. Construct it before starting threads (the local executor blocks
+// SIGCHLD, and threads inherit the mask).
+std::unique_ptr<Executor> make_executor(const campaign::Executor& settings,
+                                        const std::filesystem::path& fsidoe_executable);
+
+}  // namespace fsidoe::executors

@@ -1,0 +1,309 @@
+#include "executors/slurm/slurm_executor.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "executors/slurm/command.hpp"
+
+namespace fsidoe::executors {
+namespace {
+
+const char* const kCommentPrefix = "fsidoe:";
+const char* const kNameLine = "# job name: ";
+
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void write_atomically(const std::filesystem::path& path, const std::string& text) {
+  const auto tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << text;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string trim(const std::string& s) {
+  const auto first = s.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos) return "";
+  return s.substr(first, s.find_last_not_of(" \t\r\n") - first + 1);
+}
+
+// One word for sh: single quotes, with each ' written as '\''.
+std::string shell_quote(const std::string& word) {
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// The job name a job script written by job_script() names.
+std::optional<std::string> script_job_name(const std::filesystem::path& script) {
+  std::ifstream in(script);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(kNameLine, 0) == 0) return line.substr(std::strlen(kNameLine));
+  return std::nullopt;
+}
+
+// sbatch's words for a controller that is down, busy or unreachable: the submission may work later.
+bool transient_failure(const CommandResult& r) {
+  if (!r.started || r.timed_out) return true;
+  for (const char* word : {"Unable to contact", "Socket timed out", "temporarily", "Zero Bytes",
+                           "Connection refused", "Communication connection failure", "Transport endpoint"})
+    if (r.err.find(word) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+std::map<std::string, QueueEntry> parse_queue(const std::string& text) {
+  std::map<std::string, QueueEntry> jobs;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    // id|state|name|comment; the comment comes last and may hold anything.
+    const auto a = line.find('|');
+    const auto b = a == std::string::npos ? a : line.find('|', a + 1);
+    const auto c = b == std::string::npos ? b : line.find('|', b + 1);
+    if (c == std::string::npos) continue;
+    const auto id = trim(line.substr(0, a));
+    if (id.empty()) continue;
+    jobs[id] = {trim(line.substr(a + 1, b - a - 1)), line.substr(b + 1, c - b - 1), line.substr(c + 1)};
+  }
+  return jobs;
+}
+
+std::optional<ExitStatus> job_ending(const std::string& state) {
+  static const std::set<std::string> ended = {"BOOT_FAIL", "CANCELLED",     "COMPLETED", "DEADLINE", "FAILED",
+                                              "NODE_FAIL", "OUT_OF_MEMORY", "PREEMPTED", "TIMEOUT"};
+  if (!ended.count(state)) return std::nullopt;  // alive, or a state this version does not know: wait
+  ExitStatus status;
+  status.cause = state;
+  status.time_limit = state == "TIMEOUT" || state == "DEADLINE";
+  return status;
+}
+
+std::string job_comment(const AttemptFiles& files) { return kCommentPrefix + files.exit().string(); }
+
+std::vector<std::string> sbatch_arguments(const LaunchSpec& spec, const SlurmSettings& settings) {
+  const auto& f = spec.files;
+  std::vector<std::string> argv = {
+      "sbatch", "--parsable", "--job-name=" + spec.job_name, "--comment=" + job_comment(f),
+      "--ntasks=" + std::to_string(spec.ranks), "--chdir=" + f.directory.string(),
+      "--output=" + f.out().string(), "--error=" + f.err().string(),
+      // A requeued job runs the script again: its output goes on after the first run's.
+      "--open-mode=append"};
+  // Slurm keeps time limits in whole minutes.
+  if (spec.time_limit_s > 0)
+    argv.push_back("--time=" + std::to_string(static_cast<long>(std::ceil(spec.time_limit_s / 60.0))));
+  if (!settings.partition.empty()) argv.push_back("--partition=" + settings.partition);
+  if (!settings.account.empty()) argv.push_back("--account=" + settings.account);
+  argv.push_back(f.script().string());
+  return argv;
+}
+
+std::string job_script(const LaunchSpec& spec) {
+  if (spec.command.empty()) throw std::invalid_argument("empty solver command");
+  const auto& f = spec.files;
+  const auto exit_file = f.exit().string();
+  std::ostringstream s;
+  s << "#!/bin/sh\n"
+    << "# fsidoe: attempt " << f.attempt << " of " << f.directory.string() << "\n"
+    << kNameLine << spec.job_name << "\n"
+    << "srun --mpi=pmix --ntasks=" << spec.ranks << " --kill-on-bad-exit=1";
+  for (const auto& word : spec.command) s << " " << shell_quote(word);
+  s << "\ncode=$?\n"
+    << "printf 'exit %d\\n' \"$code\" > " << shell_quote(exit_file + ".tmp") << " && mv -f "
+    << shell_quote(exit_file + ".tmp") << " " << shell_quote(exit_file) << "\n";
+  return s.str();
+}
+
+SlurmExecutor::SlurmExecutor(SlurmSettings settings) : settings_(std::move(settings)) {}
+
+std::string SlurmExecutor::host() const {
+  char name[256] = {};
+  gethostname(name, sizeof name - 1);
+  return name;
+}
+
+bool SlurmExecutor::refresh() const {
+  const double now = now_s();
+  if (now < next_refresh_) return queue_taken_at_ >= 0 && backoff_s_ == 0;
+  const auto r = run_command({"squeue", "--noheader", "--me", "--states=all", "--format=%i|%T|%j|%k"},
+                             settings_.command_timeout_s);
+  if (!r.ok()) {
+    backoff_s_ =
+        std::min(settings_.max_backoff_s, backoff_s_ > 0 ? 2 * backoff_s_ : settings_.poll_interval_s);
+    next_refresh_ = now_s() + backoff_s_;
+    std::cerr << "warning: squeue: " << r.problem() << "; the jobs are kept as they were, next look in "
+              << backoff_s_ << " s\n";
+    return false;
+  }
+  queue_.clear();
+  for (auto& [id, entry] : parse_queue(r.out))
+    if (entry.comment.rfind(kCommentPrefix, 0) == 0) queue_.emplace(id, std::move(entry));
+  queue_taken_at_ = now;
+  backoff_s_ = 0;
+  next_refresh_ = now + settings_.poll_interval_s;
+  return true;
+}
+
+std::optional<std::string> SlurmExecutor::find_job(const AttemptFiles& files) const {
+  if (auto id = trim(read_text(files.job_id())); !id.empty()) return id;
+  const auto name = script_job_name(files.script());
+  if (!name || !refresh()) return std::nullopt;
+  const auto comment = job_comment(files);
+  for (const auto& [id, entry] : queue_)
+    if (entry.name == *name && entry.comment == comment) return id;
+  return std::nullopt;
+}
+
+std::string SlurmExecutor::job_id(const Job& job) const {
+  if (!job.job_id.empty()) return job.job_id;
+  return find_job(job.files).value_or("");
+}
+
+bool SlurmExecutor::can_launch() {
+  if (!settings_.max_queued) return true;
+  if (!refresh()) return false;
+  int pending = 0;
+  for (const auto& [id, submitted] : submitted_at_) {
+    const auto it = queue_.find(id);
+    if (submitted >= queue_taken_at_ || (it != queue_.end() && it->second.state == "PENDING")) ++pending;
+  }
+  return pending < *settings_.max_queued;
+}
+
+double SlurmExecutor::start_grace_s(const AttemptFiles& files) const {
+  // The script is written before sbatch runs: without it nothing was submitted. With it, an sbatch that
+  // outlived its fsidoe may still be talking to the controller (sbatch's own message timeout is 10 s).
+  return std::filesystem::exists(files.script()) ? settings_.command_timeout_s : 0;
+}
+
+Job SlurmExecutor::launch(const LaunchSpec& spec) {
+  const auto& f = spec.files;
+  std::error_code ignored;
+  std::filesystem::remove(f.exit(), ignored);
+  std::filesystem::remove(f.job_id(), ignored);
+  write_atomically(f.script(), job_script(spec));
+  const auto r = run_command(sbatch_arguments(spec, settings_), settings_.command_timeout_s);
+  if (!r.ok()) {
+    if (transient_failure(r)) throw Unavailable("sbatch: " + r.problem());
+    throw std::runtime_error("sbatch: " + r.problem());
+  }
+  const auto id = trim(r.out.substr(0, r.out.find(';')));  // "ID" or "ID;CLUSTER"
+  if (id.empty() || id.find_first_not_of("0123456789_") != std::string::npos)
+    throw std::runtime_error("sbatch printed no job id: " + trim(r.out));
+  write_atomically(f.job_id(), id + "\n");
+  submitted_at_[id] = now_s();
+  return Job{f, 0, id};
+}
+
+bool SlurmExecutor::was_started(const AttemptFiles& files) const {
+  if (std::filesystem::exists(files.exit()) || std::filesystem::exists(files.job_id())) return true;
+  if (!std::filesystem::exists(files.script())) return false;
+  // A silent controller cannot rule a submission out, and a second submission is what must never happen.
+  if (!refresh()) return true;
+  return find_job(files).has_value();
+}
+
+std::optional<Job> SlurmExecutor::adopt(const AttemptFiles& files) {
+  const auto id = find_job(files);
+  if (std::filesystem::exists(files.exit())) return Job{files, 0, id.value_or("")};
+  if (!id) return std::nullopt;
+  // Known to the controller (alive, or ended in a state poll() reports), or not known because it is silent.
+  if (!refresh() || queue_.count(*id)) return Job{files, 0, *id};
+  return std::nullopt;
+}
+
+std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
+  gone = false;
+  retry_cancels();
+  const auto id = job_id(job);
+  if (auto status = read_exit_file(job.files.exit())) {
+    forget(id);
+    return status;
+  }
+  if (!refresh()) return std::nullopt;
+  const auto submitted = submitted_at_.find(id);
+  if (submitted != submitted_at_.end() && submitted->second >= queue_taken_at_) return std::nullopt;
+  std::optional<ExitStatus> ending = ExitStatus{};  // not in the queue: the controller forgot it
+  if (const auto it = queue_.find(id); it != queue_.end()) {
+    ending = job_ending(it->second.state);
+    if (!ending) return std::nullopt;
+  }
+  // The script may have recorded the exit between the first look and squeue.
+  if (auto late = read_exit_file(job.files.exit()))
+    ending = late;
+  else
+    gone = true;
+  forget(id);
+  return ending;
+}
+
+void SlurmExecutor::terminate(const Job& job) {
+  if (std::filesystem::exists(job.files.exit())) return;
+  const auto id = job_id(job);
+  if (id.empty()) return;
+  // Without --batch or --full the signal goes to the job's steps only: the solver under srun checkpoints
+  // and exits 4, srun passes that on and the script records it. A pending job has nothing to save.
+  const auto it = queue_.find(id);
+  const bool pending = it != queue_.end() && it->second.state == "PENDING";
+  const auto r = run_command(pending ? std::vector<std::string>{"scancel", id}
+                                     : std::vector<std::string>{"scancel", "--signal=TERM", id},
+                             settings_.command_timeout_s);
+  if (!r.ok()) std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "\n";
+}
+
+void SlurmExecutor::kill(const Job& job) {
+  const auto id = job_id(job);
+  if (id.empty()) return;
+  const auto r = run_command({"scancel", id}, settings_.command_timeout_s);
+  if (!r.ok() && transient_failure(r)) {
+    std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "; trying again\n";
+    cancels_[id] = now_s() + settings_.poll_interval_s;
+  }
+}
+
+void SlurmExecutor::forget(const std::string& id) {
+  submitted_at_.erase(id);
+  cancels_.erase(id);
+}
+
+void SlurmExecutor::retry_cancels() {
+  const double now = now_s();
+  for (auto it = cancels_.begin(); it != cancels_.end();) {
+    if (now < it->second) {
+      ++it;
+      continue;
+    }
+    const auto r = run_command({"scancel", it->first}, settings_.command_timeout_s);
+    if (r.ok() || !transient_failure(r)) {
+      it = cancels_.erase(it);
+    } else {
+      it->second = now + settings_.max_backoff_s;
+      ++it;
+    }
+  }
+}
+
+void SlurmExecutor::wait_for_activity(double max_seconds) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(max_seconds));
+}
+
+}  // namespace fsidoe::executors
