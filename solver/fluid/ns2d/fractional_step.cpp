@@ -75,11 +75,16 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
   NS2D_CHECK(KSPCreate(grid.comm(), poisson_ksp_.out()));
   NS2D_CHECK(KSPSetOptionsPrefix(poisson_ksp_, "ns2d_"));
   NS2D_CHECK(KSPSetOperators(poisson_ksp_, poisson_, poisson_));
+  // GMRES + BoomerAMG by default, the fastest measured (bench/ns2d, 512 x 256: 0.27 s a step against
+  // 124 s with the reference study's GMRES + Jacobi, one option away: -ns2d_pc_type jacobi). GMRES, not
+  // CG: D G is negative semi-definite. PCGAMG where PETSc was built without hypre.
   NS2D_CHECK(KSPSetType(poisson_ksp_, KSPGMRES));
   NS2D_CHECK(KSPGetPC(poisson_ksp_, &pc));
-  NS2D_CHECK(PCSetType(pc, PCJACOBI));
-  // GMRES + Jacobi takes some 24000 iterations a step at 512 x 256 cells (bench/ns2d): PETSc's default
-  // cap of 10000 would stop it short.
+  PetscBool hypre = PETSC_FALSE;
+  NS2D_CHECK(PetscHasExternalPackage("hypre", &hypre));
+  NS2D_CHECK(PCSetType(pc, hypre ? PCHYPRE : PCGAMG));
+  // GMRES + Jacobi takes some 24000 iterations a step at 512 x 256 cells: PETSc's default cap of 10000
+  // would stop it short.
   NS2D_CHECK(KSPSetTolerances(poisson_ksp_, 1e-8, 1e-14, PETSC_DEFAULT, 100000));
   NS2D_CHECK(KSPSetFromOptions(poisson_ksp_));
 }

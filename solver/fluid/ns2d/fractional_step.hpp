@@ -8,7 +8,8 @@
 //
 // Two KSPs: the momentum system (I/dt - nu/2 L) under the prefix ns2d_velocity_ (CG + Jacobi by default:
 // it is symmetric positive definite and well conditioned), the pressure Poisson equation under ns2d_
-// (GMRES + Jacobi by default as in the reference study; -ns2d_pc_type hypre or gamg for multigrid). The
+// (GMRES + BoomerAMG by default, the fastest measured; -ns2d_pc_type jacobi for the reference study's
+// GMRES + Jacobi, -ns2d_pc_type gamg for PETSc's own algebraic multigrid). The
 // Poisson matrix D G is singular (walls or periodic boundaries all round): its null space, the constants,
 // is attached and removed from the right-hand side.
 #pragma once

@@ -78,10 +78,6 @@ TEST_P(Ns2dCavity, Re100CentrelinesMatchGhiaWithinTwoPercent) {
   const StaggeredGrid grid(PETSC_COMM_WORLD, s);
   const double dt = 0.64 / n;  // CFL 0.64 under the lid
   FractionalStep solver(grid, 1.0 / 100, dt, GetParam());
-  // Multigrid: the default GMRES + Jacobi takes hundreds of iterations a step on this grid.
-  PC pc = nullptr;
-  NS2D_CHECK(KSPGetPC(solver.poisson_solver(), &pc));
-  NS2D_CHECK(PCSetType(pc, PCHYPRE));
   OwnedVec before;
   NS2D_CHECK(VecDuplicate(solver.velocity(), before.out()));
   // Steady when the velocity changes by less than 1e-4 of the lid velocity per unit time: the centrelines

@@ -73,11 +73,6 @@ TEST_P(Ns2dTaylorGreenConvergence, VelocityIsSecondOrderInSpaceAndTime) {
     const int steps = n / 2;
     const double dt = end / steps;
     FractionalStep solver(grid, kViscosity, dt, c.scheme);
-    // BoomerAMG for speed: the carried vortex's pressure changes much each step, and the discretization
-    // error does not depend on the preconditioner.
-    PC pc = nullptr;
-    NS2D_CHECK(KSPGetPC(solver.poisson_solver(), &pc));
-    NS2D_CHECK(PCSetType(pc, PCHYPRE));
     start_taylor_green(grid, solver, dt, c.carried);
     for (int k = 0; k < steps; ++k) solver.step();
     const auto exact = velocity_at(solver.time(), c.carried);
@@ -125,8 +120,8 @@ TEST(Ns2dTaylorGreen, VelocityIsDivergenceFreeToTheSolverTolerance) {
     EXPECT_LE(largest, 1e-10) << "step " << k + 1 << ", " << solver.poisson_iterations() << " iterations";
     if (k == 0)
       NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD,
-                             "first projection: max |D u| %.2e after %d GMRES+Jacobi iterations\n", largest,
-                             static_cast<int>(solver.poisson_iterations())));
+                             "first projection: max |D u| %.2e after %d GMRES+BoomerAMG iterations\n",
+                             largest, static_cast<int>(solver.poisson_iterations())));
   }
 }
 
@@ -148,9 +143,19 @@ TEST(Ns2dTaylorGreen, OneAndTwoRanksGiveTheSameFlow) {
   EXPECT_LE(du, 1e-10);
 }
 
-// The pressure solver is chosen through the options database under the prefix ns2d_: BoomerAMG and GAMG
-// give the GMRES + Jacobi flow to the solve's tolerance, in far fewer iterations.
+// BoomerAMG is the pressure solve's default; the options database under the prefix ns2d_ chooses
+// another: BoomerAMG and GAMG give the GMRES + Jacobi flow to the solve's tolerance, in far fewer
+// iterations.
 TEST(Ns2dTaylorGreen, PressurePreconditionerFromTheOptionsDatabase) {
+  {
+    const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(8));
+    const FractionalStep solver(grid, kViscosity, 0.1);
+    PC pc = nullptr;
+    NS2D_CHECK(KSPGetPC(solver.poisson_solver(), &pc));
+    PCType type = nullptr;
+    NS2D_CHECK(PCGetType(pc, &type));
+    EXPECT_STREQ(type, PCHYPRE);
+  }
   const StaggeredGrid grid(PETSC_COMM_WORLD, periodic_box(32));
   const double dt = 0.1;
   const auto run = [&](const char* pc, OwnedVec& velocity) {
