@@ -1,6 +1,7 @@
 // Lid-driven cavity at Re = 100 to steady state against Ghia, Ghia & Shin (1982, J. Comput. Phys. 48,
 // 387-411): u on the vertical centreline (their Table I) and v on the horizontal one (Table II) within
-// 2 % of the lid velocity, on 32 x 32 cells (64 x 64 in the long test, -DFSIDOE_LONG_TESTS=ON).
+// 2 % of the lid velocity, on 32 x 32 cells (64 x 64 in the long test, -DFSIDOE_LONG_TESTS=ON). The 30
+// tabulated values below agree digit for digit with independent public transcriptions of both tables.
 #include <gtest/gtest.h>
 
 #include <algorithm>
