@@ -14,6 +14,8 @@ using OwnedScatter = ns2d::Owned<VecScatter, VecScatterDestroy>;
 
 // The markers' kernel reaches 1.5 cells: they must stay two cells inside the box.
 constexpr double kWallCells = 2.0;
+// The largest CFL number a step may reach (the flow's fastest velocity over the cell).
+constexpr double kCourantLimit = 1.0;
 
 // Every entry of the distributed `v`, on every rank.
 Eigen::VectorXd gather_to_all(Vec v) {
@@ -69,6 +71,10 @@ ns2d::GridSpec grid_spec(const io::Ns2dConfig& c) {
   g.ny = io::ns2d_cells(c, 1);
   g.lx = c.x_max - c.x_min;
   g.ly = c.y_max - c.y_min;
+  g.x0 = c.x_min;
+  g.y0 = c.y_min;
+  // U = 1 from the west; walls all round (still fluid, hover) otherwise.
+  g.free_stream = c.boundaries == io::Ns2dConfig::Boundaries::free_stream;
   return g;
 }
 
@@ -147,7 +153,7 @@ void Ns2dFluid::set_markers(const fluid::CamberLine& before, const fluid::Camber
       s << "ns2d: the plate left the fluid box (a marker at x = " << x << ", y = " << y << ")";
       throw DivergenceError(s.str());
     }
-    markers[m] = {x - c.x_min, y - c.y_min};
+    markers[m] = {x, y};
     velocities[2 * m] = (1 - a) * body.vx[i] + a * body.vx[i + 1];
     velocities[2 * m + 1] = (1 - a) * body.vy[i] + a * body.vy[i + 1];
   }
@@ -176,6 +182,17 @@ fluid::Loads Ns2dFluid::solve(const fluid::CamberLine& body, double dt) {
       throw DivergenceError(e.what());
     }
     ++fluid_steps_;
+  }
+  // Explicit convection turns unstable from a CFL number of about 0.7 (AB2 with QUICK); past 1 the run
+  // stops with the reason rather than later, once the fields have overflowed.
+  PetscReal fastest = 0;
+  NS2D_CHECK(VecNorm(flow_->velocity(), NORM_INFINITY, &fastest));
+  const double courant = fastest * options_.coupling_dt / substeps_ / grid_->hx();
+  if (!(courant < kCourantLimit)) {
+    std::ostringstream s;
+    s << "ns2d: CFL number " << courant << " (largest velocity " << fastest << ") above " << kCourantLimit
+      << ": lower fluid.cfl or fluid.dt";
+    throw DivergenceError(s.str());
   }
   trial_body_ = body;
   return loads(body);

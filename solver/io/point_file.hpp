@@ -23,8 +23,9 @@ struct Ns2dConfig {
   double y_min = -3, y_max = 3;
   int panels = 40;  // camber-line panels: the beam's interface nodes and the loads' panels
   // Fluid steps per coupling step: the fewest that keep dt_f (U + ω h_a) / h <= cfl, or dt_f <= dt when
-  // dt is given (dt = 0: from cfl).
-  double cfl = 0.5;
+  // dt is given (dt = 0: from cfl). The flow round the plate's sharp edges runs at 2-3 times U + ω h_a
+  // (6.5 against 2.6 at 32 cells per chord, k = 4, h_a* = 0.194): 0.2 blew up there, 0.1 did not.
+  double cfl = 0.1;
   double dt = 0;
   Boundaries boundaries = Boundaries::free_stream;
   Convection convection = Convection::central;

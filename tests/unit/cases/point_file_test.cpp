@@ -125,7 +125,7 @@ TEST(PointFile, Ns2dDefaultsAndEverySetting) {
   EXPECT_EQ(defaults.y_max, 3);
   EXPECT_EQ(ns2d_cells(defaults, 0), 256);
   EXPECT_EQ(ns2d_cells(defaults, 1), 192);
-  EXPECT_EQ(defaults.cfl, 0.5);
+  EXPECT_EQ(defaults.cfl, 0.1);
   EXPECT_EQ(defaults.dt, 0);
   EXPECT_EQ(defaults.boundaries, Ns2dConfig::Boundaries::free_stream);
   EXPECT_EQ(defaults.convection, Ns2dConfig::Convection::central);
