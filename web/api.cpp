@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include "scheduler/stop.hpp"
+
 namespace fsidoe::web::api {
 namespace {
 
@@ -93,13 +95,7 @@ json campaign(store::Store& store, const std::string& name) {
   const auto c = require_campaign(store, name);
   const auto counts = store.counts(c.id);
   // ETA from the mean wall time of the finished points, as many at a time as the slots hold ranks.
-  auto walls = store.database().prepare(
-      "SELECT COUNT(*), COALESCE(SUM(r.wall_s), 0) FROM results r JOIN points p ON p.id = r.point_id "
-      "WHERE p.campaign_id = ?");
-  walls.bind(1, c.id);
-  walls.step();
-  const auto finished = walls.integer(0);
-  const double wall = walls.real(1);
+  const auto walls = store.wall_totals(c.id);
   const int slots = c.spec.value("/executor/slots"_json_pointer, 1);
   const int ranks = c.spec.value("/solver/ranks"_json_pointer, 1);
   const int concurrent = std::max(1, ranks > 0 ? slots / ranks : 1);
@@ -107,18 +103,16 @@ json campaign(store::Store& store, const std::string& name) {
   json eta;
   if (remaining == 0)
     eta = 0.0;
-  else if (finished > 0 && c.state == "active")
-    eta = wall / finished * std::ceil(static_cast<double>(remaining) / concurrent);
-  auto newest = store.database().prepare("SELECT COALESCE(MAX(id), 0) FROM events");
-  newest.step();
+  else if (walls.results > 0 && c.state == "active")
+    eta = walls.wall_s / walls.results * std::ceil(static_cast<double>(remaining) / concurrent);
   return {{"name", c.name},
           {"state", c.state},
           {"created_at", c.created_at},
           {"spec", c.spec},
           {"counts", counts_json(counts)},
           {"eta_s", eta},
-          {"mean_wall_s", finished > 0 ? json(wall / finished) : json()},
-          {"last_event", newest.integer(0)}};
+          {"mean_wall_s", walls.results > 0 ? json(walls.wall_s / walls.results) : json()},
+          {"last_event", store.last_event_id()}};
 }
 
 json points(store::Store& store, const std::string& name, const std::string& state, const std::string& role) {
@@ -209,9 +203,7 @@ json history(store::Store& store, const std::string& name, const std::string& la
 store::Id resume_after(store::Store& store, const std::string& last_event_id, const std::string& after) {
   if (!last_event_id.empty()) return parse_event_id(last_event_id, "Last-Event-ID");
   if (!after.empty()) return parse_event_id(after, "?after");
-  auto newest = store.database().prepare("SELECT COALESCE(MAX(id), 0) FROM events");
-  newest.step();
-  return newest.integer(0);
+  return store.last_event_id();
 }
 
 std::string sse_event(const store::EventRow& event, const std::string& campaign) {
@@ -261,12 +253,16 @@ Created create_campaign(store::Store& store, const std::string& body, const Solv
   return {existed ? 200 : 201, campaign(store, c.name)};
 }
 
-json cancel(store::Store& store, const std::string& name) {
+json cancel(store::Store& store, const std::string& name, const std::filesystem::path& campaign_runs,
+            executors::Executor& executor) {
   const auto c = require_campaign(store, name);
   const int cancelled = store.cancel(c.id);
+  const auto stop = scheduler::stop_orphaned_attempts(store, c, campaign_runs, executor);
   return {{"campaign", c.name},
           {"state", store.campaign_state(c.id)},
           {"cancelled", cancelled},
+          {"runner_alive", stop.runner_alive},
+          {"terminated", stop.terminated},
           {"counts", counts_json(store.counts(c.id))}};
 }
 

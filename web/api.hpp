@@ -2,6 +2,7 @@
 // onto cpp-httplib), so the views are plain functions over a store connection.
 #pragma once
 
+#include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "executors/executor.hpp"
 #include "store/store.hpp"
 
 namespace fsidoe::web {
@@ -72,7 +74,10 @@ nlohmann::json parse_body(const std::string& body);
 // Writing, on a read-write connection. A campaign is validated like `fsidoe run` validates it (400 with
 // every issue); a name already taken by a different definition is a 409 listing the changed paths.
 Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check);
-nlohmann::json cancel(store::Store& store, const std::string& name);
+// Cancels the campaign in the store; when no runner holds it, its running solvers (in `campaign_runs`)
+// get SIGTERM through `executor` here. The answer says which (runner_alive, terminated).
+nlohmann::json cancel(store::Store& store, const std::string& name,
+                      const std::filesystem::path& campaign_runs, executors::Executor& executor);
 // Only failed, timed-out and cancelled points can be retried: others are a 409.
 nlohmann::json retry(store::Store& store, const std::string& name, const std::string& label);
 

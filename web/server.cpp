@@ -15,8 +15,10 @@
 #include <stdexcept>
 #include <thread>
 
+#include "executors/local/local_executor.hpp"
 #include "store/store.hpp"
 #include "web/api.hpp"
+#include "web/runner.hpp"
 #include "web/static_files.hpp"
 #include "web/surrogates.hpp"
 #include "web/token.hpp"
@@ -101,6 +103,16 @@ struct Server::Impl {
     if (!bearer_matches(request.get_header_value("Authorization"), options.token)) {
       response.set_header("WWW-Authenticate", "Bearer error=\"invalid_token\"");
       throw ApiError(401, "wrong bearer token", "Authorization");
+    }
+  }
+
+  // The campaign's runner, started when none runs it; the answer says whether and why not. The write
+  // that asked for it is committed either way, so a failure to start is reported, not an error.
+  nlohmann::json start_runner(store::Store& store, const std::string& name) const {
+    try {
+      return web::start_runner(options.runner, store, *store.find_campaign(name)).to_json();
+    } catch (const std::runtime_error& e) {
+      return {{"started", false}, {"reason", e.what()}};
     }
   }
 
@@ -236,20 +248,27 @@ void Server::Impl::routes() {
   http.Post("/api/campaigns", handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);
               store::Store store(options.db);
-              const auto created = api::create_campaign(store, request.body, options.check_solver);
+              auto created = api::create_campaign(store, request.body, options.check_solver);
+              created.body["runner"] = start_runner(store, created.body["name"].get<std::string>());
               reply(response, created.status, created.body);
             }));
   http.Post(R"(/api/campaigns/([^/]+)/cancel)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);
               store::Store store(options.db);
-              reply(response, 200, api::cancel(store, request.matches[1]));
+              // Only signals solvers that no runner looks after; launching is not its business.
+              executors::LocalExecutor executor("/proc/self/exe");
+              reply(response, 200,
+                    api::cancel(store, request.matches[1], campaign_runs(options.db, request.matches[1]),
+                                executor));
             }));
   http.Post(R"(/api/campaigns/([^/]+)/points/([^/]+)/retry)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);
               store::Store store(options.db);
-              reply(response, 200, api::retry(store, request.matches[1], request.matches[2]));
+              auto body = api::retry(store, request.matches[1], request.matches[2]);
+              body["runner"] = start_runner(store, request.matches[1]);
+              reply(response, 200, body);
             }));
   http.Get(R"(/api/campaigns/([^/]+)/surrogates)",
            handle([this](const httplib::Request& request, httplib::Response& response) {

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "web/api.hpp"
+#include "web/runner.hpp"
 
 namespace fsidoe::web {
 
@@ -26,6 +27,9 @@ struct ServerOptions {
   // created on first start (web/token.hpp).
   std::string token{};
   SolverCheck check_solver{};  // POST /api/campaigns: the solver settings check, if any
+  // POST /api/campaigns and .../retry start `fsidoe run` for the campaign with this; `fsidoe` sets
+  // /proc/self/exe, while a server without it (a library user, a test) starts none.
+  RunnerCommand runner{};
 };
 
 class Server {

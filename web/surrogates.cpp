@@ -97,42 +97,19 @@ std::shared_ptr<const SurrogateService::Known> SurrogateService::known(store::St
   return campaigns_.emplace(name, known).first->second;
 }
 
-// The labels of the done training points: what a model's version is fitted on, read on every request.
-static std::vector<std::string> training_labels(store::Store& reader, store::Id campaign_id) {
-  auto s = reader.database().prepare(
-      "SELECT p.label FROM points p JOIN results r ON r.point_id = p.id "
-      "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id");
-  s.bind(1, campaign_id);
-  std::vector<std::string> labels;
-  while (s.step()) labels.push_back(s.text(0));
-  return labels;
-}
-
-// The done training points (test points never train a surrogate: they check it) with one objective.
+// The done training points with one objective, as the ensemble takes them.
 static Training training_set(store::Store& reader, const campaign::Campaign& c, store::Id campaign_id,
                              const std::string& objective) {
-  auto s = reader.database().prepare(
-      "SELECT p.label, p.scaled, r.objectives FROM points p JOIN results r ON r.point_id = p.id "
-      "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id");
-  s.bind(1, campaign_id);
-  std::vector<std::vector<double>> rows;
-  std::vector<double> values;
+  const auto rows = reader.training_results(campaign_id);
   Training t;
-  while (s.step()) {
-    const auto scaled = json::parse(s.text(1));
-    const auto objectives = json::parse(s.text(2));
-    std::vector<double> row;
-    for (const auto& v : c.variables) row.push_back(scaled.at(v.name).get<double>());
-    t.labels.push_back(s.text(0));
-    rows.push_back(row);
-    values.push_back(objectives.at(objective).get<double>());
-  }
   t.X.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(c.variables.size()));
   t.y.resize(static_cast<Eigen::Index>(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    for (std::size_t j = 0; j < rows[i].size(); ++j)
-      t.X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
-    t.y[static_cast<Eigen::Index>(i)] = values[i];
+    const auto row = static_cast<Eigen::Index>(i);
+    for (std::size_t j = 0; j < c.variables.size(); ++j)
+      t.X(row, static_cast<Eigen::Index>(j)) = rows[i].scaled.at(c.variables[j].name).get<double>();
+    t.y[row] = rows[i].objectives.at(objective).get<double>();
+    t.labels.push_back(rows[i].label);
   }
   return t;
 }
@@ -140,7 +117,7 @@ static Training training_set(store::Store& reader, const campaign::Campaign& c, 
 std::shared_ptr<const SurrogateService::Model> SurrogateService::model(store::Store& reader, const Known& k,
                                                                        const std::string& objective) {
   require_objective(k, objective);
-  const auto training = training_labels(reader, k.row.id);
+  const auto training = reader.training_labels(k.row.id);
   const auto key = std::make_pair(k.row.id, objective);
   const auto cached = [&]() -> std::shared_ptr<const Model> {
     std::lock_guard<std::mutex> lock(cache_mutex_);
@@ -235,12 +212,8 @@ void SurrogateService::refit_finished(store::Store& reader, store::Id& cursor) {
   if (touched.empty()) return;
   for (const auto& c : reader.campaigns()) {
     if (!touched.count(c.id)) continue;
-    auto unfinished = reader.database().prepare(
-        "SELECT COUNT(*) FROM points WHERE campaign_id = ? AND role != 'test' AND state IN ('pending', "
-        "'running')");
-    unfinished.bind(1, c.id);
-    unfinished.step();
-    if (unfinished.integer(0) == 0) list(reader, c.name, "");  // fits what changed; errors stay in the list
+    if (reader.unfinished_training(c.id) == 0)
+      list(reader, c.name, "");  // fits what changed; errors stay in the list
   }
 }
 

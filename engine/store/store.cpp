@@ -16,6 +16,11 @@ constexpr const char* kAttemptColumns =
     "a.id, a.point_id, a.number, a.executor, a.host, a.pid, a.job_id, a.outcome, a.started_at, a.ended_at, "
     "a.exit_code, a.stderr_tail, a.message, a.progress";
 
+// The done non-test points, joined with their results: the WHERE clause both training queries share.
+constexpr const char* kTrainingFrom =
+    " FROM points p JOIN results r ON r.point_id = p.id "
+    "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id";
+
 Outcome outcome_from(const std::string& text) {
   for (auto o : {Outcome::running, Outcome::done, Outcome::crashed, Outcome::diverged, Outcome::invalid,
                  Outcome::timeout, Outcome::cancelled, Outcome::lost})
@@ -278,6 +283,40 @@ Counts Store::counts(Id campaign_id) {
     }
   }
   return c;
+}
+
+std::vector<TrainingRow> Store::training_results(Id campaign_id) {
+  auto s = db_.prepare(std::string("SELECT p.label, p.scaled, r.objectives") + kTrainingFrom);
+  s.bind(1, campaign_id);
+  std::vector<TrainingRow> rows;
+  while (s.step()) rows.push_back({s.text(0), json::parse(s.text(1)), json::parse(s.text(2))});
+  return rows;
+}
+
+std::vector<std::string> Store::training_labels(Id campaign_id) {
+  auto s = db_.prepare(std::string("SELECT p.label") + kTrainingFrom);
+  s.bind(1, campaign_id);
+  std::vector<std::string> labels;
+  while (s.step()) labels.push_back(s.text(0));
+  return labels;
+}
+
+int Store::unfinished_training(Id campaign_id) {
+  auto s = db_.prepare(
+      "SELECT COUNT(*) FROM points WHERE campaign_id = ? AND role != 'test' AND state IN ('pending', "
+      "'running')");
+  s.bind(1, campaign_id);
+  s.step();
+  return static_cast<int>(s.integer(0));
+}
+
+WallTotals Store::wall_totals(Id campaign_id) {
+  auto s = db_.prepare(
+      "SELECT COUNT(*), COALESCE(SUM(r.wall_s), 0) FROM results r JOIN points p ON p.id = r.point_id "
+      "WHERE p.campaign_id = ?");
+  s.bind(1, campaign_id);
+  s.step();
+  return {static_cast<int>(s.integer(0)), s.real(1)};
 }
 
 AttemptRow Store::begin_attempt(const PointRow& point, const std::string& executor, const std::string& host) {
@@ -552,6 +591,12 @@ std::vector<EventRow> Store::events_after(Id after, int limit) {
     rows.push_back({s.integer(0), s.optional_integer(1), s.optional_integer(2), s.text(3),
                     json::parse(s.text(4)), s.real(5)});
   return rows;
+}
+
+Id Store::last_event_id() {
+  auto s = db_.prepare("SELECT COALESCE(MAX(id), 0) FROM events");
+  s.step();
+  return s.integer(0);
 }
 
 }  // namespace fsidoe::store

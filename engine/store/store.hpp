@@ -99,6 +99,18 @@ struct Counts {
   int total() const { return pending + running + done + failed + timeout + cancelled; }
 };
 
+// A done training point as a surrogate is fitted on it: its scaled design vector and its objectives.
+struct TrainingRow {
+  std::string label;
+  nlohmann::json scaled, objectives;
+};
+
+// The campaign's results so far and the solver wall time they took, together.
+struct WallTotals {
+  int results = 0;
+  double wall_s = 0;
+};
+
 class Store {
  public:
   static constexpr int kSchemaVersion = 2;
@@ -120,6 +132,13 @@ class Store {
   std::optional<PointRow> point(Id campaign_id, const std::string& label);
   std::vector<PointRow> points_in_state(Id campaign_id, PointState state, int limit);
   Counts counts(Id campaign_id);
+  // Done points other than test points (those check a surrogate, never train it), in id order. The labels
+  // alone are what a fitted model's version is keyed on, read per prediction: one cheap query.
+  std::vector<TrainingRow> training_results(Id campaign_id);
+  std::vector<std::string> training_labels(Id campaign_id);
+  // Training (non-test) points still pending or running: none left means the surrogates can be fitted.
+  int unfinished_training(Id campaign_id);
+  WallTotals wall_totals(Id campaign_id);
 
   // A new attempt for a pending point: the point becomes running (one transaction).
   AttemptRow begin_attempt(const PointRow& point, const std::string& executor, const std::string& host);
@@ -147,6 +166,7 @@ class Store {
   std::vector<SurrogateRow> surrogates(Id campaign_id, const std::string& objective);  // oldest first
 
   std::vector<EventRow> events_after(Id after, int limit);
+  Id last_event_id();  // 0 while there is none
   void add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
                  const nlohmann::json& payload);
 

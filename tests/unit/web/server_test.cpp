@@ -540,6 +540,7 @@ TEST_F(WritingTest, EveryWritingEndpointNeedsTheToken) {
 TEST_F(WritingTest, PostingACampaignRegistersItOnceAndRefusesAChangedOne) {
   const auto created = post("/api/campaigns", other_campaign(), bearer(), 201);
   EXPECT_EQ(created["name"], "second");
+  EXPECT_EQ(created["runner"], json({{"started", false}, {"reason", "this server starts no runners"}}));
   EXPECT_EQ(created["counts"]["pending"], 12);
   ASSERT_TRUE(writer->find_campaign("second"));
   EXPECT_EQ(post("/api/campaigns", other_campaign(), bearer(), 200)["name"], "second");
@@ -587,8 +588,11 @@ TEST_F(WritingTest, CancelThenRetryAPoint) {
   EXPECT_EQ(cancelled["state"], "cancelled");
   EXPECT_EQ(cancelled["cancelled"], 12);
   EXPECT_EQ(cancelled["counts"]["cancelled"], 12);
+  EXPECT_EQ(cancelled["runner_alive"], false);  // no runner, and no solver to signal
+  EXPECT_EQ(cancelled["terminated"], 0);
   const auto retried = post("/api/campaigns/plunging-airfoil/points/p0005/retry", "", bearer(), 200);
   EXPECT_EQ(retried["state"], "pending");
+  EXPECT_EQ(retried["runner"], json({{"started", false}, {"reason", "this server starts no runners"}}));
   EXPECT_EQ(retried["campaign_state"], "active");
   EXPECT_EQ(writer->point(id, "p0005")->state, store::PointState::pending);
   const auto again = post("/api/campaigns/plunging-airfoil/points/p0005/retry", "", bearer(), 409);
