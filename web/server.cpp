@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "executors/local/local_executor.hpp"
+#include "executors/make_executor.hpp"
 #include "store/store.hpp"
 #include "web/api.hpp"
 #include "web/runner.hpp"
@@ -256,11 +256,13 @@ void Server::Impl::routes() {
             handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);
               store::Store store(options.db);
-              // Only signals solvers that no runner looks after; launching is not its business.
-              executors::LocalExecutor executor("/proc/self/exe");
-              reply(response, 200,
-                    api::cancel(store, request.matches[1], campaign_runs(options.db, request.matches[1]),
-                                executor));
+              const std::string name = request.matches[1];
+              const auto campaign = store.find_campaign(name);
+              if (!campaign) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
+              // The campaign's own backend signals the solvers no runner looks after (SIGTERM or scancel).
+              const auto executor =
+                  executors::make_executor(campaign::parse(campaign->spec).executor, "/proc/self/exe");
+              reply(response, 200, api::cancel(store, name, campaign_runs(options.db, name), *executor));
             }));
   http.Post(R"(/api/campaigns/([^/]+)/points/([^/]+)/retry)",
             handle([this](const httplib::Request& request, httplib::Response& response) {

@@ -10,6 +10,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -369,6 +370,38 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
       schema = document.at(json::json_pointer(schema["$ref"].get<std::string>().substr(1)));
     return schema;
   };
+  // The body against its schema, all the way down: types, nullable, required members, properties,
+  // additionalProperties, items and allOf.
+  std::function<void(const json&, const json&, const std::string&)> conforms =
+      [&](const json& declared_schema, const json& value, const std::string& where) {
+        const auto schema = resolve(declared_schema);
+        for (const auto& part : schema.value("allOf", json::array())) conforms(part, value, where);
+        if (value.is_null()) {
+          EXPECT_TRUE(schema.value("nullable", false) || !schema.contains("type")) << where << " is null";
+          return;
+        }
+        const std::string type = schema.value("type", "");
+        const bool typed = type.empty() || (type == "object" && value.is_object()) ||
+                           (type == "array" && value.is_array()) || (type == "string" && value.is_string()) ||
+                           (type == "integer" && value.is_number_integer()) ||
+                           (type == "number" && value.is_number()) ||
+                           (type == "boolean" && value.is_boolean());
+        EXPECT_TRUE(typed) << where << " is not of type " << type << ": " << value.dump();
+        if (value.is_object()) {
+          for (const auto& key : schema.value("required", json::array()))
+            EXPECT_TRUE(value.contains(key)) << where << " lacks " << key;
+          const auto properties = schema.value("properties", json::object());
+          for (const auto& [key, member] : value.items()) {
+            if (properties.contains(key))
+              conforms(properties[key], member, where + "/" + key);
+            else if (schema.contains("additionalProperties") && schema["additionalProperties"].is_object())
+              conforms(schema["additionalProperties"], member, where + "/" + key);
+          }
+        }
+        if (value.is_array() && schema.contains("items"))
+          for (std::size_t i = 0; i < std::min<std::size_t>(value.size(), 3); ++i)
+            conforms(schema["items"], value[i], where + "/" + std::to_string(i));
+      };
   const auto check = [&](const json& operation, const std::string& path, const httplib::Result& response) {
     ASSERT_TRUE(response) << path;
     const std::string status = std::to_string(response->status);
@@ -377,10 +410,8 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
     const std::string type = response->get_header_value("Content-Type");
     ASSERT_TRUE(declared["content"].contains(type.substr(0, type.find(';')))) << path << " " << type;
     if (type != "application/json") return;
-    const auto schema = resolve(declared["content"]["application/json"].value("schema", json::object()));
-    const auto body = json::parse(response->body);
-    for (const auto& key : schema.value("required", json::array()))
-      EXPECT_TRUE(body.contains(key)) << path << " " << status << " " << key;
+    conforms(declared["content"]["application/json"].value("schema", json::object()),
+             json::parse(response->body), path + " " + status + " ");
   };
   const httplib::Headers bearer = {{"Authorization", "Bearer " + web::load_or_create_token(db)}};
   std::set<std::string> documented;
