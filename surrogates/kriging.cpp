@@ -13,8 +13,10 @@ namespace fsidoe::surrogates {
 
 namespace {
 
-// Below this reciprocal condition number the solves lose more than ~6 of 16 digits: add a nugget.
-constexpr double kMinRcond = 1e-10;
+// Below this reciprocal condition number a nugget keeps the solves at ~4 of 16 digits. On Branin's 30
+// points the closed-form leave-one-out at condition 7e12 still agrees with 45-digit arithmetic to 5 digits,
+// and the smooth optimum lies there: 1e-10 (condition 1e10) tripled the leave-one-out error.
+constexpr double kMinRcond = 1e-12;
 // The variance works on blocks of points so that the block-by-training-points matrices stay in cache.
 constexpr Eigen::Index kBlock = 256;
 
@@ -43,11 +45,13 @@ double factor_correlation(const Eigen::MatrixXd& R, std::optional<double> fixed,
     return *fixed;
   }
   llt.compute(R);
-  if (llt.info() == Eigen::Success && llt.rcond() >= kMinRcond) return 0.0;
+  const double rcond = llt.info() == Eigen::Success ? llt.rcond() : 0.0;
+  if (rcond >= kMinRcond) return 0.0;
   const double norm1 = R.cwiseAbs().colwise().sum().maxCoeff();
-  for (double nugget = norm1 * kMinRcond; nugget < 1.0; nugget *= 10.0) {
+  for (double nugget = norm1 * (kMinRcond - rcond); nugget < 1.0; nugget *= 10.0) {
     llt.compute(R + nugget * Eigen::MatrixXd::Identity(n, n));
-    if (llt.info() == Eigen::Success && llt.rcond() >= kMinRcond) return nugget;
+    // rcond is an estimate: a factor of 10 below the target is still the intended conditioning.
+    if (llt.info() == Eigen::Success && llt.rcond() >= 0.1 * kMinRcond) return nugget;
   }
   throw std::runtime_error("KRG: the correlation matrix cannot be factored even with a nugget of 1");
 }
@@ -71,8 +75,13 @@ void factor_trend(System& s) {
         "KRG: the points do not determine a linear trend (they lie in a lower-dimensional plane)");
 }
 
+// The number of degrees of freedom sigma^2 is estimated with.
+double variance_dof(Eigen::Index n, Eigen::Index d, KrigingLikelihood likelihood) {
+  return static_cast<double>(likelihood == KrigingLikelihood::restricted ? n - d - 1 : n);
+}
+
 System solve_system(const Eigen::MatrixXd& U, const Eigen::VectorXd& z, const Eigen::VectorXd& theta,
-                    std::optional<double> nugget) {
+                    std::optional<double> nugget, KrigingLikelihood likelihood) {
   System s;
   s.nugget = factor_correlation(correlation(U, U, theta), nugget, s.correlation_llt);
   s.F = trend_basis(U);
@@ -80,7 +89,7 @@ System solve_system(const Eigen::MatrixXd& U, const Eigen::VectorXd& z, const Ei
   s.beta = s.trend_llt.solve(s.F.transpose() * s.correlation_llt.solve(z));
   const Eigen::VectorXd residual = z - s.F * s.beta;
   s.weights = s.correlation_llt.solve(residual);
-  s.sigma2 = residual.dot(s.weights) / static_cast<double>(U.rows());
+  s.sigma2 = residual.dot(s.weights) / variance_dof(U.rows(), U.cols(), likelihood);
   return s;
 }
 
@@ -114,12 +123,15 @@ void check_options(const KrigingOptions& o, Eigen::Index d) {
 }  // namespace
 
 double Kriging::negative_log_likelihood(const Eigen::MatrixXd& U, const Eigen::VectorXd& z,
-                                        const Eigen::VectorXd& theta, std::optional<double> nugget) {
-  const System s = solve_system(U, z, theta, nugget);
-  const double log_det = 2.0 * s.correlation_llt.matrixLLT().diagonal().array().log().sum();
+                                        const Eigen::VectorXd& theta, std::optional<double> nugget,
+                                        KrigingLikelihood likelihood) {
+  const System s = solve_system(U, z, theta, nugget, likelihood);
+  double log_det = 2.0 * s.correlation_llt.matrixLLT().diagonal().array().log().sum();
+  if (likelihood == KrigingLikelihood::restricted)
+    log_det += 2.0 * s.trend_llt.matrixLLT().diagonal().array().log().sum();
   // An output exactly on the trend has sigma^2 = 0; clamping keeps the objective finite for the optimizer.
   const double sigma2 = std::max(s.sigma2, std::numeric_limits<double>::min());
-  return static_cast<double>(U.rows()) * std::log(sigma2) + log_det;
+  return variance_dof(U.rows(), U.cols(), likelihood) * std::log(sigma2) + log_det;
 }
 
 void Kriging::check_num_points(Eigen::Index n, Eigen::Index d) const {
@@ -133,7 +145,7 @@ Eigen::VectorXd Kriging::fit_standardized(const Eigen::MatrixXd& U, const Eigen:
   check_options(options_, U.cols());
   const Eigen::VectorXd theta =
       options_.theta ? *options_.theta : detail::maximize_kriging_likelihood(U, z, options_);
-  System s = solve_system(U, z, theta, options_.nugget);
+  System s = solve_system(U, z, theta, options_.nugget, options_.likelihood);
   const Eigen::Index n = U.rows();
 
   Eigen::VectorXd loo(n);
@@ -148,7 +160,7 @@ Eigen::VectorXd Kriging::fit_standardized(const Eigen::MatrixXd& U, const Eigen:
     // Refit at the same theta and nugget: the n - 1 point system is the submatrix of this one.
     for (Eigen::Index i = 0; i < n; ++i) {
       const Eigen::MatrixXd Ui = without_row(U, i);
-      const System si = solve_system(Ui, without_entry(z, i), theta, s.nugget);
+      const System si = solve_system(Ui, without_entry(z, i), theta, s.nugget, options_.likelihood);
       const double prediction =
           trend_basis(U.row(i)).row(0).dot(si.beta) + correlation(U.row(i), Ui, theta).row(0).dot(si.weights);
       loo[i] = z[i] - prediction;

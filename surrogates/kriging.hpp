@@ -1,5 +1,6 @@
-// KRG: universal kriging with a linear trend and a Gaussian correlation, one theta per input, theta by
-// maximum likelihood (Sacks, Welch, Mitchell & Wynn 1989); leave-one-out in closed form (Dubrule 1983).
+// KRG: universal kriging with a linear trend and a Gaussian correlation, one theta per input (Sacks, Welch,
+// Mitchell & Wynn 1989), theta by restricted maximum likelihood (Patterson & Thompson 1971; Harville
+// 1974) or the profile likelihood; leave-one-out in closed form (Dubrule 1983).
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -9,10 +10,19 @@
 
 namespace fsidoe::surrogates {
 
+/// Which likelihood picks theta. Both concentrate out the trend and the process variance.
+enum class KrigingLikelihood {
+  /// Of the n - (d + 1) error contrasts orthogonal to the trend: accounts for the trend's d + 1 degrees of
+  /// freedom, which the profile likelihood treats as known (its sigma^2 is biased low by n / (n - d - 1)).
+  restricted,
+  profile,  ///< the concentrated likelihood of Sacks et al. 1989
+};
+
 struct KrigingOptions {
   /// Box for maximum likelihood over log10(theta_k), the same for every input (unit-cube coordinates).
   double log10_theta_lower = -2.0;
   double log10_theta_upper = 3.0;
+  KrigingLikelihood likelihood = KrigingLikelihood::restricted;
   /// Local BOBYQA runs from a seeded Latin hypercube of starting points; the best one wins.
   int starts = 4;
   /// Fixed correlation parameters (one per input): skips maximum likelihood.
@@ -24,9 +34,12 @@ struct KrigingOptions {
 
 /// z(u) = f(u)^T beta + r(u)^T (R + lambda I)^{-1} (z - F beta) with f(u) = [1, u], correlation
 /// R_ij = exp(-sum_k theta_k (u_ik - u_jk)^2) and generalized-least-squares beta. The nugget lambda is 0
-/// unless R + 0 I is too ill-conditioned to factor reliably (reciprocal condition number below 1e-10);
-/// it then grows from |R|_1 * 1e-10 by factors of 10 until the factorization is reliable. Needs at least
-/// d + 2 points (the trend has d + 1 terms, leave-one-out removes one more).
+/// while R's reciprocal condition number rcond (1-norm estimate) is at least 1e-12; below that it is
+/// |R|_1 (1e-12 - rcond), which lifts the condition number back to about 1e12, and it grows by factors of
+/// 10 only if that factorization still fails. lambda is continuous in theta: a nugget that jumps would make
+/// the likelihood jump and stop the optimizer short of its optimum in the ill-conditioned region, where
+/// smooth functions have theirs. Needs at least d + 2 points (the trend has d + 1 terms, leave-one-out
+/// removes one more).
 class Kriging final : public Surrogate {
  public:
   explicit Kriging(KrigingOptions options = {}) : options_(std::move(options)) {}
@@ -37,15 +50,18 @@ class Kriging final : public Surrogate {
 
   const Eigen::VectorXd& theta() const { return theta_; }
   double nugget() const { return nugget_; }
-  /// Process variance sigma^2 on the standardized output.
+  /// Process variance sigma^2 on the standardized output: (z - F beta)^T (R + lambda I)^-1 (z - F beta)
+  /// over n - d - 1 (restricted likelihood) or n (profile likelihood).
   double process_variance() const { return sigma2_; }
   /// Trend coefficients [beta_0, beta_1 .. beta_d] on the standardized output.
   const Eigen::VectorXd& trend() const { return beta_; }
 
-  /// The concentrated negative log-likelihood n log(sigma^2) + log det(R + lambda I) that fit() minimizes,
-  /// at the given theta, for unit-cube inputs U and standardized outputs z.
+  /// What fit() minimizes over theta, for unit-cube inputs U and standardized outputs z, up to a constant:
+  /// with K = R + lambda I, G = F^T K^-1 F and m = n - d - 1 (restricted) or n (profile),
+  /// m log(sigma^2) + log det K (+ log det G, restricted only), sigma^2 as in process_variance().
   static double negative_log_likelihood(const Eigen::MatrixXd& U, const Eigen::VectorXd& z,
-                                        const Eigen::VectorXd& theta, std::optional<double> nugget = {});
+                                        const Eigen::VectorXd& theta, std::optional<double> nugget = {},
+                                        KrigingLikelihood likelihood = KrigingLikelihood::restricted);
 
  private:
   Eigen::VectorXd fit_standardized(const Eigen::MatrixXd& U, const Eigen::VectorXd& z) override;

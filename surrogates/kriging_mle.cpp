@@ -46,7 +46,7 @@ Eigen::VectorXd maximize_kriging_likelihood(const Eigen::MatrixXd& U, const Eige
   BestSoFar best;
   const auto objective = [&](const Eigen::VectorXd& log10_theta) {
     const Eigen::VectorXd theta = log10_theta.unaryExpr([](double t) { return std::pow(10.0, t); });
-    const double value = Kriging::negative_log_likelihood(U, z, theta, options.nugget);
+    const double value = Kriging::negative_log_likelihood(U, z, theta, options.nugget, options.likelihood);
     if (value < best.value) {
       best.value = value;
       best.log10_theta = log10_theta;

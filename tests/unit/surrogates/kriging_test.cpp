@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <Eigen/QR>
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
@@ -12,6 +18,10 @@ namespace ft = fsidoe::surrogates::testing;
 namespace {
 
 const fs::UnitBox kUnit2(Eigen::Vector2d::Zero(), Eigen::Vector2d::Ones());
+
+Eigen::VectorXd standardized(const Eigen::VectorXd& y) {
+  return (y.array() - y.mean()) / std::sqrt((y.array() - y.mean()).square().mean());
+}
 
 }  // namespace
 
@@ -68,15 +78,104 @@ TEST(Kriging, ClosedFormLooEqualsBruteForceAtFittedThetaIn3D) {
 TEST(Kriging, MaximumLikelihoodBeatsEveryGridPoint) {
   const Eigen::MatrixXd U = ft::maximin_design(20, 2, 3);
   const Eigen::VectorXd y = ft::smooth_values(U);
+  const Eigen::VectorXd z = standardized(y);
+  for (fs::KrigingLikelihood likelihood :
+       {fs::KrigingLikelihood::restricted, fs::KrigingLikelihood::profile}) {
+    fs::KrigingOptions o;
+    o.likelihood = likelihood;
+    fs::Kriging krg(o);
+    krg.fit(U, y, kUnit2);
+    const double best = fs::Kriging::negative_log_likelihood(U, z, krg.theta(), {}, likelihood);
+    for (double a = -2.0; a <= 3.0; a += 0.25)
+      for (double b = -2.0; b <= 3.0; b += 0.25) {
+        const Eigen::Vector2d theta(std::pow(10.0, a), std::pow(10.0, b));
+        EXPECT_LE(best, fs::Kriging::negative_log_likelihood(U, z, theta, {}, likelihood) + 1e-6)
+            << a << " " << b;
+      }
+  }
+}
+
+// The restricted likelihood is the likelihood of the error contrasts W^T z, W an orthonormal basis of the
+// complement of the trend's columns (Harville 1974): -2 log L = m log(sigma^2) + log det(W^T K W) with
+// sigma^2 = z^T W (W^T K W)^-1 W^T z / m, m = n - d - 1, which differs from ours by log det(F^T F) alone.
+TEST(Kriging, RestrictedLikelihoodIsTheLikelihoodOfTheErrorContrasts) {
+  const Eigen::MatrixXd U = ft::maximin_design(15, 2, 21);
+  const Eigen::VectorXd z = standardized(ft::smooth_values(U));
+  const Eigen::Index n = U.rows(), p = 3;
+  Eigen::MatrixXd F(n, p);
+  F << Eigen::VectorXd::Ones(n), U;
+  const Eigen::MatrixXd Q = Eigen::HouseholderQR<Eigen::MatrixXd>(F).householderQ();
+  const Eigen::MatrixXd W = Q.rightCols(n - p);
+  for (const Eigen::Vector2d& theta : {Eigen::Vector2d(2.0, 9.0), Eigen::Vector2d(0.3, 40.0)}) {
+    Eigen::MatrixXd K(n, n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < n; ++j)
+        K(i, j) = std::exp(-(theta.array() * (U.row(i) - U.row(j)).transpose().array().square()).sum());
+    const Eigen::LLT<Eigen::MatrixXd> contrasts(W.transpose() * K * W);
+    const Eigen::VectorXd wz = W.transpose() * z;
+    const double sigma2 = wz.dot(contrasts.solve(wz)) / static_cast<double>(n - p);
+    const double log_det = 2.0 * contrasts.matrixLLT().diagonal().array().log().sum();
+    const double expected =
+        static_cast<double>(n - p) * std::log(sigma2) + log_det + std::log((F.transpose() * F).determinant());
+    EXPECT_NEAR(fs::Kriging::negative_log_likelihood(U, z, theta, 0.0), expected, 1e-9 * std::abs(expected));
+
+    fs::KrigingOptions o;
+    o.theta = theta;
+    o.nugget = 0.0;
+    fs::Kriging krg(o);
+    krg.fit(U, z, kUnit2);
+    EXPECT_NEAR(krg.process_variance(), sigma2, 1e-10 * sigma2);  // z is already standardized
+    o.likelihood = fs::KrigingLikelihood::profile;
+    fs::Kriging profile(o);
+    profile.fit(U, z, kUnit2);
+    EXPECT_NEAR(profile.process_variance(), sigma2 * static_cast<double>(n - p) / static_cast<double>(n),
+                1e-10 * sigma2);
+  }
+}
+
+// A nugget that jumped from 0 to a fixed step where the correlation matrix crossed the conditioning
+// threshold made the likelihood jump (by ~10 on these data) and kept the optimizer out of the region of
+// Branin's optimum. Now the step where the nugget switches on is like its neighbours.
+TEST(Kriging, LikelihoodIsContinuousWhereTheNuggetSwitchesOn) {
+  const Eigen::MatrixXd U = ft::maximin_design(30, 2, 2024);
+  const Eigen::VectorXd z = standardized(ft::branin_values(ft::branin_inputs(U)));
+  std::vector<double> value, nugget;
+  for (int i = 0; i <= 100; ++i) {
+    const double s = std::pow(10.0, 0.3 - 0.4 * i / 100.0);  // from well to ill conditioned
+    fs::KrigingOptions fixed;
+    fixed.theta = s * Eigen::Vector2d(4.4, 0.026);  // through the optimum
+    fs::Kriging krg(fixed);
+    krg.fit(U, z, kUnit2);
+    nugget.push_back(krg.nugget());
+    value.push_back(fs::Kriging::negative_log_likelihood(U, z, *fixed.theta));
+  }
+  const auto on = std::find_if(nugget.begin(), nugget.end(), [](double v) { return v > 0.0; });
+  ASSERT_TRUE(on != nugget.end() && on - nugget.begin() > 2 && nugget.end() - on > 2);
+  const std::size_t i = static_cast<std::size_t>(on - nugget.begin());
+  const double step = std::abs(value[i] - value[i - 1]);
+  const double neighbours =
+      std::max(std::abs(value[i - 1] - value[i - 2]), std::abs(value[i + 1] - value[i]));
+  EXPECT_LT(step, 2.0 * neighbours) << "at the nugget's switch-on, step " << i;
+}
+
+// scikit-learn's GaussianProcessRegressor (RBF, restarts) scores 0.0156 on these data with brute-force
+// leave-one-out and 0.0135 at its fitted kernel (bench/surrogates); the profile likelihood with a jumping
+// nugget scored 0.0186 here, the restricted one with the continuous nugget 0.0039.
+TEST(Kriging, LeaveOneOutOnBranin30IsBelowScikitLearnGpr) {
+  const Eigen::MatrixXd U = ft::maximin_design(30, 2, 2024);
+  const Eigen::VectorXd y = ft::branin_values(ft::branin_inputs(U));
   fs::Kriging krg;
   krg.fit(U, y, kUnit2);
-  const Eigen::VectorXd z = (y.array() - y.mean()) / std::sqrt((y.array() - y.mean()).square().mean());
-  const double best = fs::Kriging::negative_log_likelihood(U, z, krg.theta());
-  for (double a = -2.0; a <= 3.0; a += 0.25)
-    for (double b = -2.0; b <= 3.0; b += 0.25) {
-      const Eigen::Vector2d theta(std::pow(10.0, a), std::pow(10.0, b));
-      EXPECT_LE(best, fs::Kriging::negative_log_likelihood(U, z, theta) + 1e-6) << a << " " << b;
-    }
+  EXPECT_GT(krg.nugget(), 0.0);  // the optimum is in the ill-conditioned region
+  EXPECT_LT(krg.standardized_press(), 0.0135);
+  fs::KrigingOptions brute;
+  brute.theta = krg.theta();
+  brute.nugget = krg.nugget();
+  brute.loo = fs::LooMethod::brute_force;
+  fs::Kriging b(brute);
+  b.fit(U, y, kUnit2);
+  // At condition ~1e12 both stay within 2e-5 of the RMS of the residuals from 45-digit arithmetic.
+  EXPECT_LT((krg.loo_residuals() - b.loo_residuals()).cwiseAbs().maxCoeff(), 1e-4 * krg.press());
 }
 
 TEST(Kriging, VarianceIsNonNegativeAndGrowsAwayFromData) {
