@@ -1,6 +1,8 @@
 """scikit-learn peer for bench/surrogates: the trio GaussianProcessRegressor (with restarts), SVR and a
 quadratic least-squares fit, each with brute-force leave-one-out, on a CSV of unit-cube inputs x0..x{d-1}
-and output y. Prints one JSON object: seconds for the trio and standardized leave-one-out RMS errors."""
+and output y. Prints one JSON object: seconds for the trio, standardized leave-one-out RMS errors ("press":
+every fold refits the hyperparameters too), and GPR's leave-one-out at the kernel fitted on all points
+("gpr_fixed_kernel_press", the like of fsidoe's closed form at the fitted theta) with that kernel's theta."""
 import json
 import sys
 import time
@@ -51,7 +53,12 @@ def main():
         t0 = time.perf_counter()
         press = {name: loo_rms(make, X, z) for name, make in (("GPR", gpr), ("SVR", svr), ("PRS", quadratic))}
         best = min(best, time.perf_counter() - t0)
-    print(json.dumps({"seconds": best, "press": press}))
+    # Untimed: leave-one-out with the kernel of the fit on all points held fixed.
+    full = gpr(X.shape[1]).fit(X, z)
+    fixed = lambda d: GaussianProcessRegressor(kernel=full.kernel_, optimizer=None, normalize_y=True)
+    theta = 1.0 / (2.0 * np.atleast_1d(full.kernel_.k2.length_scale) ** 2)
+    print(json.dumps({"seconds": best, "press": press, "gpr_fixed_kernel_press": loo_rms(fixed, X, z),
+                      "gpr_theta": theta.tolist()}))
 
 
 if __name__ == "__main__":

@@ -2,10 +2,12 @@
 // (a) 8 members + PRESS + WAS on 10 points in 2D: <= 50 ms and >= 20x faster than scikit-learn's trio
 //     (GPR with restarts, SVR, quadratic least squares, each with brute-force leave-one-out);
 // (b) the same on 200 points in 4D: <= 3 s;  (c) WAS prediction >= 2e5 points/s on one core;
-// and KRG's leave-one-out error beside scikit-learn GPR's on the same data (ours should be no worse).
+// and KRG's leave-one-out error beside scikit-learn GPR's on the same data (ours should be no worse), at
+// the fitted hyperparameters and refitting them on every fold.
 // Every figure is printed as a ratio; >= 1 meets the target.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -13,9 +15,12 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
+#include "surrogates/batch_kernels.hpp"
 #include "surrogates/ensemble.hpp"
 #include "test_data.hpp"
 
@@ -66,6 +71,22 @@ std::optional<nlohmann::json> sklearn_peer(const Eigen::MatrixXd& U, const Eigen
   std::filesystem::remove(file);
   if (status != 0 || text.empty()) return std::nullopt;
   return nlohmann::json::parse(text);
+}
+
+// RMS leave-one-out of KRG refitted (theta included) without each point in turn, over std(y).
+double refit_loo(const Eigen::MatrixXd& U, const Eigen::VectorXd& y, const fs::UnitBox& box) {
+  const Eigen::Index n = U.rows();
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::MatrixXd Ui(n - 1, U.cols());
+    Eigen::VectorXd yi(n - 1);
+    Ui << U.topRows(i), U.bottomRows(n - 1 - i);
+    yi << y.head(i), y.tail(n - 1 - i);
+    fs::Kriging krg;
+    krg.fit(Ui, yi, box);
+    sum += std::pow(y[i] - krg(U.row(i).transpose()), 2);
+  }
+  return std::sqrt(sum / static_cast<double>(n)) / std::sqrt((y.array() - y.mean()).square().mean());
 }
 
 fs::UnitBox unit_box(Eigen::Index d) {
@@ -132,29 +153,53 @@ int main() {
   std::cout << "\n";
 
   // (c) WAS prediction throughput, one core, batches of 100 000 points.
+  std::cout << "      kernel loops compiled for: "
+            << (fs::detail::best_isa() == fs::detail::Isa::avx2 ? "AVX2 + FMA (picked at run time)"
+                                                                : "x86-64 baseline")
+            << "\n";
   for (const auto& [label, e, d] : {std::tuple<const char*, const fs::Ensemble&, int>{"10-pt 2D", ea, 2},
                                     std::tuple<const char*, const fs::Ensemble&, int>{"200-pt 4D", eb, 4}}) {
     const Eigen::MatrixXd P = ft::uniform_points(100000, d, 11);
     const double tc = median_seconds(5, [&] { e.predict(P); });
     ratio_line(std::string("(c) WAS predict, ") + label + " model: ours / 2e5 pts/s", 1e5 / tc / 2e5,
                fmt(1e5 / tc, "pts/s"));
+    std::cout << "      per member (ms per 1e5 points):";
+    for (std::size_t m = 0; m < e.size(); ++m)
+      std::cout << " " << e.member(m).name() << " " << std::setprecision(3)
+                << median_seconds(3, [&] { e.member(m).predict(P); }) * 1e3;
+    std::cout << "\n";
   }
 
-  // KRG leave-one-out beside scikit-learn GPR's, both standardized (RMS / std(y)).
+  // KRG leave-one-out beside scikit-learn GPR's, both standardized (RMS / std(y)), like with like: at the
+  // hyperparameters fitted on all points (ours in closed form, GPR refitted with its kernel held), and
+  // refitting the hyperparameters on every fold (both brute force). GPR has no trend; ours is linear.
   const Eigen::MatrixXd Ub30 = ft::maximin_design(30, 2, 2024);
   const Eigen::VectorXd yb30 = ft::branin_values(ft::branin_inputs(Ub30));
   const std::optional<nlohmann::json> peer_b30 = sklearn_peer(Ub30, yb30, "branin30");
-  fs::Kriging krg30;
-  krg30.fit(Ub30, yb30, unit_box(2));
-  for (const auto& [label, ours, peer] :
-       {std::tuple<const char*, double, const std::optional<nlohmann::json>&>{
-            "10 pts 2D", ea.member(1).standardized_press(), peer_a},
-        std::tuple<const char*, double, const std::optional<nlohmann::json>&>{
-            "Branin 30 pts", krg30.standardized_press(), peer_b30}}) {
+  std::cout << "  KRG leave-one-out (RMS / std y) beside scikit-learn GPR's, ratio GPR / ours:\n";
+  for (const auto& [label, U, y, peer] :
+       {std::tuple<const char*, const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                   const std::optional<nlohmann::json>&>{"10 pts 2D", Ua, ya, peer_a},
+        std::tuple<const char*, const Eigen::MatrixXd&, const Eigen::VectorXd&,
+                   const std::optional<nlohmann::json>&>{"Branin 30 pts", Ub30, yb30, peer_b30}}) {
     if (!peer) continue;
-    const double theirs = peer->at("press").at("GPR").get<double>();
-    ratio_line(std::string("KRG LOO, ") + label + ": sklearn GPR / ours", theirs / ours,
-               "ours " + fmt(ours, "") + ", GPR " + fmt(theirs, ""));
+    const fs::UnitBox box = unit_box(U.cols());
+    fs::Kriging krg;
+    krg.fit(U, y, box);
+    fs::KrigingOptions profile_options;
+    profile_options.likelihood = fs::KrigingLikelihood::profile;
+    fs::Kriging profile(profile_options);
+    profile.fit(U, y, box);
+    const double fixed = krg.standardized_press(),
+                 gpr_fixed = peer->at("gpr_fixed_kernel_press").get<double>();
+    ratio_line(std::string("  ") + label + ", at the fitted hyperparameters", gpr_fixed / fixed,
+               "ours " + fmt(fixed, "") + ", GPR " + fmt(gpr_fixed, ""));
+    const double refit = refit_loo(U, y, box), gpr_refit = peer->at("press").at("GPR").get<double>();
+    ratio_line(std::string("  ") + label + ", refitting them on every fold", gpr_refit / refit,
+               "ours " + fmt(refit, "") + ", GPR " + fmt(gpr_refit, ""));
+    std::cout << "      theta: ours (REML) " << krg.theta().transpose() << ", nugget " << krg.nugget()
+              << "; GPR " << peer->at("gpr_theta").dump() << "; profile likelihood: theta "
+              << profile.theta().transpose() << ", LOO " << fmt(profile.standardized_press(), "") << "\n";
   }
   if (peer_a)
     std::cout << "  scikit-learn LOO on (a): SVR " << peer_a->at("press").at("SVR") << ", quadratic "
