@@ -83,6 +83,8 @@ class Executor {
   // How the job ended, or nothing while it runs. `gone` is set when the process vanished without
   // recording its exit (killed together with its supervisor).
   virtual std::optional<ExitStatus> poll(const Job& job, bool& gone) = 0;
+  // Whether the job still waits in a batch queue: its timeout runs from its start, not its submission.
+  virtual bool is_queued(const Job&) { return false; }
   virtual void terminate(const Job& job) = 0;  // SIGTERM: the solver checkpoints and stops (exit 4)
   virtual void kill(const Job& job) = 0;       // SIGKILL to the whole job
   // Blocks until a job may have changed state or `max_seconds` passed.

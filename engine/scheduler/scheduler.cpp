@@ -299,6 +299,7 @@ void Scheduler::stop(Running& r, bool cancelled, double now) {
 
 void Scheduler::follow(Running& r) {
   const double now = store::now_seconds();
+  if (r.kill_at == 0 && executor_.is_queued(r.job)) r.deadline = now + campaign_.solver.timeout_s;
   if (r.kill_at == 0 && now > r.deadline) stop(r, false, now);
   if (r.kill_at > 0 && now > r.kill_at) {
     executor_.kill(r.job);

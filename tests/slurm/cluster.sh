@@ -134,7 +134,8 @@ ReturnToService=2
 # Tests end jobs on purpose: no long waits between SIGTERM and SIGKILL, nor before the next job starts.
 KillWait=2
 MinJobAge=30
-SchedulerParameters=defer_batch=0
+# A job starts about 1 s after its submission instead of 2 (the defaults batch and rate-limit scheduling).
+SchedulerParameters=sched_min_interval=0,batch_sched_delay=0
 NodeName=localhost NodeAddr=127.0.0.1 CPUs=$cpus State=UNKNOWN
 # OverSubscribe lets two jobs share a CPU, so a two-rank point and one-rank points run side by side on 2 CPUs.
 PartitionName=debug Nodes=localhost Default=YES MaxTime=INFINITE State=UP OverSubscribe=FORCE:2

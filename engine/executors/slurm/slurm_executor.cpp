@@ -224,6 +224,8 @@ bool SlurmExecutor::was_started(const AttemptFiles& files) const {
 
 std::optional<Job> SlurmExecutor::adopt(const AttemptFiles& files) {
   const auto id = find_job(files);
+  // Found by name: the id file the killed fsidoe did not get to write.
+  if (id && !std::filesystem::exists(files.job_id())) write_atomically(files.job_id(), *id + "\n");
   if (std::filesystem::exists(files.exit())) return Job{files, 0, id.value_or("")};
   if (!id) return std::nullopt;
   // Known to the controller (alive, or ended in a state poll() reports), or not known because it is silent.
@@ -256,18 +258,25 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   return ending;
 }
 
+bool SlurmExecutor::is_queued(const Job& job) {
+  static const std::set<std::string> waiting = {"PENDING",     "CONFIGURING",  "REQUEUED",
+                                                "REQUEUE_FED", "REQUEUE_HOLD", "SPECIAL_EXIT"};
+  if (!refresh()) return false;
+  const auto it = queue_.find(job_id(job));
+  return it != queue_.end() && waiting.count(it->second.state);
+}
+
 void SlurmExecutor::terminate(const Job& job) {
   if (std::filesystem::exists(job.files.exit())) return;
   const auto id = job_id(job);
   if (id.empty()) return;
-  // Without --batch or --full the signal goes to the job's steps only: the solver under srun checkpoints
-  // and exits 4, srun passes that on and the script records it. A pending job has nothing to save.
-  const auto it = queue_.find(id);
-  const bool pending = it != queue_.end() && it->second.state == "PENDING";
-  const auto r = run_command(pending ? std::vector<std::string>{"scancel", id}
-                                     : std::vector<std::string>{"scancel", "--signal=TERM", id},
-                             settings_.command_timeout_s);
-  if (!r.ok()) std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "\n";
+  // A pending job has nothing to save: cancelled if it is still pending when the controller looks (the
+  // last snapshot may be a second old). Then, without --batch or --full, SIGTERM goes to the job's steps
+  // only: the solver under srun checkpoints and exits 4, srun passes that on, the script records it.
+  run_command({"scancel", "--state=PENDING", id}, settings_.command_timeout_s);
+  const auto r = run_command({"scancel", "--signal=TERM", id}, settings_.command_timeout_s);
+  if (!r.ok() && transient_failure(r))
+    std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "\n";
 }
 
 void SlurmExecutor::kill(const Job& job) {

@@ -57,6 +57,7 @@ class SlurmExecutor : public Executor {
   std::optional<Job> adopt(const AttemptFiles& files) override;
   bool was_started(const AttemptFiles& files) const override;
   std::optional<ExitStatus> poll(const Job& job, bool& gone) override;
+  bool is_queued(const Job& job) override;
   void terminate(
       const Job& job) override;        // SIGTERM to the job's steps (the solver); a pending job is cancelled
   void kill(const Job& job) override;  // scancel, retried while the controller does not answer
