@@ -54,11 +54,10 @@ FSIDOE_ALWAYS_INLINE double exp_upto_709(double x) {
   return x < -708.0 ? 0.0 : value;
 }
 
-// The arrays of one call: a block of queries U (column k at U + k * ld), the centres V (n x d, column
-// major), the weights w and, for sums, the coefficients c.
+// The arrays of one call, all column major: the m queries U (m x d), the n centres V (n x d), the
+// weights w, for sums the coefficients c, and the output (m x n for blocks, m for sums).
 struct Args {
   const double* U;
-  Eigen::Index ld;
   Eigen::Index m;
   Eigen::Index d;
   const double* V;
@@ -68,7 +67,7 @@ struct Args {
   double* out;
 };
 
-// out[i] = k(u_i, v_j) for the m queries of one block (U at the block's first row).
+// out[i] = k(u_i, v_j) for the m queries of one block (U at the block's first row, column stride a.m).
 template <KernelType T>
 FSIDOE_ALWAYS_INLINE void kernel_column(const double* U, const Args& a, Eigen::Index m, Eigen::Index j,
                                         double* out) {
@@ -76,7 +75,7 @@ FSIDOE_ALWAYS_INLINE void kernel_column(const double* U, const Args& a, Eigen::I
     for (Eigen::Index i = 0; i < m; ++i) out[i] = 1.0;
     for (Eigen::Index k = 0; k < a.d; ++k) {
       const double v = a.V[k * a.n + j];
-      const double* u = U + k * a.ld;
+      const double* u = U + k * a.m;
       for (Eigen::Index i = 0; i < m; ++i) {
         const double mn = std::min(u[i], v);
         out[i] *= 1.0 + u[i] * v + 0.5 * u[i] * v * mn - mn * mn * mn / 6.0;
@@ -87,7 +86,7 @@ FSIDOE_ALWAYS_INLINE void kernel_column(const double* U, const Args& a, Eigen::I
     for (Eigen::Index k = 0; k < a.d; ++k) {
       const double v = a.V[k * a.n + j];
       const double wk = T == KernelType::gaussian ? a.w[k] : 1.0;
-      const double* u = U + k * a.ld;
+      const double* u = U + k * a.m;
       for (Eigen::Index i = 0; i < m; ++i) {
         const double t = u[i] - v;
         out[i] += wk * (t * t);
@@ -200,7 +199,7 @@ Eigen::MatrixXd kernel_block(const WeightedKernel& kernel, const Eigen::MatrixXd
   check_shapes(kernel, U, V);
   Eigen::MatrixXd K(U.rows(), V.rows());
   dispatch(isa, Job::block, kernel.type,
-           {U.data(), U.rows(), U.rows(), U.cols(), V.data(), V.rows(), kernel.w.data(), nullptr, K.data()});
+           {U.data(), U.rows(), U.cols(), V.data(), V.rows(), kernel.w.data(), nullptr, K.data()});
   return K;
 }
 
@@ -212,14 +211,14 @@ Eigen::VectorXd kernel_sum(const WeightedKernel& kernel, const Eigen::MatrixXd& 
                                 std::to_string(V.rows()) + " centres");
   Eigen::VectorXd s(U.rows());
   dispatch(isa, Job::sum, kernel.type,
-           {U.data(), U.rows(), U.rows(), U.cols(), V.data(), V.rows(), kernel.w.data(), c.data(), s.data()});
+           {U.data(), U.rows(), U.cols(), V.data(), V.rows(), kernel.w.data(), c.data(), s.data()});
   return s;
 }
 
 Eigen::ArrayXd exp_array(const Eigen::ArrayXd& x, Isa isa) {
   Eigen::ArrayXd y(x.size());
   dispatch(isa, Job::exp, KernelType::gaussian,
-           {x.data(), x.size(), x.size(), 1, nullptr, 0, nullptr, nullptr, y.data()});
+           {x.data(), x.size(), 1, nullptr, 0, nullptr, nullptr, y.data()});
   return y;
 }
 

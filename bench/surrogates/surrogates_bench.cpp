@@ -153,10 +153,20 @@ int main() {
   std::cout << "\n";
 
   // (c) WAS prediction throughput, one core, batches of 100 000 points.
-  std::cout << "      kernel loops compiled for: "
-            << (fs::detail::best_isa() == fs::detail::Isa::avx2 ? "AVX2 + FMA (picked at run time)"
-                                                                : "x86-64 baseline")
-            << "\n";
+  {
+    // One kernel sum over 200 centres in 4D (KRG's on the 200-point model) on each instruction set.
+    const Eigen::MatrixXd P = ft::uniform_points(20000, 4, 3), V = ft::uniform_points(200, 4, 4);
+    const fs::detail::WeightedKernel gaussian{fs::KernelType::gaussian, Eigen::VectorXd::Constant(4, 0.4)};
+    const Eigen::VectorXd c = Eigen::VectorXd::Ones(200);
+    const auto ns_per_value = [&](fs::detail::Isa isa) {
+      return median_seconds(3, [&] { fs::detail::kernel_sum(gaussian, P, V, c, isa); }) / 4e6 * 1e9;
+    };
+    std::cout << "      Gaussian kernel sums, ns per kernel value: x86-64 baseline "
+              << fmt(ns_per_value(fs::detail::Isa::baseline), "");
+    if (fs::detail::best_isa() == fs::detail::Isa::avx2)
+      std::cout << ", AVX2 + FMA (picked at run time here) " << fmt(ns_per_value(fs::detail::Isa::avx2), "");
+    std::cout << "\n";
+  }
   for (const auto& [label, e, d] : {std::tuple<const char*, const fs::Ensemble&, int>{"10-pt 2D", ea, 2},
                                     std::tuple<const char*, const fs::Ensemble&, int>{"200-pt 4D", eb, 4}}) {
     const Eigen::MatrixXd P = ft::uniform_points(100000, d, 11);
