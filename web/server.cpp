@@ -282,8 +282,9 @@ void Server::Impl::routes() {
   http.Post(R"(/api/campaigns/([^/]+)/surrogates/([^/]+)/predict)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
               auto& store = reader();
-              reply(response, 200,
-                    surrogates->predict(store, request.matches[1], request.matches[2], request.body));
+              send(response, 200,
+                   surrogates->predict(store, request.matches[1], request.matches[2], request.body),
+                   "application/json");
             }));
   http.Get(R"(/api/campaigns/([^/]+)/scaling)",
            handle([this](const httplib::Request& request, httplib::Response& response) {

@@ -1,6 +1,7 @@
 #include "web/surrogates.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <set>
@@ -41,6 +42,23 @@ json summary_of(const sg::Ensemble& e, const std::vector<std::string>& training,
           {"members", members},
           {"ensemble_press", e.ensemble_press() ? json(*e.ensemble_press()) : json()},
           {"fit_s", fit_s}};
+}
+
+// A JSON array of numbers in their shortest round-trip form; what JSON cannot carry (NaN, inf) as null.
+template <class Vector>
+void append_numbers(std::string& out, const Vector& values) {
+  out += '[';
+  char buffer[32];
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    if (i) out += ',';
+    if (!std::isfinite(values[i])) {
+      out += "null";
+      continue;
+    }
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, values[i]).ptr;
+    out.append(buffer, end);
+  }
+  out += ']';
 }
 
 }  // namespace
@@ -217,8 +235,8 @@ void SurrogateService::refit_finished(store::Store& reader, store::Id& cursor) {
   }
 }
 
-json SurrogateService::predict(store::Store& reader, const std::string& name, const std::string& objective,
-                               const std::string& body) {
+std::string SurrogateService::predict(store::Store& reader, const std::string& name,
+                                      const std::string& objective, const std::string& body) {
   const auto k = known(reader, name);
   require_objective(*k, objective);
   const json document = api::parse_body(body);
@@ -237,24 +255,24 @@ json SurrogateService::predict(store::Store& reader, const std::string& name, co
   json extrapolation = json::array();
   for (std::size_t i = 0; i < points->size(); ++i) {
     const auto& p = (*points)[i];
-    const std::string at = "/points/" + std::to_string(i);
-    if (!p.is_object()) throw ApiError(400, "expected an object with " + expected, at);
+    // Built on error only: one string per point is a measurable part of a 100 000-point batch.
+    const auto at = [i](const std::string& member) { return "/points/" + std::to_string(i) + member; };
+    if (!p.is_object()) throw ApiError(400, "expected an object with " + expected, at(""));
     for (const auto& [key, value] : p.items()) {
       const bool known_variable =
           std::any_of(variables.begin(), variables.end(), [&](const auto& v) { return v.name == key; });
-      if (!known_variable)
-        throw ApiError(400, "unknown variable (expected " + expected + ")", at + "/" + key);
+      if (!known_variable) throw ApiError(400, "unknown variable (expected " + expected + ")", at("/" + key));
     }
     json outside = json::array();
     for (std::size_t j = 0; j < variables.size(); ++j) {
       const auto& v = variables[j];
       const auto value = p.find(v.name);
-      if (value == p.end()) throw ApiError(400, "missing variable", at + "/" + v.name);
-      if (!value->is_number()) throw ApiError(400, "expected a number", at + "/" + v.name);
+      if (value == p.end()) throw ApiError(400, "missing variable", at("/" + v.name));
+      if (!value->is_number()) throw ApiError(400, "expected a number", at("/" + v.name));
       const double x = value->get<double>();
-      if (!std::isfinite(x)) throw ApiError(400, "expected a finite number", at + "/" + v.name);
+      if (!std::isfinite(x)) throw ApiError(400, "expected a finite number", at("/" + v.name));
       if (v.scale == campaign::Scale::log && !(x > 0))
-        throw ApiError(400, "must be > 0 (the variable is log-scaled)", at + "/" + v.name);
+        throw ApiError(400, "must be > 0 (the variable is log-scaled)", at("/" + v.name));
       if (x < v.min || x > v.max) outside.push_back(v.name);
       X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v.to_scaled(x);
     }
@@ -262,20 +280,27 @@ json SurrogateService::predict(store::Store& reader, const std::string& name, co
   }
   const auto m = model(reader, *k, objective);
   const auto prediction = m->ensemble.predict(X);
-  const auto column = [](const auto& values) {
-    return json(std::vector<double>(values.begin(), values.end()));
-  };
-  json members = json::object();
-  for (std::size_t i = 0; i < m->ensemble.size(); ++i)
-    members[m->ensemble.member(i).name()] = column(prediction.members.col(static_cast<Eigen::Index>(i)));
-  return {{"campaign", k->row.name},
-          {"objective", objective},
-          {"version", m->version},
-          {"points", points->size()},
-          {"mean", column(prediction.mean)},
-          {"uncertainty", column(prediction.uncertainty)},
-          {"members", members},
-          {"extrapolation", extrapolation}};
+  // The answer is written as text: up to 100 000 points times (2 + members) numbers through a json tree
+  // (allocation, grisu2, destruction) took longer than the prediction itself.
+  std::string out = json{
+      {"campaign", k->row.name},
+      {"objective", objective},
+      {"version", m->version},
+      {"points", points->size()},
+      {"extrapolation",
+       extrapolation}}.dump();
+  out.pop_back();  // the closing brace: the arrays follow
+  out.reserve(out.size() + (2 + m->ensemble.size()) * points->size() * 24);
+  out += ",\"mean\":";
+  append_numbers(out, prediction.mean);
+  out += ",\"uncertainty\":";
+  append_numbers(out, prediction.uncertainty);
+  out += ",\"members\":{";
+  for (std::size_t i = 0; i < m->ensemble.size(); ++i) {
+    out += (i ? "," : "") + json(m->ensemble.member(i).name()).dump() + ":";
+    append_numbers(out, prediction.members.col(static_cast<Eigen::Index>(i)));
+  }
+  return out + "}}";
 }
 
 json SurrogateService::scaling(store::Store& reader, const std::string& name) {

@@ -26,8 +26,9 @@ class SurrogateService {
   nlohmann::json list(store::Store& reader, const std::string& campaign, const std::string& only);
   // POST …/surrogates/{objective}/predict with {"points": [{variable: value, ...}, ...]}: mean,
   // uncertainty and each member's value per point, points outside the design box flagged.
-  nlohmann::json predict(store::Store& reader, const std::string& campaign, const std::string& objective,
-                         const std::string& body);
+  // The answer comes as JSON text, written without a json tree (see surrogates.cpp).
+  std::string predict(store::Store& reader, const std::string& campaign, const std::string& objective,
+                      const std::string& body);
   // GET …/scaling: <C_T>/(Π1·St) against γ_thrust and <N_FSI> against γ_FSI, with the points behind them.
   nlohmann::json scaling(store::Store& reader, const std::string& campaign);
 

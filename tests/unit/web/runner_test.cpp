@@ -133,8 +133,11 @@ TEST_F(RunnerTest, APostedCampaignIsRunToTheEndByTheRunnerItStarts) {
   EXPECT_GT(created["runner"]["pid"].get<long>(), 0);
   const fs::path log = created["runner"]["log"].get<std::string>();
   EXPECT_EQ(log, web::campaign_runs(db, "quick") / "runner.log");
-  // Whatever it runs, one runner: a second post while it runs starts none.
-  running_point("quick");
+  // Whatever it runs, one runner: a second post while it runs starts none. (Its points take milliseconds
+  // of solver time, too short to see one report progress; the runner holds the lock from its first
+  // point to its end.)
+  wait_for(
+      "a point started", [&] { return get("/api/campaigns/quick")["counts"]["running"] == 1; }, 20);
   EXPECT_EQ(post("/api/campaigns", campaign("quick", 1).dump(), 200)["runner"],
             json({{"started", false}, {"reason", "a runner is already running the campaign"}}));
   json counts;
