@@ -139,11 +139,11 @@ awk -v n="$requests" -v us="$duration_us" -v p50="$p50_us" -v p99="$p99_us" -v m
 BEGIN {
   rps = n / (us / 1e6)
   printf "predict, 1 point per request, wrk -t2 -c64 -d%ds, while campaign \"writer\" finished %d points (%d events):\n", us / 1e6 + 0.5, done_during, events
-  printf "  %.0f requests/s        bound >= 5000   ratio %.2f  %s\n", rps, rps / 5000, rps >= 5000 ? "ok" : "MISSED"
-  printf "  p99 %.3f ms (p50 %.3f, max %.1f)  bound <= 10 ms  ratio %.3f  %s\n", p99 / 1000, p50 / 1000, max / 1000, p99 / 10000, p99 <= 10000 ? "ok" : "MISSED"
-  printf "  errors: %d socket, %d non-2xx   bound 0  %s\n", sock, st, sock + st == 0 ? "ok" : "MISSED"
-  printf "10 000-point batch: %.1f ms (median of 5, %d means; server CPU %d ms each)  bound <= 100 ms  ratio %.2f  %s\n", b, bn, bcpu, b / 100, b <= 100 && bn == 10000 ? "ok" : "MISSED"
-  printf "\"database is locked\" in %d log files  bound 0  %s\n", locked, locked == 0 ? "ok" : "MISSED"
-  printf "writing during the measurement: %s\n", done_during > 0 ? "yes" : "NO (the bench is void)"
+  printf "  %.0f requests/s        bound >= 5000   ratio %.2f  %s\n", rps, rps / 5000, (rps >= 5000 ? "ok" : "MISSED")
+  printf "  p99 %.3f ms (p50 %.3f, max %.1f)  bound <= 10 ms  ratio %.3f  %s\n", p99 / 1000, p50 / 1000, max / 1000, p99 / 10000, (p99 <= 10000 ? "ok" : "MISSED")
+  printf "  errors: %d socket, %d non-2xx   bound 0  %s\n", sock, st, (sock + st == 0 ? "ok" : "MISSED")
+  printf "10 000-point batch: %.1f ms (median of 5, %d means; server CPU %d ms each)  bound <= 100 ms  ratio %.2f  %s\n", b, bn, bcpu, b / 100, (b <= 100 && bn == 10000 ? "ok" : "MISSED")
+  printf "\"database is locked\" in %d log files  bound 0  %s\n", locked, (locked == 0 ? "ok" : "MISSED")
+  printf "writing during the measurement: %s\n", (done_during > 0 ? "yes" : "NO (the bench is void)")
   exit (rps >= 5000 && p99 <= 10000 && sock + st == 0 && b <= 100 && bn == 10000 && locked == 0 && done_during > 0) ? 0 : 1
 }'
