@@ -15,6 +15,32 @@ namespace {
 // slip after the projection is 15 % of the stream with one pass, 2 % with three, no less with five.
 constexpr int kForcingPasses = 3;
 
+// The volumes of the velocity faces (products of the mean distances to their neighbours in x and y; 1 on
+// the pinned ones) and the areas of the cells: on a stretched grid V_u L and V_p D G are the symmetric
+// forms of the viscous and pressure operators.
+double face_volume(const StaggeredGrid& grid, int c, int i, int j) {
+  return 0.25 * (grid.face_x(c, i + 1) - grid.face_x(c, i - 1)) *
+         (grid.face_y(c, j + 1) - grid.face_y(c, j - 1));
+}
+
+void control_volumes(const StaggeredGrid& grid, OwnedVec& faces, OwnedVec& cells) {
+  NS2D_CHECK(DMCreateGlobalVector(grid.velocity_dm(), faces.out()));
+  NS2D_CHECK(DMCreateGlobalVector(grid.pressure_dm(), cells.out()));
+  const DMDALocalInfo g = grid.owned();
+  PetscScalar*** f = nullptr;
+  PetscScalar** a = nullptr;
+  NS2D_CHECK(DMDAVecGetArrayDOF(grid.velocity_dm(), faces, &f));
+  NS2D_CHECK(DMDAVecGetArray(grid.pressure_dm(), cells, &a));
+  for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
+    for (PetscInt i = g.xs; i < g.xs + g.xm; ++i) {
+      a[j][i] = grid.dx(i) * grid.dy(j);
+      for (int c = 0; c < 2; ++c) f[j][i][c] = grid.is_pinned(c, i, j) ? 1 : face_volume(grid, c, i, j);
+    }
+  }
+  NS2D_CHECK(DMDAVecRestoreArray(grid.pressure_dm(), cells, &a));
+  NS2D_CHECK(DMDAVecRestoreArrayDOF(grid.velocity_dm(), faces, &f));
+}
+
 }  // namespace
 
 FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, double dt,
@@ -26,7 +52,10 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
   laplacian_ = create_laplacian(grid, wall_terms_);
   convection_ = create_convection(grid, convection);
 
+  control_volumes(grid, face_volumes_, cell_areas_);
   NS2D_CHECK(MatMatMult(divergence_, gradient_, MAT_INITIAL_MATRIX, PETSC_DEFAULT, poisson_.out()));
+  // Symmetric on a stretched grid only so; a uniform grid keeps D G itself.
+  if (grid.stretched()) NS2D_CHECK(MatDiagonalScale(poisson_, cell_areas_, nullptr));
   NS2D_CHECK(MatSetOptionsPrefix(poisson_, "ns2d_P_"));
   NS2D_CHECK(MatNullSpaceCreate(grid.comm(), PETSC_TRUE, 0, nullptr, constants_.out()));
   NS2D_CHECK(MatSetNullSpace(poisson_, constants_));
@@ -35,6 +64,7 @@ FractionalStep::FractionalStep(const StaggeredGrid& grid, double viscosity, doub
   NS2D_CHECK(MatDuplicate(laplacian_, MAT_COPY_VALUES, momentum_.out()));
   NS2D_CHECK(MatScale(momentum_, -0.5 * viscosity));
   NS2D_CHECK(MatShift(momentum_, 1 / dt));
+  if (grid.stretched()) NS2D_CHECK(MatDiagonalScale(momentum_, face_volumes_, nullptr));
   if (grid.spec().free_stream) {
     // The outlet's velocity is known before the solve (convective condition): its columns go to the
     // right-hand side, so that the momentum matrix stays symmetric for CG.
@@ -107,8 +137,9 @@ void FractionalStep::step() {
     // Crank-Nicolson's new half of the outlet's column of L; the outlet rows hold u^(n+1) there.
     NS2D_CHECK(MatMult(laplacian_, outlet_, scratch_));
     NS2D_CHECK(VecAXPY(rhs_, 0.5 * viscosity_, scratch_));
-    set_outlet(rhs_, 1 / dt_);
   }
+  if (grid_.stretched()) NS2D_CHECK(VecPointwiseMult(rhs_, rhs_, face_volumes_));
+  if (grid_.spec().free_stream) set_outlet(rhs_, 1 / dt_);
   NS2D_CHECK(KSPSolve(velocity_ksp_, rhs_, velocity_));
   KSPConvergedReason reason;
   NS2D_CHECK(KSPGetConvergedReason(velocity_ksp_, &reason));
@@ -133,6 +164,7 @@ void FractionalStep::step() {
   // Projection of u* on the divergence-free fields.
   divergence(velocity_, poisson_rhs_);
   NS2D_CHECK(VecScale(poisson_rhs_, 1 / dt_));
+  if (grid_.stretched()) NS2D_CHECK(VecPointwiseMult(poisson_rhs_, poisson_rhs_, cell_areas_));
   NS2D_CHECK(MatNullSpaceRemove(constants_, poisson_rhs_));
   const double start = MPI_Wtime();
   NS2D_CHECK(KSPSolve(poisson_ksp_, poisson_rhs_, increment_));
@@ -157,7 +189,7 @@ void FractionalStep::advance_outlet() {
   // (PetIBM's), then one uniform shift so that the outflow equals the inflow: the Poisson problem with
   // its Neumann boundaries is then exactly compatible.
   const GridSpec& s = grid_.spec();
-  const double courant = s.free_stream_u * dt_ / grid_.hx();
+  const double courant = s.free_stream_u * dt_ / grid_.dx(s.nx - 1);
   grid_.velocity_to_local(velocity_, local_);
   const DMDALocalInfo g = grid_.owned();
   const PetscScalar*** w = nullptr;
@@ -169,7 +201,7 @@ void FractionalStep::advance_outlet() {
     const PetscInt i = g.mx - 1;
     for (PetscInt j = g.ys; j < g.ys + g.ym; ++j) {
       b[j][i][0] = w[j][i][0] - courant * (w[j][i][0] - w[j][i - 1][0]);
-      flux += b[j][i][0] * grid_.hy();
+      flux += b[j][i][0] * grid_.dy(j);
     }
   }
   double total = 0;

@@ -90,8 +90,8 @@ class FractionalStep {
   void advance_outlet();
   void set_outlet(Vec v, double scale) const;
 
-  OwnedVec wall_terms_, inflow_terms_, outlet_, local_, velocity_, pressure_, increment_, convected_,
-      convected_before_, rhs_, scratch_, poisson_rhs_;
+  OwnedVec face_volumes_, cell_areas_, wall_terms_, inflow_terms_, outlet_, local_, velocity_, pressure_,
+      increment_, convected_, convected_before_, rhs_, scratch_, poisson_rhs_;
   OwnedNullSpace constants_;
   OwnedMat interpolation_, spreading_;  // null without an immersed boundary
   OwnedVec marker_velocity_, marker_force_, marker_slip_;

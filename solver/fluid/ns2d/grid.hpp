@@ -16,10 +16,17 @@
 //
 // Free stream (GridSpec::free_stream): uniform inflow u = U, v = 0 through the west boundary, a
 // convective outflow through the east one (see FractionalStep), and free-slip walls (v = 0, du/dy = 0)
-// south and north unless y is periodic.
+// south and north unless y is periodic. GridSpec::free_slip makes every wall free-slip instead.
+//
+// Stretching (GridSpec::stretch_x, stretch_y): uniform cells of spacing h over a box around the body,
+// widths growing geometrically by a ratio per cell from the box to the domain's ends (scaled down
+// together so that they end there exactly). A direction's cell widths, centres and faces, ghosts
+// included (mirrored at a boundary, wrapped in a periodic direction), are in the grid's tables.
 #pragma once
 
 #include <mpi.h>
+
+#include <vector>
 
 #include "fluid/ns2d/petsc.hpp"
 
@@ -30,8 +37,14 @@ struct WallVelocities {
   double west_v = 0, east_v = 0, south_u = 0, north_u = 0;
 };
 
+// A stretched direction: uniform cells of spacing h over [box_lo, box_hi] (absolute coordinates, a whole
+// number of cells), widths growing by `ratio` per cell outwards. h = 0: uniform, n cells over the length.
+struct Stretching {
+  double h = 0, box_lo = 0, box_hi = 0, ratio = 1.05;
+};
+
 struct GridSpec {
-  int nx = 0, ny = 0;
+  int nx = 0, ny = 0;  // cells; set by the grid in a stretched direction
   double lx = 1, ly = 1;
   // Lower-left corner of the domain [x0, x0 + lx] x [y0, y0 + ly].
   double x0 = 0, y0 = 0;
@@ -41,6 +54,8 @@ struct GridSpec {
   // north (unless y is periodic).
   bool free_stream = false;
   double free_stream_u = 1;
+  bool free_slip = false;  // walls free-slip (zero normal velocity and tangential stress), not no-slip
+  Stretching stretch_x, stretch_y;  // only in a non-periodic direction
 };
 
 // What closes the domain on one side.
@@ -50,9 +65,12 @@ class StaggeredGrid {
  public:
   StaggeredGrid(MPI_Comm comm, const GridSpec& spec);
 
+  // The specification, with the cell counts of stretched directions filled in.
   const GridSpec& spec() const { return spec_; }
-  double hx() const { return spec_.lx / spec_.nx; }
-  double hy() const { return spec_.ly / spec_.ny; }
+  // The spacing of the uniform cells (those of the box in a stretched direction).
+  double hx() const { return hx_; }
+  double hy() const { return hy_; }
+  bool stretched() const { return spec_.stretch_x.h > 0 || spec_.stretch_y.h > 0; }
   MPI_Comm comm() const;
   DM velocity_dm() const { return velocity_; }
   DM pressure_dm() const { return pressure_; }
@@ -71,13 +89,13 @@ class StaggeredGrid {
     return component == 0 && spec_.free_stream && i == spec_.nx - 1;
   }
   Boundary west() const {
-    return spec_.periodic_x ? Boundary::periodic : spec_.free_stream ? Boundary::inflow : Boundary::wall;
+    return spec_.periodic_x ? Boundary::periodic : spec_.free_stream ? Boundary::inflow : wall();
   }
   Boundary east() const {
-    return spec_.periodic_x ? Boundary::periodic : spec_.free_stream ? Boundary::outflow : Boundary::wall;
+    return spec_.periodic_x ? Boundary::periodic : spec_.free_stream ? Boundary::outflow : wall();
   }
   Boundary south() const {
-    return spec_.periodic_y ? Boundary::periodic : spec_.free_stream ? Boundary::free_slip : Boundary::wall;
+    return spec_.periodic_y ? Boundary::periodic : spec_.free_stream ? Boundary::free_slip : wall();
   }
   Boundary north() const { return south(); }
 
@@ -86,15 +104,37 @@ class StaggeredGrid {
   // the tangential velocity; beyond an outlet, the outflow velocity and the copy of v).
   void velocity_to_local(Vec global, Vec local) const;
 
+  // Geometry, for -kGhosts <= i < n + kGhosts: the width of cell i, the x of its centre and of its east
+  // face (where u(i, j) sits); likewise in y (v(i, j) on the north face).
+  static constexpr int kGhosts = 3;
+  double dx(int i) const { return x_.width[i + kGhosts]; }
+  double dy(int j) const { return y_.width[j + kGhosts]; }
+  double centre_x(int i) const { return x_.centre[i + kGhosts]; }
+  double centre_y(int j) const { return y_.centre[j + kGhosts]; }
+  double east_x(int i) const { return x_.centre[i + kGhosts] + 0.5 * x_.width[i + kGhosts]; }
+  double north_y(int j) const { return y_.centre[j + kGhosts] + 0.5 * y_.width[j + kGhosts]; }
   // Position of face `component` of cell (i, j).
-  double face_x(int component, int i) const { return spec_.x0 + (i + (component == 0 ? 1.0 : 0.5)) * hx(); }
-  double face_y(int component, int j) const { return spec_.y0 + (j + (component == 1 ? 1.0 : 0.5)) * hy(); }
-  // Centre of cell (i, j).
-  double centre_x(int i) const { return spec_.x0 + (i + 0.5) * hx(); }
-  double centre_y(int j) const { return spec_.y0 + (j + 0.5) * hy(); }
+  double face_x(int component, int i) const { return component == 0 ? east_x(i) : centre_x(i); }
+  double face_y(int component, int j) const { return component == 1 ? north_y(j) : centre_y(j); }
+  // The cells of uniform spacing, [box_first, box_last] in each direction (all of a uniform direction).
+  int box_first_x() const { return x_.box_first; }
+  int box_last_x() const { return x_.box_last; }
+  int box_first_y() const { return y_.box_first; }
+  int box_last_y() const { return y_.box_last; }
 
  private:
+  // One direction's cells, ghosts included.
+  struct Axis {
+    std::vector<double> width, centre;
+    int box_first = 0, box_last = 0;
+  };
+  static Axis make_axis(int& n, double origin, double length, bool periodic, const Stretching& stretch,
+                        const char* name);
+  Boundary wall() const { return spec_.free_slip ? Boundary::free_slip : Boundary::wall; }
+
   GridSpec spec_;
+  Axis x_, y_;
+  double hx_ = 0, hy_ = 0;
   OwnedDM velocity_, pressure_;
 };
 

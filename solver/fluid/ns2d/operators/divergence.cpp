@@ -1,7 +1,7 @@
 // Divergence on the staggered grid (Harlow & Welch 1965): the net volume flux out of a cell through its
 // four faces over the cell's area. Wall faces carry no flux (zero normal velocity), so they have no column;
 // a free stream's outlet faces carry the outflow (a column on their boundary value), its inlet the
-// uniform inflow (a constant, in `inflow_terms`).
+// uniform inflow (a constant, in `inflow_terms`). On a stretched grid the widths are the cell's own.
 #include "fluid/ns2d/operators/assembly.hpp"
 #include "fluid/ns2d/operators/operators.hpp"
 
@@ -23,10 +23,10 @@ OwnedMat create_divergence(const StaggeredGrid& grid, OwnedVec& inflow_terms) {
         int c;
         PetscInt i, j;
         PetscScalar w;
-      } faces[4] = {{0, i, j, 1 / grid.hx()},
-                    {0, i - 1, j, -1 / grid.hx()},
-                    {1, i, j, 1 / grid.hy()},
-                    {1, i, j - 1, -1 / grid.hy()}};
+      } faces[4] = {{0, i, j, 1 / grid.dx(i)},
+                    {0, i - 1, j, -1 / grid.dx(i)},
+                    {1, i, j, 1 / grid.dy(j)},
+                    {1, i, j - 1, -1 / grid.dy(j)}};
       PetscInt columns[4];
       PetscScalar values[4];
       PetscInt count = 0;

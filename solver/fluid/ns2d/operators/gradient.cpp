@@ -1,5 +1,6 @@
 // Pressure gradient on the staggered grid (Harlow & Welch 1965): the difference of the two cell-centre
-// pressures on either side of a face, so that it is exactly minus the transpose of the divergence.
+// pressures on either side of a face over their distance, so that it is minus the transpose of the
+// divergence (up to the cells' and the faces' volumes on a stretched grid).
 #include "fluid/ns2d/operators/assembly.hpp"
 #include "fluid/ns2d/operators/operators.hpp"
 
@@ -10,9 +11,12 @@ OwnedMat create_gradient(const StaggeredGrid& grid) {
   DMDALocalInfo v, p;
   NS2D_CHECK(DMDAGetLocalInfo(grid.velocity_dm(), &v));
   NS2D_CHECK(DMDAGetLocalInfo(grid.pressure_dm(), &p));
-  const PetscScalar sx[2] = {-1 / grid.hx(), 1 / grid.hx()}, sy[2] = {-1 / grid.hy(), 1 / grid.hy()};
   for (PetscInt j = v.ys; j < v.ys + v.ym; ++j) {
     for (PetscInt i = v.xs; i < v.xs + v.xm; ++i) {
+      // Over the distance between the two centres.
+      const double gx = 1 / (grid.centre_x(i + 1) - grid.centre_x(i)),
+                   gy = 1 / (grid.centre_y(j + 1) - grid.centre_y(j));
+      const PetscScalar sx[2] = {-gx, gx}, sy[2] = {-gy, gy};
       // A pinned face keeps its wall value: no pressure force on it.
       if (!grid.is_pinned(0, i, j)) {
         const PetscInt columns[2] = {detail::local_index(p, i, j, 0), detail::local_index(p, i + 1, j, 0)};

@@ -2,8 +2,10 @@
 // Peskin & Berger (1999), as in the direct-forcing immersed boundary of Uhlmann (2005, J. Comput. Phys.
 // 209): each marker takes the 3 x 3 faces of each component around it. Markers are rows, split over the
 // ranks independently of the grid, so the columns are set by global (PETSc-ordered) indices: the grid's
-// natural numbering mapped through the DMDA's application ordering.
+// natural numbering mapped through the DMDA's application ordering. On a stretched grid the markers must
+// stay in the uniform box, where the kernel's spacing is the grid's.
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <vector>
 
@@ -15,12 +17,25 @@ namespace fsidoe::ns2d {
 OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers) {
   const GridSpec& s = grid.spec();
   const double hx = grid.hx(), hy = grid.hy();
+  // The uniform cells' west and south edges: the whole domain's unless stretched.
+  const double box_x = grid.centre_x(grid.box_first_x()) - 0.5 * hx,
+               box_y = grid.centre_y(grid.box_first_y()) - 0.5 * hy;
+  const double box_lx = (grid.box_last_x() - grid.box_first_x() + 1) * hx,
+               box_ly = (grid.box_last_y() - grid.box_first_y() + 1) * hy;
   for (const auto& m : markers) {
-    const double x = m[0] - s.x0, y = m[1] - s.y0;
-    const bool inside_x = s.periodic_x || (x >= 2 * hx && x <= s.lx - 2 * hx);
-    const bool inside_y = s.periodic_y || (y >= 2 * hy && y <= s.ly - 2 * hy);
-    if (!inside_x || !inside_y)
+    const double x = m[0] - box_x, y = m[1] - box_y;
+    const bool inside_x = s.periodic_x || (x >= 2 * hx && x <= box_lx - 2 * hx);
+    const bool inside_y = s.periodic_y || (y >= 2 * hy && y <= box_ly - 2 * hy);
+    if (inside_x && inside_y) continue;
+    if (!grid.stretched())
       throw std::invalid_argument("ns2d interpolation: a marker lies within two cells of a wall");
+    char text[240];
+    std::snprintf(
+        text, sizeof text,
+        "ns2d interpolation: a marker at (%g, %g) is not two cells inside the uniform box [%g, %g] x "
+        "[%g, %g]",
+        m[0], m[1], box_x, box_x + box_lx, box_y, box_y + box_ly);
+    throw std::invalid_argument(text);
   }
   const PetscInt rows = 2 * static_cast<PetscInt>(markers.size()), columns = 2 * s.nx * s.ny;
   PetscInt local_columns = 0;
@@ -44,8 +59,9 @@ OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers)
   const auto wrap = [](int k, int n) { return ((k % n) + n) % n; };
   for (PetscInt row = first; row < last; ++row) {
     const int c = static_cast<int>(row % 2);
-    // In grid spacings from the origin.
-    const double mx = (markers[row / 2][0] - s.x0) / hx, my = (markers[row / 2][1] - s.y0) / hy;
+    // In grid spacings from the first cell's west and south edges, where the box's cells are uniform.
+    const double mx = grid.box_first_x() + (markers[row / 2][0] - box_x) / hx,
+                 my = grid.box_first_y() + (markers[row / 2][1] - box_y) / hy;
     // Face k of component c sits at (k + offset) h: the nearest one and its two neighbours.
     const double ox = c == 0 ? 1.0 : 0.5, oy = c == 1 ? 1.0 : 0.5;
     const int ci = static_cast<int>(std::lround(mx - ox)), cj = static_cast<int>(std::lround(my - oy));

@@ -4,7 +4,8 @@
 // terms; the normal component's wall neighbour is zero and drops out. At a free-slip wall or an outlet
 // the tangential ghost is a copy (zero gradient) and folds into the diagonal the other way; the inlet's
 // normal velocity goes to the wall terms, the outlet's is a column (a boundary value in the vector, not
-// an unknown). The matrix so stays symmetric on the unknowns.
+// an unknown). On a stretched grid the three-point second derivative of each direction: V L is
+// symmetric on the unknowns, V the product of the two mean distances of each face.
 #include "fluid/ns2d/operators/assembly.hpp"
 #include "fluid/ns2d/operators/operators.hpp"
 
@@ -17,7 +18,6 @@ OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms) {
   DMDALocalInfo v;
   NS2D_CHECK(DMDAGetLocalInfo(grid.velocity_dm(), &v));
   const GridSpec& s = grid.spec();
-  const double wx = 1 / (grid.hx() * grid.hx()), wy = 1 / (grid.hy() * grid.hy());
   PetscScalar*** b = nullptr;
   NS2D_CHECK(DMDAVecGetArrayDOF(grid.velocity_dm(), wall_terms, &b));
   for (PetscInt j = v.ys; j < v.ys + v.ym; ++j) {
@@ -30,13 +30,24 @@ OwnedMat create_laplacian(const StaggeredGrid& grid, OwnedVec& wall_terms) {
           detail::add_row(L, row, 1, &row, &zero);
           continue;
         }
+        // Each neighbour's difference over their distance, over the mean of the two distances: the
+        // three-point second derivative, second order on a smoothly stretched grid and 1/h^2 on a
+        // uniform one. (Over the cell's own width instead, it is first order where the spacing has a
+        // kink, at the edge of the uniform box.)
+        const double to_west = grid.face_x(c, i) - grid.face_x(c, i - 1),
+                     to_east = grid.face_x(c, i + 1) - grid.face_x(c, i),
+                     to_south = grid.face_y(c, j) - grid.face_y(c, j - 1),
+                     to_north = grid.face_y(c, j + 1) - grid.face_y(c, j);
+        const double mean_x = 0.5 * (to_west + to_east), mean_y = 0.5 * (to_south + to_north);
+        const double west = 1 / (to_west * mean_x), east = 1 / (to_east * mean_x),
+                     south = 1 / (to_south * mean_y), north = 1 / (to_north * mean_y);
         PetscInt columns[5] = {row};
-        PetscScalar values[5] = {-2 * wx - 2 * wy};
+        PetscScalar values[5] = {-(west + east + south + north)};
         PetscInt count = 1;
         const struct {
           PetscInt i, j;
           double w;
-        } neighbours[4] = {{i - 1, j, wx}, {i + 1, j, wx}, {i, j - 1, wy}, {i, j + 1, wy}};
+        } neighbours[4] = {{i - 1, j, west}, {i + 1, j, east}, {i, j - 1, south}, {i, j + 1, north}};
         for (const auto& n : neighbours) {
           if (grid.is_unknown(c, n.i, n.j)) {
             columns[count] = detail::local_index(v, n.i, n.j, c);
