@@ -143,7 +143,7 @@ std::string SlurmExecutor::host() const {
 
 bool SlurmExecutor::refresh() const {
   const double now = now_s();
-  if (now < next_refresh_) return queue_taken_at_ >= 0 && backoff_s_ == 0;
+  if (now < next_refresh_) return last_look_ok_;
   const auto r = run_command({"squeue", "--noheader", "--me", "--states=all", "--format=%i|%T|%j|%k"},
                              settings_.command_timeout_s);
   if (!r.ok()) {
@@ -152,12 +152,14 @@ bool SlurmExecutor::refresh() const {
     next_refresh_ = now_s() + backoff_s_;
     std::cerr << "warning: squeue: " << r.problem() << "; the jobs are kept as they were, next look in "
               << backoff_s_ << " s\n";
+    last_look_ok_ = false;
     return false;
   }
   queue_.clear();
   for (auto& [id, entry] : parse_queue(r.out))
     if (entry.comment.rfind(kCommentPrefix, 0) == 0) queue_.emplace(id, std::move(entry));
   queue_taken_at_ = now;
+  last_look_ok_ = true;
   backoff_s_ = 0;
   next_refresh_ = now + settings_.poll_interval_s;
   return true;
@@ -203,8 +205,8 @@ Job SlurmExecutor::launch(const LaunchSpec& spec) {
   write_atomically(f.script(), job_script(spec));
   const auto r = run_command(sbatch_arguments(spec, settings_), settings_.command_timeout_s);
   if (!r.ok()) {
-    if (transient_failure(r)) throw Unavailable("sbatch: " + r.problem());
-    throw std::runtime_error("sbatch: " + r.problem());
+    if (transient_failure(r)) throw Unavailable("sbatch failed: " + r.problem());
+    throw std::runtime_error("sbatch failed: " + r.problem());
   }
   const auto id = trim(r.out.substr(0, r.out.find(';')));  // "ID" or "ID;CLUSTER"
   if (id.empty() || id.find_first_not_of("0123456789_") != std::string::npos)

@@ -76,6 +76,7 @@ class SlurmExecutor : public Executor {
   mutable std::map<std::string, QueueEntry> queue_;  // our jobs in the queue, by id
   mutable double queue_taken_at_ = -1;               // when queue_ was read; < 0: never
   mutable double next_refresh_ = 0, backoff_s_ = 0;
+  mutable bool last_look_ok_ = false;
   std::map<std::string, double> submitted_at_;  // job id -> when sbatch returned it, for live jobs
   std::map<std::string, double> cancels_;       // job id -> when to retry a scancel that failed
 };

@@ -2,3 +2,4 @@ fsidoe_unit_test(engine_campaign_test SOURCES campaign_test.cpp LIBS fsidoe_engi
 fsidoe_unit_test(engine_doe_test SOURCES doe_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_store_test SOURCES store_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_scheduler_test SOURCES scheduler_test.cpp LIBS fsidoe_engine)
+fsidoe_unit_test(engine_slurm_executor_test SOURCES slurm_executor_test.cpp LIBS fsidoe_engine)

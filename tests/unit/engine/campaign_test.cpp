@@ -170,3 +170,36 @@ TEST(Campaign, ShippedReferenceCampaignIsTheIssuesOne) {
   auto expected = reference_campaign();
   EXPECT_EQ(c.normalized, parse(expected).normalized);
 }
+
+TEST(Campaign, SlurmExecutorFieldsParseAndEnterTheNormalizedForm) {
+  auto doc = reference_campaign();
+  doc["executor"] = {{"backend", "slurm"}, {"partition", "short"}, {"account", "fsi-lab"},
+                     {"max_queued", 8},    {"slots", 16},          {"retries", 2}};
+  const auto c = parse(doc);
+  EXPECT_EQ(c.executor.backend, "slurm");
+  EXPECT_EQ(c.executor.partition, "short");
+  EXPECT_EQ(c.executor.account, "fsi-lab");
+  EXPECT_EQ(c.executor.max_queued, 8);
+  EXPECT_EQ(c.normalized["executor"]["partition"], "short");
+  EXPECT_EQ(c.normalized["executor"]["max_queued"], 8);
+  // Without them the cluster's defaults apply, and a local campaign's normalized form has none of them.
+  EXPECT_FALSE(parse(reference_campaign()).normalized["executor"].contains("partition"));
+  doc["executor"] = {{"backend", "slurm"}};
+  EXPECT_FALSE(parse(doc).executor.max_queued);
+  EXPECT_EQ(parse(doc).executor.partition, "");
+}
+
+TEST(Campaign, SlurmExecutorFieldsAreChecked) {
+  auto doc = reference_campaign();
+  doc["executor"] = {{"backend", "pbs"}};
+  EXPECT_TRUE(reports(doc, "/executor/backend: expected one of \"local\", \"slurm\", got \"pbs\""));
+  doc["executor"] = {
+      {"backend", "slurm"}, {"partition", 5}, {"account", "a b;rm"}, {"max_queued", 0}, {"max_queue", 3}};
+  EXPECT_TRUE(reports(doc, "/executor/partition: expected a string, got a number"));
+  EXPECT_TRUE(reports(doc, "/executor/account: expected 1–64 letters, digits, '_', '.' or '-'"));
+  EXPECT_TRUE(reports(doc, "/executor/max_queued: expected an integer in [1, 100000000], got 0"));
+  EXPECT_TRUE(reports(doc, "/executor/max_queue: unknown key (did you mean \"max_queued\"?)"));
+  doc["executor"] = {{"backend", "local"}, {"partition", "short"}, {"max_queued", 2}};
+  EXPECT_TRUE(reports(doc, "/executor/partition: only for \"backend\": \"slurm\""));
+  EXPECT_TRUE(reports(doc, "/executor/max_queued: only for \"backend\": \"slurm\""));
+}

@@ -45,7 +45,7 @@ class ScriptedExecutor : public executors::Executor {
                   {"cost", {{"wall_s", 0.5}}},
                   {"solver", json::object()}};
     }
-    return {spec.files, next_++};
+    return {spec.files, next_++, ""};
   }
   std::optional<executors::Job> adopt(const executors::AttemptFiles&) override { return std::nullopt; }
   bool was_started(const executors::AttemptFiles&) const override { return false; }
@@ -53,7 +53,7 @@ class ScriptedExecutor : public executors::Executor {
     gone = false;
     auto& s = jobs_.at(job.process);
     if (s.hang) return std::nullopt;
-    return executors::ExitStatus{s.exit_code, std::nullopt};
+    return executors::ExitStatus{s.exit_code, std::nullopt, false, ""};
   }
   void terminate(const executors::Job& job) override {
     ++terminated;
@@ -178,7 +178,7 @@ TEST_F(SchedulerTest, PointFileIsTheContractOfDesignMd) {
 TEST(Classify, ExitCodesFollowTheProcessContract) {
   using store::Outcome;
   auto c = [](std::optional<int> code, std::optional<int> signal = std::nullopt) {
-    return scheduler::classify({code, signal}, false, false, false);
+    return scheduler::classify({code, signal, false, ""}, false, false, false);
   };
   EXPECT_EQ(c(0).outcome, Outcome::done);
   EXPECT_EQ(c(2).outcome, Outcome::invalid);
@@ -189,7 +189,7 @@ TEST(Classify, ExitCodesFollowTheProcessContract) {
   EXPECT_TRUE(c(4).retryable);
   EXPECT_EQ(c(1).outcome, Outcome::crashed);
   EXPECT_EQ(c(std::nullopt, 9).message, "killed by signal 9");
-  EXPECT_EQ(scheduler::classify({4, std::nullopt}, false, false, true).outcome, Outcome::cancelled);
+  EXPECT_EQ(scheduler::classify({4, std::nullopt, false, ""}, false, false, true).outcome, Outcome::cancelled);
   EXPECT_EQ(scheduler::classify({}, true, false, false).message,
             "the solver vanished without recording an exit status");
 }
