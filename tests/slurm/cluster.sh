@@ -84,6 +84,10 @@ start() {
   fi
   mkdir -p "$dir"/{munge,state,spool,log}
   chmod 755 "$dir"
+  if ! runuser -u munge -- test -x "$dir"; then
+    echo "cluster.sh: the munge user cannot reach $dir (each directory above it needs o+x)" >&2
+    exit 1
+  fi
   chown munge:munge "$dir/munge"
   chmod 711 "$dir/munge"  # clients reach the socket; nobody lists the directory
   trap 'stop_all' ERR
