@@ -264,3 +264,24 @@ TEST(Kriging, JsonRoundTripPredictsBitIdentically) {
   EXPECT_EQ(error_of([&] { fs::Surrogate::from_json(j); }),
             "KRG JSON points: row 0 has 1 values, expected 2");
 }
+
+// The reference campaign's design (face-centred central composite + one fill point) on Branin: the
+// restricted likelihood's theta leaves the trend's 3 degrees of freedom out of sigma^2 and lands on a
+// smoother, far better model than the profile likelihood's (scikit-learn GPR at its fitted kernel: 0.765).
+TEST(Kriging, RestrictedLikelihoodBeatsProfileOnTheTenPointFccd) {
+  Eigen::MatrixXd U(10, 2);
+  U << 0, 0, 0.5, 0, 1, 0, 0, 0.5, 0.5, 0.5, 1, 0.5, 0, 1, 0.5, 1, 1, 1, 0.25, 0.75;
+  const Eigen::VectorXd y = ft::branin_values(ft::branin_inputs(U));
+  fs::Kriging restricted;
+  restricted.fit(U, y, kUnit2);
+  fs::KrigingOptions o;
+  o.likelihood = fs::KrigingLikelihood::profile;
+  fs::Kriging profile(o);
+  profile.fit(U, y, kUnit2);
+  EXPECT_LT(restricted.standardized_press(), 0.2);
+  EXPECT_GT(profile.standardized_press(), 0.7);
+  const Eigen::MatrixXd T = ft::uniform_points(1000, 2, 8);
+  const Eigen::VectorXd truth = ft::branin_values(ft::branin_inputs(T));
+  EXPECT_LT(ft::normalized_rms_error(restricted.predict(T), truth),
+            0.5 * ft::normalized_rms_error(profile.predict(T), truth));
+}
