@@ -6,5 +6,5 @@ if(NODE_EXECUTABLE)
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard.mjs $<TARGET_FILE:fsidoe>
                    $<TARGET_FILE:fsi-solve>
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
-  set_tests_properties(browser.dashboard PROPERTIES TIMEOUT 60 LABELS browser ENVIRONMENT "${FSIDOE_TEST_ENV}")
+  set_tests_properties(browser.dashboard PROPERTIES TIMEOUT 120 LABELS browser ENVIRONMENT "${FSIDOE_TEST_ENV}")
 endif()

@@ -1,9 +1,13 @@
-// Browser test of the dashboard against a real campaign run by the real solver:
+// Browser test of the dashboard against real campaigns run by the real solver:
 //   node dashboard.mjs FSIDOE FSI_SOLVE
 // `fsidoe run --no-serve` runs a quick campaign while `fsidoe serve` serves the same store (the scheduler
 // writes, the server only reads); headless chromium opens the dashboard and must see the progress advance
 // to done without a reload, the design plot hold every point, the surrogate's contour map and the scaling
-// plots hold data, and a point's C_T(t); then cancels the campaign with the token `fsidoe token` prints.
+// plots hold data, and a point's C_T(t). Two more campaigns are POSTed with the token `fsidoe token`
+// prints, each run by the runner the server starts: a 3-variable one whose slice plot must hold the
+// surrogate with its uncertainty band along each variable, and a slower one that the page cancels and
+// whose cancelled point it retries with its cancel and retry buttons (without the token, with a wrong one:
+// the page says so; with the right one the states change on the page, without a reload).
 // Screenshots land in the test's temporary directory, printed at the end.
 import {spawn, spawnSync} from 'node:child_process';
 import {existsSync, mkdtempSync, rmSync, statSync, writeFileSync} from 'node:fs';
@@ -24,32 +28,57 @@ const directory = mkdtempSync(join(tmpdir(), 'fsidoe-browser-'));
 const db = join(directory, 'fsidoe.db');
 const campaignFile = join(directory, 'browser-quick.json');
 // 18 points of about 0.3 s each, one at a time: long enough to watch even when chromium starts slowly,
-// short enough for the 60 s budget.
+// short enough for the budget.
 const TRAINING = 16;
 const TEST = 2;
 const TOTAL = TRAINING + TEST;
+const quickSolver = (cycles, stepsPerCycle) => ({
+  fluid: {model: 'panel2d', panels: 20},
+  structure: {model: 'beam', elements: 10},
+  coupling: {method: 'iqn-ils', tolerance: 1e-6, max_iterations: 200},
+  time: {cycles, steps_per_cycle: stepsPerCycle, average_last_cycles: 1},
+  ranks: 1,
+  timeout_s: 60,
+});
+const twoVariables = [
+  {name: 'St', min: 0.075, max: 0.4, scale: 'linear'},
+  {name: 'h_s_star', min: 5.6e-4, max: 4.23e-3, scale: 'log'}
+];
 writeFileSync(campaignFile, JSON.stringify({
   name: 'browser-quick',
   case: 'plunging_airfoil',
   fixed: {Re: 9000, rho_star: 7.8, h_a_star: 0.194, nu: 0.3, E_star: 2.1e10},
-  variables: [
-    {name: 'St', min: 0.075, max: 0.4, scale: 'linear'},
-    {name: 'h_s_star', min: 5.6e-4, max: 4.23e-3, scale: 'log'}
-  ],
+  variables: twoVariables,
   design: {method: 'fccd', training_points: TRAINING, test_points: TEST, seed: 1},
-  solver: {
-    fluid: {model: 'panel2d', panels: 20},
-    structure: {model: 'beam', elements: 10},
-    coupling: {method: 'iqn-ils', tolerance: 1e-6, max_iterations: 200},
-    time: {cycles: 1, steps_per_cycle: 40, average_last_cycles: 1},
-    ranks: 1,
-    timeout_s: 60,
-  },
+  solver: quickSolver(1, 40),
   objectives: ['thrust', 'bending_deg', 'twist_deg', 'n_fsi'],
-  // Retries: fsi-solve here crashes (SIGSEGV) on about one point in thirty, not reproducibly; the
-  // scheduler's retry of crashed attempts is what makes such a campaign complete.
+  // Retries: fsi-solve was seen to crash (SIGSEGV) on about one point in thirty, not reproducibly; the
+  // scheduler's retry of crashed attempts is what makes such a campaign complete. The crashes are
+  // reported at the end, with the attempts' stderr.
   executor: {backend: 'local', slots: 1, retries: 3},
 }));
+// Three variables: the 15 FCCD points (vertices, face centres, centre), two at a time.
+const THREE = {
+  name: 'browser-three',
+  case: 'plunging_airfoil',
+  fixed: {Re: 9000, h_a_star: 0.194, nu: 0.3, E_star: 2.1e10},
+  variables: [...twoVariables, {name: 'rho_star', min: 3, max: 12, scale: 'log'}],
+  design: {method: 'fccd', training_points: 15, test_points: 0, seed: 1},
+  solver: quickSolver(1, 20),
+  objectives: ['thrust', 'n_fsi'],
+  executor: {backend: 'local', slots: 2, retries: 3},
+};
+// Nine points of about a second each, one at a time: still pending when the page cancels them.
+const CANCEL = {
+  name: 'browser-cancel',
+  case: 'plunging_airfoil',
+  fixed: {Re: 9000, rho_star: 7.8, h_a_star: 0.194, nu: 0.3, E_star: 2.1e10},
+  variables: twoVariables,
+  design: {method: 'fccd', training_points: 9, test_points: 0, seed: 1},
+  solver: quickSolver(4, 100),
+  objectives: ['thrust', 'n_fsi'],
+  executor: {backend: 'local', slots: 1, retries: 3},
+};
 
 const children = [];
 function start(args) {
@@ -99,11 +128,16 @@ try {
   const page = browser.pages()[0] || (await browser.newPage());
   const pageErrors = [];
   page.on('pageerror', (e) => pageErrors.push(String(e)));
+  // The one 401 the test provokes (a wrong token) is counted apart; chromium logs it to the console too.
+  const unauthorized = [];
   page.on('console', (m) => {
-    if (m.type() === 'error') pageErrors.push(m.text());
+    if (m.type() === 'error' && !/status of 401/.test(m.text())) pageErrors.push(m.text());
   });
   page.on('response', (r) => {
-    if (r.status() >= 400) pageErrors.push(`${r.status()} for ${r.url()}`);
+    if (r.status() === 401)
+      unauthorized.push(r.url());
+    else if (r.status() >= 400)
+      pageErrors.push(`${r.status()} for ${r.url()}`);
   });
   // Nothing may come from outside the server: no CDN, no internet.
   const foreign = [];
@@ -116,7 +150,26 @@ try {
   const serve = start(['serve', '--db', db, '--port', '0']);
   const url = await until('the server', () => (serve.output.match(/serving (http:\/\/\S+)/) || [])[1], 20000);
 
-  await page.goto(url);
+  // The token the server created beside the store on its first start: owner-only, `fsidoe token` prints it.
+  const mode = statSync(`${db}.token`).mode & 0o777;
+  if (mode !== 0o600) throw new Error(`the token file has mode ${mode.toString(8)}`);
+  const token = spawnSync(fsidoe, ['token', '--db', db], {encoding: 'utf8'}).stdout.trim();
+  if (!/^[0-9a-f]{64}$/.test(token)) throw new Error(`fsidoe token printed "${token}"`);
+  // A campaign POSTed with the token is run by the runner the server starts for it.
+  const postCampaign = async (campaign) => {
+    const response = await fetch(`${url}/api/campaigns`, {
+      method: 'POST',
+      headers: {Authorization: `Bearer ${token}`, 'Content-Type': 'application/json'},
+      body: JSON.stringify(campaign),
+    });
+    const body = await response.json();
+    if (response.status !== 201 || !body.runner.started)
+      throw new Error(`POST ${campaign.name}: ${response.status} ${JSON.stringify(body)}`);
+    return body;
+  };
+  await postCampaign(THREE);  // runs beside the first campaign, two points at a time
+
+  await page.goto(`${url}/#browser-quick`);
   await page.evaluate(() => {
     window.notReloaded = true;
   });
@@ -186,19 +239,100 @@ try {
 
   if (foreign.length > 0) throw new Error(`requests outside the server: ${foreign.join(', ')}`);
 
-  // The writing endpoints with the token `fsidoe token` prints: the one the server created beside the
-  // store, owner-only.
-  const mode = statSync(`${db}.token`).mode & 0o777;
-  if (mode !== 0o600) throw new Error(`the token file has mode ${mode.toString(8)}`);
-  const token = spawnSync(fsidoe, ['token', '--db', db], {encoding: 'utf8'}).stdout.trim();
-  if (!/^[0-9a-f]{64}$/.test(token)) throw new Error(`fsidoe token printed "${token}"`);
-  const cancel = `${url}/api/campaigns/browser-quick/cancel`;
-  const refused = await fetch(cancel, {method: 'POST'});
+  // Cancel and retry from the page, on a campaign with pending points (the API refuses them without the
+  // token, as the page will show).
+  const refused = await fetch(`${url}/api/campaigns/browser-quick/cancel`, {method: 'POST'});
   if (refused.status !== 401) throw new Error(`cancel without the token: ${refused.status}`);
-  const cancelled = await fetch(cancel, {method: 'POST', headers: {Authorization: `Bearer ${token}`}});
-  const body = await cancelled.json();
-  if (cancelled.status !== 200 || body.state !== 'cancelled')
-    throw new Error(`cancel: ${JSON.stringify(body)}`);
+  await postCampaign(CANCEL);
+  await page.click('#campaigns li[data-name="browser-cancel"]', {timeout: 10000});
+  await page.waitForSelector('#progress-text[data-total="9"]', {timeout: 10000});
+  await page.waitForSelector('#points tbody tr[data-state="running"]', {timeout: 15000});
+  const status = () => page.$eval('#write-status', (e) => [e.dataset.kind, e.textContent]);
+  await page.click('#cancel-campaign');
+  const [noTokenKind, noToken] = await status();
+  if (noTokenKind !== 'error' || !noToken.includes('needs the token'))
+    throw new Error(`cancel without a token says: ${noToken}`);
+  await page.fill('#token', '0'.repeat(64));
+  await page.click('#token-form button[type="submit"]');
+  await page.click('#cancel-campaign');
+  await page.waitForFunction(
+      () => document.getElementById('write-status').textContent.includes('401'), null, {timeout: 5000});
+  const [, wrong] = await status();
+  if (!wrong.includes('wrong bearer token')) throw new Error(`a wrong token says: ${wrong}`);
+  await page.fill('#token', token);
+  await page.click('#token-form button[type="submit"]');
+  await page.click('#cancel-campaign');
+  await page.waitForFunction(() => {
+    const e = document.getElementById('write-status');
+    return e.dataset.kind === 'ok' && e.textContent.includes('cancelled');
+  }, null, {timeout: 5000});
+  // The pending points cancelled at once, the running one stopped by its runner: on the page, live.
+  await page
+      .waitForFunction(
+          () => {
+            const shown = [...document.querySelectorAll('#points tbody tr')].map((r) => r.dataset.state);
+            return shown.length === 9 && shown.includes('cancelled') &&
+                shown.every((s) => s === 'done' || s === 'cancelled');
+          },
+          null, {timeout: 15000})
+      .catch(async () => {
+        const shown = await page.$$eval('#points tbody tr', (rows) => rows.map((r) => r.dataset.state));
+        throw new Error(`after cancel the table shows: ${shown}`);
+      });
+  if (!(await page.$eval('#cancel-campaign', (b) => b.disabled))) throw new Error('cancel is still enabled');
+  const retried = await page.$eval('#points tbody tr[data-state="cancelled"]', (r) => r.dataset.point);
+  await page.click(`#points tbody tr[data-point="${retried}"] button.retry`);
+  await page.waitForFunction(() => {
+    const e = document.getElementById('write-status');
+    return e.dataset.kind === 'ok' && e.textContent.includes('pending again');
+  }, null, {timeout: 5000});
+  const [, retriedText] = await status();
+  if (!retriedText.includes('runner started')) throw new Error(`retry says: ${retriedText}`);
+  await page.waitForSelector(
+      `#points tbody tr[data-point="${retried}"][data-state="done"]`, {timeout: 20000});
+  await page.screenshot({path: join(directory, 'cancel-retry.png'), fullPage: true});
+  if (unauthorized.length !== 1) throw new Error(`401 answers: ${unauthorized.join(', ')}`);
+
+  // The 3-variable campaign: the slice plot holds the surrogate along each variable, with its band.
+  await page.click('#campaigns li[data-name="browser-three"]');
+  await page.waitForSelector('#progress-text[data-total="15"][data-finished="15"]', {timeout: 30000});
+  await page.waitForFunction(() => {
+    const data = document.getElementById('slice-plot').data || [];
+    const means = data.filter((t) => t.name === 'mean');
+    return means.length === 3 && means.every((t) => t.x.length === 41 && t.y.every(Number.isFinite)) &&
+        data.filter((t) => t.fill === 'tonexty').length === 3;
+  }, null, {timeout: 20000});
+  const slices = await page.$eval('#slice-plot', (e) => {
+    const lower = e.data.filter((t) => t.name === 'lower');
+    const upper = e.data.filter((t) => t.fill === 'tonexty');
+    return {
+      width: Math.max(...upper.flatMap((t, i) => t.y.map((y, k) => y - lower[i].y[k]))),
+      types: [e.layout.xaxis.type, e.layout.xaxis2.type, e.layout.xaxis3.type],
+    };
+  });
+  if (!(slices.width > 0)) throw new Error(`the uncertainty band is ${slices.width} wide`);
+  if (slices.types.join() !== 'linear,log,log') throw new Error(`slice axes: ${slices.types}`);
+  // A slider moves the chosen point: the slices (and the contour map) are drawn through it again.
+  await page.$eval('#slice-sliders input[data-variable="St"]', (input) => {
+    input.value = 90;
+    input.dispatchEvent(new Event('input'));
+  });
+  await page.waitForFunction(() => {
+    const chosen = document.getElementById('slice-plot').data.find((t) => t.name === 'chosen point');
+    return Math.abs(chosen.x[0] - (0.075 + 0.325 * 0.9)) < 1e-9;
+  }, null, {timeout: 10000});
+  await page.screenshot({path: join(directory, 'slices.png'), fullPage: true});
+  if (!(await page.evaluate(() => window.notReloaded === true))) throw new Error('the page reloaded');
+
+  // Crashed attempts are retried, so they cannot fail the test: they are reported here instead.
+  for (const name of ['browser-quick', 'browser-three', 'browser-cancel']) {
+    const {points} = await (await fetch(`${url}/api/campaigns/${name}/points`)).json();
+    for (const p of points.filter((q) => q.attempts > 1)) {
+      const detail = await (await fetch(`${url}/api/campaigns/${name}/points/${p.id}`)).json();
+      for (const a of detail.attempts.filter((x) => x.outcome === 'crashed'))
+        console.log(`crashed: ${name}/${p.id} attempt ${a.number}: ${a.message}\n${a.stderr_tail}`);
+    }
+  }
   if (pageErrors.length > 0) throw new Error(`errors in the page: ${pageErrors.join('; ')}`);
   console.log(
       `dashboard test passed in ${((Date.now() - started) / 1000).toFixed(1)} s; screenshots: ${directory}`);

@@ -20,11 +20,76 @@ const ROLE_SYMBOLS = {
 const view = {
   campaign: null,
   spec: null,
+  state: null,
   points: null,
   done: null,
   point: null,
+  chosen: {},  // the sliders' point: physical value by variable
   refreshTimer: null
 };
+
+// Cancel and retry need the bearer token. The user pastes it once (`fsidoe token` prints it); it stays in
+// this tab's sessionStorage, gone with the tab, and goes out only as an Authorization header: no cookie,
+// so no other site can make the browser use it. The server never hands it out, not even to loopback
+// clients: every local user and process can reach loopback, and the token file is owner-only on purpose.
+const TOKEN_KEY = 'fsidoe-token';
+
+function token() {
+  return sessionStorage.getItem(TOKEN_KEY) || '';
+}
+
+function showTokenState() {
+  const state = document.getElementById('token-state');
+  state.textContent = token() ? 'token set' : 'no token';
+  state.dataset.state = token() ? 'set' : 'unset';
+}
+
+function say(kind, message) {
+  const status = document.getElementById('write-status');
+  status.textContent = message;
+  status.dataset.kind = kind;
+}
+
+// A writing request with the token; its answer, or null after saying what went wrong (401: the token).
+async function write(path, what) {
+  if (!token()) {
+    say('error', `${what} needs the token: paste what \`fsidoe token\` prints into the field at the top`);
+    document.getElementById('token').focus();
+    return null;
+  }
+  const response = await fetch(path, {method: 'POST', headers: {Authorization: `Bearer ${token()}`}});
+  const body = await response.json();
+  if (response.status === 401) {
+    say('error',
+        `${what} refused (401 Unauthorized): ${body.error}. Paste what \`fsidoe token --db STORE\` prints.`);
+    return null;
+  }
+  if (!response.ok) {
+    say('error', `${what} failed (${response.status}): ${body.error}`);
+    return null;
+  }
+  return body;
+}
+
+function runnerText(runner) {
+  return runner.started ? `runner started (pid ${runner.pid})` : `no runner started: ${runner.reason}`;
+}
+
+async function cancelCampaign() {
+  const name = view.campaign;
+  const body = await write(`/api/campaigns/${encodeURIComponent(name)}/cancel`, `cancel ${name}`);
+  if (!body) return;
+  say('ok',
+      `${name} cancelled: ${body.cancelled} pending points cancelled; ` +
+          (body.runner_alive ? 'its runner stops the running ones' :
+                               `${body.terminated} running solvers sent SIGTERM`));
+}
+
+async function retryPoint(id) {
+  const base = `/api/campaigns/${encodeURIComponent(view.campaign)}/points/${encodeURIComponent(id)}`;
+  const body = await write(`${base}/retry`, `retry ${id}`);
+  if (body) say('ok', `${id} is ${body.state} again; ${runnerText(body.runner)}`);
+}
 
 async function getJson(path) {
   const response = await fetch(path);
@@ -72,9 +137,13 @@ async function selectCampaign(name) {
   view.campaign = name;
   view.point = null;
   document.getElementById('point').hidden = true;
+  Plotly.purge('history-plot');  // the previous campaign's point
   const campaign = await getJson(`/api/campaigns/${encodeURIComponent(name)}`);
   if (name !== view.campaign) return;
   view.spec = campaign.spec;
+  view.state = campaign.state;
+  say('', '');
+  chooseCentre(campaign.spec.variables);
   document.getElementById('campaign').hidden = false;
   document.getElementById('campaign-name').textContent = name;
   const select = document.getElementById('objective');
@@ -87,6 +156,9 @@ async function selectCampaign(name) {
 
 function showProgress(campaign) {
   const c = campaign.counts;
+  view.state = campaign.state;
+  document.getElementById('cancel-campaign').disabled =
+      campaign.state === 'cancelled' || c.pending + c.running === 0;
   const finished = c.done + c.failed + c.timeout + c.cancelled;
   const bar = document.getElementById('progress-bar');
   bar.style.width = `${c.total ? (100 * finished) / c.total : 0}%`;
@@ -115,7 +187,8 @@ function showTable(points) {
   const head = document.querySelector('#points thead');
   const row = element('tr');
   for (const title
-           of ['point', 'role', 'state', 'attempts', 'wall s', 'step', ...objectives, 'γ_FSI', 'γ_thrust'])
+           of ['point', 'role', 'state', 'attempts', 'wall s', 'step', ...objectives, 'γ_FSI', 'γ_thrust',
+               ''])
     row.append(element('th', title));
   head.replaceChildren(row);
   const body = document.querySelector('#points tbody');
@@ -133,6 +206,17 @@ function showTable(points) {
     ];
     cells.forEach(
         (value, i) => tr.append(element('td', String(value), i === 2 ? `state-${p.state}` : undefined)));
+    const action = element('td');
+    if (['failed', 'timeout', 'cancelled'].includes(p.state)) {
+      const retry = element('button', 'retry', 'retry');
+      retry.type = 'button';
+      retry.addEventListener('click', (event) => {
+        event.stopPropagation();  // not a click on the row: the point's panel stays as it is
+        retryPoint(p.id).catch((error) => say('error', String(error)));
+      });
+      action.append(retry);
+    }
+    tr.append(action);
     tr.addEventListener('click', () => selectPoint(p.id));
     body.append(tr);
   }
@@ -227,23 +311,68 @@ async function selectPoint(id) {
   Plotly.react('history-plot', series, layout, {displaylogo: false, responsive: true});
 }
 
-// Physical values evenly spaced in the variable's scaled coordinate (log10 where it is log-scaled).
-function scaledRange(v, n) {
+// The physical value at a fraction of the variable's scaled range (log10 where it is log-scaled).
+function physicalAt(v, fraction) {
   const scale = (x) => (v.scale === 'log' ? Math.log10(x) : x);
-  const lo = scale(v.min);
-  const hi = scale(v.max);
-  return Array.from({length: n}, (_, i) => {
-    const s = lo + ((hi - lo) * i) / (n - 1);
-    return v.scale === 'log' ? 10 ** s : s;
+  const s = scale(v.min) + (scale(v.max) - scale(v.min)) * fraction;
+  return v.scale === 'log' ? 10 ** s : s;
+}
+
+// Physical values evenly spaced in the variable's scaled coordinate.
+function scaledRange(v, n) {
+  return Array.from({length: n}, (_, i) => physicalAt(v, i / (n - 1)));
+}
+
+// The chosen point starts at the centre of the box; with more than two variables, one slider per variable
+// moves it (in the scaled coordinate) and the slices and the contour map follow.
+const SLIDER_STEPS = 100;
+function chooseCentre(variables) {
+  view.chosen = Object.fromEntries(variables.map((v) => [v.name, physicalAt(v, 0.5)]));
+  document.getElementById('slice').hidden = variables.length <= 2;
+  const sliders = document.getElementById('slice-sliders');
+  sliders.replaceChildren();
+  if (variables.length <= 2) return;
+  for (const v of variables) {
+    const label = element('label');
+    const value = element('span', `${v.name} = ${number(view.chosen[v.name])}`);
+    const input = element('input');
+    Object.assign(input, {type: 'range', min: 0, max: SLIDER_STEPS, value: SLIDER_STEPS / 2});
+    input.dataset.variable = v.name;
+    input.addEventListener('input', () => {
+      view.chosen[v.name] = physicalAt(v, input.value / SLIDER_STEPS);
+      value.textContent = `${v.name} = ${number(view.chosen[v.name])}`;
+      scheduleSurrogate();
+    });
+    label.append(value, input);
+    sliders.append(label);
+  }
+}
+
+// A slider drags through many values: one look after it rests.
+let surrogateTimer = null;
+function scheduleSurrogate() {
+  clearTimeout(surrogateTimer);
+  surrogateTimer = setTimeout(() => showSurrogate().catch(console.error), 150);
+}
+
+async function predict(base, objective, points) {
+  const response = await fetch(`${base}/${encodeURIComponent(objective)}/predict`, {
+    method: 'POST',
+    headers: {'Content-Type': 'application/json'},
+    body: JSON.stringify({points}),
   });
+  const prediction = await response.json();
+  if (!response.ok) throw new Error(`predict: ${prediction.error}`);
+  return prediction;
 }
 
 function axisOf(v) {
   return {title: {text: v.name}, type: v.scale === 'log' ? 'log' : 'linear'};
 }
 
-// The objective's WAS surrogate as a contour map over the first two variables (any others at the centre
-// of the box: a slice), with the done training and test points, and its members' PRESS and weights.
+// The objective's WAS surrogate as a contour map over the first two variables (any others at the chosen
+// point), with the done training and test points, and its members' PRESS and weights; with more than two
+// variables, the slices through the chosen point too.
 async function showSurrogate() {
   const name = view.campaign;
   const objective = document.getElementById('objective').value;
@@ -268,24 +397,16 @@ async function showSurrogate() {
   }
   const variables = view.spec.variables;
   status.textContent = `version ${entry.version} on ${entry.points} training points` +
-      (variables.length > 2 ? '; the other variables at the centre of the box' : '');
+      (variables.length > 2 ? '; the other variables at the chosen point' : '');
   if (variables.length < 2) return;
   const [vx, vy] = variables;
   const n = 30;
   const xs = scaledRange(vx, n);
   const ys = scaledRange(vy, n);
-  const centre = {};
-  for (const v of variables.slice(2)) centre[v.name] = scaledRange(v, 3)[1];
   const grid = [];
   for (const y of ys)
-    for (const x of xs) grid.push({...centre, [vx.name]: x, [vy.name]: y});
-  const response = await fetch(`${base}/${encodeURIComponent(objective)}/predict`, {
-    method: 'POST',
-    headers: {'Content-Type': 'application/json'},
-    body: JSON.stringify({points: grid}),
-  });
-  const prediction = await response.json();
-  if (!response.ok) throw new Error(`predict: ${prediction.error}`);
+    for (const x of xs) grid.push({...view.chosen, [vx.name]: x, [vy.name]: y});
+  const prediction = await predict(base, objective, grid);
   if (name !== view.campaign || objective !== document.getElementById('objective').value) return;
   const z = ys.map((_, j) => prediction.mean.slice(j * n, (j + 1) * n));
   const traces =
@@ -316,6 +437,71 @@ async function showSurrogate() {
         legend: {orientation: 'h', y: -0.2},
       },
       {displaylogo: false, responsive: true});
+  if (variables.length > 2) await showSlices(base, objective, entry);
+}
+
+// The surrogate along each variable through the chosen point, the others held there, with the ensemble's
+// uncertainty (its members' weighted spread) as a band of ± one around the mean.
+async function showSlices(base, objective, entry) {
+  const name = view.campaign;
+  const variables = view.spec.variables;
+  const n = 41;
+  const points = [];
+  for (const v of variables)
+    for (const x of scaledRange(v, n)) points.push({...view.chosen, [v.name]: x});
+  points.push({...view.chosen});
+  const prediction = await predict(base, objective, points);
+  if (name !== view.campaign || objective !== document.getElementById('objective').value) return;
+  const atChosen = prediction.mean[points.length - 1];
+  const traces = [];
+  const layout = {
+    title: {text: `${objective} through the chosen point (v${entry.version}): mean ± uncertainty`},
+    grid: {rows: 1, columns: variables.length, pattern: 'independent'},
+    margin: {t: 40},
+    legend: {orientation: 'h', y: -0.3},
+  };
+  variables.forEach((v, i) => {
+    const axis = i === 0 ? '' : String(i + 1);
+    const mean = prediction.mean.slice(i * n, (i + 1) * n);
+    const spread = prediction.uncertainty.slice(i * n, (i + 1) * n);
+    const on = {x: scaledRange(v, n), xaxis: `x${axis}`, yaxis: `y${axis}`, type: 'scatter', mode: 'lines'};
+    // The band: its lower edge, then the upper one filled down to it.
+    traces.push({
+      ...on,
+      name: 'lower',
+      y: mean.map((m, k) => m - spread[k]),
+      line: {width: 0},
+      showlegend: false,
+      hoverinfo: 'skip'
+    });
+    traces.push({
+      ...on,
+      name: '± uncertainty',
+      y: mean.map((m, k) => m + spread[k]),
+      line: {width: 0},
+      fill: 'tonexty',
+      fillcolor: 'rgba(21, 101, 192, 0.2)',
+      legendgroup: 'band',
+      showlegend: i === 0
+    });
+    traces.push(
+        {...on, name: 'mean', y: mean, line: {color: '#1565c0'}, legendgroup: 'mean', showlegend: i === 0});
+    traces.push({
+      name: 'chosen point',
+      x: [view.chosen[v.name]],
+      y: [atChosen],
+      xaxis: `x${axis}`,
+      yaxis: `y${axis}`,
+      type: 'scatter',
+      mode: 'markers',
+      marker: {color: '#f44336', size: 9},
+      legendgroup: 'chosen',
+      showlegend: i === 0
+    });
+    layout[`xaxis${axis}`] = axisOf(v);
+    layout[`yaxis${axis}`] = i === 0 ? {title: {text: objective}} : {};
+  });
+  Plotly.react('slice-plot', traces, layout, {displaylogo: false, responsive: true});
 }
 
 // One scaling law, log-log: the done points and the fitted power law over their range.
@@ -381,6 +567,22 @@ async function refreshAnalysis() {
 }
 
 document.getElementById('objective').addEventListener('change', () => showSurrogate().catch(console.error));
+document.getElementById('cancel-campaign').addEventListener('click', () => {
+  cancelCampaign().catch((error) => say('error', String(error)));
+});
+document.getElementById('token-form').addEventListener('submit', (event) => {
+  event.preventDefault();
+  const input = document.getElementById('token');
+  const value = input.value.trim();
+  if (value) sessionStorage.setItem(TOKEN_KEY, value);
+  input.value = '';
+  showTokenState();
+});
+document.getElementById('forget-token').addEventListener('click', () => {
+  sessionStorage.removeItem(TOKEN_KEY);
+  showTokenState();
+});
+showTokenState();
 
 // Many events arrive in bursts (progress lines, state changes): one refresh per burst.
 function scheduleRefresh() {
