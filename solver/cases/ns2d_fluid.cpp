@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cases/plunging_airfoil.hpp"
 #include "io/binary_io.hpp"
 
 namespace fsidoe::cases {
@@ -92,6 +93,18 @@ PetscSession::PetscSession() {
 
 PetscSession::~PetscSession() {
   if (owner_) PetscFinalize();
+}
+
+Ns2dFluidOptions ns2d_fluid_options(const io::PointSpec& spec) {
+  Ns2dFluidOptions options;
+  options.config = spec.fluid.ns2d;
+  options.Re = spec.scaling.Re;
+  options.coupling_dt = PlungingAirfoil::time_step(spec);
+  // The plate's fastest plunge, ω h_a = 2 k h_a*, on top of the free stream.
+  const double plunge_speed = 2 * spec.scaling.k * spec.scaling.h_a_star;
+  const bool free_stream = spec.fluid.ns2d.boundaries == io::Ns2dConfig::Boundaries::free_stream;
+  options.velocity_scale = (free_stream ? 1.0 : 0.0) + plunge_speed;
+  return options;
 }
 
 Ns2dFluid::Ns2dFluid(const Ns2dFluidOptions& options, MPI_Comm comm) : options_(options) {
@@ -183,17 +196,6 @@ fluid::Loads Ns2dFluid::solve(const fluid::CamberLine& body, double dt) {
     }
     ++fluid_steps_;
   }
-  // Explicit convection turns unstable from a CFL number of about 0.7 (AB2 with QUICK); past 1 the run
-  // stops with the reason rather than later, once the fields have overflowed.
-  PetscReal fastest = 0;
-  NS2D_CHECK(VecNorm(flow_->velocity(), NORM_INFINITY, &fastest));
-  const double courant = fastest * options_.coupling_dt / substeps_ / grid_->hx();
-  if (!(courant < kCourantLimit)) {
-    std::ostringstream s;
-    s << "ns2d: CFL number " << courant << " (largest velocity " << fastest << ") above " << kCourantLimit
-      << ": lower fluid.cfl or fluid.dt";
-    throw DivergenceError(s.str());
-  }
   trial_body_ = body;
   return loads(body);
 }
@@ -230,6 +232,18 @@ fluid::Loads Ns2dFluid::loads(const fluid::CamberLine& body) const {
 
 void Ns2dFluid::advance() {
   if (trial_body_.x.size() == 0) throw std::logic_error("Ns2dFluid: advance() before solve()");
+  // Explicit convection turns unstable from a CFL number of about 0.7 (AB2 with QUICK); past 1 the run
+  // stops with the reason rather than later, once the fields have overflowed. On the accepted step only:
+  // a coupling iterate far from the answer may drive the flow hard without harm, it is not kept.
+  PetscReal fastest = 0;
+  NS2D_CHECK(VecNorm(flow_->velocity(), NORM_INFINITY, &fastest));
+  const double courant = fastest * options_.coupling_dt / substeps_ / grid_->hx();
+  if (!(courant < kCourantLimit)) {
+    std::ostringstream s;
+    s << "ns2d: CFL number " << courant << " (largest velocity " << fastest << ") above " << kCourantLimit
+      << ": lower fluid.cfl or fluid.dt";
+    throw DivergenceError(s.str());
+  }
   flow_->save(accepted_);
   accepted_body_ = trial_body_;
 }

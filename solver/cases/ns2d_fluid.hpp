@@ -35,6 +35,9 @@ struct Ns2dFluidOptions {
   double velocity_scale = 1;  // the largest expected flow speed, for cfl: U + ω h_a in the plunge
 };
 
+// The options of the plunging airfoil's point: its coupling step, and U + ω h_a (ω h_a alone in still fluid).
+Ns2dFluidOptions ns2d_fluid_options(const io::PointSpec& spec);
+
 class Ns2dFluid final : public FluidModel {
  public:
   // Collective over `comm`, which must hold PETSc (a PetscSession or the caller's PetscInitialize). The

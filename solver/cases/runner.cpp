@@ -45,16 +45,8 @@ void write_outputs(const RunContext& c, const PlungingAirfoil& airfoil, const nl
 }
 
 std::unique_ptr<FluidModel> make_fluid(const io::PointSpec& spec, MPI_Comm comm) {
-  if (spec.fluid.model != "ns2d") return std::make_unique<Panel2dFluid>(spec.fluid.panel2d, comm);
-  Ns2dFluidOptions options;
-  options.config = spec.fluid.ns2d;
-  options.Re = spec.scaling.Re;
-  options.coupling_dt = PlungingAirfoil::time_step(spec);
-  // The plate's fastest plunge, ω h_a = 2 k h_a*, on top of the free stream.
-  const double plunge_speed = 2 * spec.scaling.k * spec.scaling.h_a_star;
-  options.velocity_scale =
-      (spec.fluid.ns2d.boundaries == io::Ns2dConfig::Boundaries::free_stream ? 1.0 : 0.0) + plunge_speed;
-  return std::make_unique<Ns2dFluid>(options, comm);
+  if (spec.fluid.model == "ns2d") return std::make_unique<Ns2dFluid>(ns2d_fluid_options(spec), comm);
+  return std::make_unique<Panel2dFluid>(spec.fluid.panel2d, comm);
 }
 
 }  // namespace

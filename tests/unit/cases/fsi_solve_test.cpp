@@ -117,6 +117,21 @@ class FsiSolve : public ::testing::Test {
               {"E_star", 2.1e10}}}};
   }
 
+  // The Navier–Stokes fluid through the executable: a coarse box, 2 cycles of 20 steps, about 4 s.
+  static nlohmann::json ns2d_point() {
+    nlohmann::json p = point();
+    p["fluid"] = {{"model", "ns2d"},
+                  {"cells_per_chord", 16},
+                  {"domain", {{"x", {-1, 3}}, {"y", {-1.5, 1.5}}}},
+                  {"panels", 20},
+                  {"cfl", 0.2},
+                  {"convection", "quick"}};
+    p["structure"]["elements"] = 10;
+    p["time"] = {{"cycles", 2}, {"steps_per_cycle", 20}, {"average_last_cycles", 1}};
+    p["parameters"]["Re"] = 500;
+    return p;
+  }
+
   fs::path write_point(const nlohmann::json& p, const std::string& name = "point.json") {
     const fs::path path = dir_ / name;
     std::ofstream(path) << p.dump(1);
@@ -296,6 +311,58 @@ TEST_F(FsiSolve, SigtermWritesACheckpointAndTheResumedRunEqualsAnUninterruptedOn
   EXPECT_EQ(result(out)["objectives"], result(dir_ / "whole")["objectives"]);
   EXPECT_EQ(result(out)["cost"]["fsi_iterations"], result(dir_ / "whole")["cost"]["fsi_iterations"]);
   EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+}
+
+TEST_F(FsiSolve, Ns2dSigtermCheckpointsAndTheResumedRunEqualsAnUninterruptedOne) {
+  const fs::path file = write_point(ns2d_point());
+  const Finished whole = run({file.string(), "--out", (dir_ / "whole").string()});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_EQ(whole.err, "");  // PETSc prints nothing
+  std::istringstream lines(whole.out);
+  for (std::string line; std::getline(lines, line);) EXPECT_NO_THROW(nlohmann::json::parse(line)) << line;
+  const nlohmann::json r = result(dir_ / "whole");
+  EXPECT_EQ(r["solver"]["fluid"], "ns2d");
+  EXPECT_GT(r["objectives"]["thrust"].get<double>(), 0.1);
+  EXPECT_LT(r["objectives"]["thrust"].get<double>(), 20.0);
+  EXPECT_GE(r["objectives"]["n_fsi"].get<double>(), 2.0);
+
+  const fs::path out = dir_ / "stopped";
+  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
+  std::string line;
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(child.read_line(line));
+  child.signal(SIGTERM);
+  const Finished stopped = child.wait();
+  ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
+  EXPECT_NE(stopped.err.find("checkpoint written"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+
+  const Finished resumed = run({file.string(), "--out", out.string()});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("resuming from checkpoint at step"), std::string::npos) << resumed.err;
+  EXPECT_EQ(slurp(out / "history.csv"), slurp(dir_ / "whole" / "history.csv"));
+  EXPECT_EQ(result(out)["objectives"], r["objectives"]);
+  EXPECT_EQ(result(out)["cost"]["fsi_iterations"], r["cost"]["fsi_iterations"]);
+}
+
+TEST_F(FsiSolve, Ns2dSettingsAreCheckedWithTheirPath) {
+  nlohmann::json p = ns2d_point();
+  p["fluid"]["cells_per_chord"] = 2;
+  const Finished f = run({write_point(p).string(), "--check"});
+  EXPECT_EQ(f.exit_code, 2);
+  EXPECT_EQ(f.err, "/fluid/cells_per_chord: expected an integer in [8, 1024]\n");
+  EXPECT_EQ(run({write_point(ns2d_point()).string(), "--check"}).exit_code, 0);
+}
+
+// A fluid step too long for the flow round the plate's edges ends the run as diverged (exit 3), with
+// the reason.
+TEST_F(FsiSolve, Ns2dUnstableStepDivergesWithExitThree) {
+  nlohmann::json p = ns2d_point();
+  p["fluid"]["cfl"] = 0.8;
+  const fs::path out = dir_ / "out";
+  const Finished f = run({write_point(p).string(), "--out", out.string()});
+  EXPECT_EQ(f.exit_code, 3) << f.err;
+  EXPECT_EQ(f.err.rfind("diverged: ns2d: CFL number ", 0), 0u) << f.err;
+  EXPECT_EQ(result(out)["status"], "diverged");
 }
 
 TEST_F(FsiSolve, ConstantRelaxationOnALightPlateDivergesWithExitThree) {

@@ -27,7 +27,6 @@ io::Ns2dConfig box(int cells_per_chord, double x_min, double x_max, double half_
   c.y_max = half_height;
   c.panels = 20;
   c.convection = io::Ns2dConfig::Convection::quick;
-  c.petsc_options = "-ns2d_pc_type hypre";
   return c;
 }
 
@@ -203,8 +202,7 @@ nlohmann::json coupled_point(const std::string& method) {
             {"domain", {{"x", {-1, 3}}, {"y", {-1.5, 1.5}}}},
             {"panels", 20},
             {"cfl", 0.2},
-            {"convection", "quick"},
-            {"petsc_options", "-ns2d_pc_type hypre"}}},
+            {"convection", "quick"}}},
           {"structure", {{"elements", 10}}},
           {"coupling", {{"method", method}, {"tolerance", 1e-7}, {"max_iterations", 60}}},
           {"time", {{"cycles", 1}, {"steps_per_cycle", 20}, {"average_last_cycles", 1}}},
@@ -218,18 +216,9 @@ nlohmann::json coupled_point(const std::string& method) {
             {"E_star", 2.1e10}}}};
 }
 
-Ns2dFluidOptions fluid_options(const io::PointSpec& spec) {
-  Ns2dFluidOptions o;
-  o.config = spec.fluid.ns2d;
-  o.Re = spec.scaling.Re;
-  o.coupling_dt = PlungingAirfoil::time_step(spec);
-  o.velocity_scale = 1 + 2 * spec.scaling.k * spec.scaling.h_a_star;
-  return o;
-}
-
 PlungingAirfoil coupled_case(const nlohmann::json& document, MPI_Comm comm) {
   const io::PointSpec spec = io::parse_point(document);
-  return PlungingAirfoil(spec, std::make_unique<Ns2dFluid>(fluid_options(spec), comm));
+  return PlungingAirfoil(spec, std::make_unique<Ns2dFluid>(ns2d_fluid_options(spec), comm));
 }
 
 // The flexible airfoil (the stiff plate, St 0.25, Re 500) over the first 10 steps: Aitken and IQN-ILS
