@@ -1,0 +1,201 @@
+// The Navier–Stokes fluid in the plunging-airfoil case (issue 6): longer comparisons than the unit tests.
+//   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3]
+//       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
+//       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
+//   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100]
+//       the reference point (Re 9000, ρ* 7.8, h_s* 1.41e-3, St 0.25, h_a/c 0.194) with the flexible plate
+//       over `fraction` of one period: wall time (and its extrapolation to the whole period), coupling
+//       steps, <N_FSI>, fluid steps, Poisson iterations per fluid step, mean C_T over what ran
+#include <mpi.h>
+#include <petscsys.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "cases/ns2d_fluid.hpp"
+#include "cases/panel2d_fluid.hpp"
+#include "cases/plunging_airfoil.hpp"
+
+namespace {
+
+using namespace fsidoe;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kAmplitude = 0.194;
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Garrick's mean C_T at h_a/c = 0.194, by k.
+std::map<double, double> garrick() {
+  std::ifstream in(std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv");
+  std::map<double, double> by_k;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#' || line[0] == 'h') continue;
+    std::stringstream cells(line);
+    std::vector<double> row;
+    for (std::string cell; std::getline(cells, cell, ',');) row.push_back(std::stod(cell));
+    if (row.size() == 6 && row[0] == kAmplitude) by_k[row[1]] = row[5];
+  }
+  return by_k;
+}
+
+// Mean C_T over the last of `cycles` periods of the rigid plate plunging at reduced frequency k.
+double plunge_thrust(cases::FluidModel& fluid, int panels, double k, int steps, int cycles) {
+  const double omega = 2 * k, dt = 2 * kPi / omega / steps;
+  double mean = 0;
+  for (int n = 1; n <= steps * cycles; ++n) {
+    const double t = n * dt;
+    fluid::CamberLine body{Eigen::VectorXd::LinSpaced(panels + 1, 0.0, 1.0),
+                           Eigen::VectorXd::Constant(panels + 1, kAmplitude * std::cos(omega * t)),
+                           Eigen::VectorXd::Zero(panels + 1),
+                           Eigen::VectorXd::Constant(panels + 1, -omega * kAmplitude * std::sin(omega * t))};
+    const double c_t = fluid.solve(body, dt).thrust_coefficient;
+    fluid.advance();
+    if (n > steps * (cycles - 1)) mean += c_t / steps;
+  }
+  return mean;
+}
+
+int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double re, int cycles) {
+  const auto reference = garrick();
+  const int panels = 20, steps = 40;
+  std::printf("rigid plunge, h_a/c %.3f, Re %g, mean C_T over cycle %d of %d, %d steps a cycle\n", kAmplitude,
+              re, cycles, cycles, steps);
+  std::printf("%5s %6s %9s %9s %9s %11s %11s %8s\n", "k", "St", "Garrick", "panel2d", "ns2d", "ns2d/Garr",
+              "ns2d/panel", "wall_s");
+  for (const int n : cells) {
+    std::printf("-- ns2d %d cells per chord, box [-1, 3] x [-1.25, 1.25], QUICK, cfl 0.1\n", n);
+    for (const double k : ks) {
+      cases::Ns2dFluidOptions o;
+      o.config.cells_per_chord = n;
+      o.config.x_min = -1;
+      o.config.x_max = 3;
+      o.config.y_min = -1.25;
+      o.config.y_max = 1.25;
+      o.config.panels = panels;
+      o.config.convection = io::Ns2dConfig::Convection::quick;
+      o.Re = re;
+      o.coupling_dt = kPi / k / steps;
+      o.velocity_scale = 1 + 2 * k * kAmplitude;
+      const auto start = std::chrono::steady_clock::now();
+      cases::Ns2dFluid ns2d(o, PETSC_COMM_WORLD);
+      const double viscous = plunge_thrust(ns2d, panels, k, steps, cycles);
+      const double wall = seconds_since(start);
+      fluid::Panel2dOptions p;
+      p.panels = panels;
+      p.Re = re;
+      cases::Panel2dFluid panel(p, MPI_COMM_SELF);
+      const double inviscid = plunge_thrust(panel, panels, k, steps, cycles);
+      const auto g = reference.find(k);
+      const double theory = g == reference.end() ? NAN : g->second;
+      std::printf("%5.2f %6.3f %9.4f %9.4f %9.4f %11.3f %11.3f %8.1f\n", k, k * kAmplitude / kPi, theory,
+                  inviscid, viscous, viscous / theory, viscous / inviscid, wall);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
+int reference(int cells, double fraction, int steps_per_cycle, const std::string& method) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  const nlohmann::json document = {
+      {"campaign", "bench"},
+      {"point", "reference"},
+      {"case", "plunging_airfoil"},
+      {"fluid",
+       {{"model", "ns2d"},
+        {"cells_per_chord", cells},
+        {"domain", {{"x", {-1, 3}}, {"y", {-1.25, 1.25}}}},
+        {"panels", 40},
+        {"convection", "quick"}}},
+      {"structure", {{"model", "beam"}, {"elements", 20}}},
+      {"coupling", {{"method", method}, {"tolerance", 1e-6}, {"max_iterations", 100}}},
+      {"time", {{"cycles", 1}, {"steps_per_cycle", steps_per_cycle}, {"average_last_cycles", 1}}},
+      {"parameters",
+       {{"Re", 9000},
+        {"rho_star", 7.8},
+        {"h_s_star", 1.41e-3},
+        {"St", 0.25},
+        {"h_a_star", kAmplitude},
+        {"nu", 0.3},
+        {"E_star", 2.1e10}}}};
+  const io::PointSpec spec = io::parse_point(document);
+  const auto start = std::chrono::steady_clock::now();
+  auto owned = std::make_unique<cases::Ns2dFluid>(cases::ns2d_fluid_options(spec), PETSC_COMM_WORLD);
+  const cases::Ns2dFluid& fluid = *owned;
+  cases::PlungingAirfoil airfoil(spec, std::move(owned));
+  const int steps = std::max(1, static_cast<int>(std::lround(fraction * airfoil.steps())));
+  if (rank == 0)
+    std::printf(
+        "reference point, Re 9000, h_s* 1.41e-3, St 0.25, h_a/c 0.194, %s: %d cells per chord "
+        "(%d x %d), %d fluid sub-steps per coupling step, %d of %d coupling steps, %d ranks\n",
+        method.c_str(), cells, io::ns2d_cells(spec.fluid.ns2d, 0), io::ns2d_cells(spec.fluid.ns2d, 1),
+        fluid.substeps(), steps, airfoil.steps(), ranks);
+  double thrust = 0;
+  for (int n = 0; n < steps; ++n) {
+    const io::HistoryRow& row = airfoil.advance();
+    thrust += row.C_T / steps;
+    if (rank == 0 && (n + 1) % std::max(1, steps / 10) == 0) {
+      std::printf("  step %d t %.4f C_T %.4f C_L %.4f tip %.4f n_fsi %d wall %.1f s\n", n + 1, row.t, row.C_T,
+                  row.C_L, row.tip_deflection, row.n_fsi, seconds_since(start));
+      std::fflush(stdout);
+    }
+  }
+  const double wall = seconds_since(start);
+  if (rank == 0) {
+    std::printf("wall %.1f s for %d coupling steps (%.3f of the period); one period extrapolated: %.0f s\n",
+                wall, steps, static_cast<double>(steps) / airfoil.steps(), wall * airfoil.steps() / steps);
+    std::printf(
+        "<N_FSI> %.2f; fluid steps %ld (%.1f per coupling step), %.3f s each; Poisson iterations per "
+        "fluid step %.2f\n",
+        static_cast<double>(airfoil.fsi_iterations()) / steps, fluid.fluid_steps(),
+        static_cast<double>(fluid.fluid_steps()) / steps, wall / fluid.fluid_steps(),
+        static_cast<double>(fluid.poisson_iterations()) / fluid.fluid_steps());
+    std::printf("mean C_T over the steps run %.4f (panel2d, 4 cycles x 200 steps: 4.43)\n", thrust);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ns2d in the plunging-airfoil case: thrust against panel2d and Garrick, and the reference period"};
+  app.require_subcommand(1);
+  std::vector<int> cells = {24, 32, 48};
+  std::vector<double> ks = {1, 2, 3, 4, 5};
+  double re = 500;
+  int cycles = 3;
+  CLI::App* plunge_command = app.add_subcommand("plunge", "rigid plunging plate: C_T against k");
+  plunge_command->add_option("--cells", cells, "cells per chord")->delimiter(',');
+  plunge_command->add_option("--k", ks, "reduced frequencies")->delimiter(',');
+  plunge_command->add_option("--re", re, "Reynolds number");
+  plunge_command->add_option("--cycles", cycles, "periods (the last one averaged)");
+  int reference_cells = 128, steps_per_cycle = 100;
+  double fraction = 1;
+  std::string method = "iqn-ils";
+  CLI::App* reference_command = app.add_subcommand("reference", "one period of the reference point");
+  reference_command->add_option("--cells", reference_cells, "cells per chord");
+  reference_command->add_option("--fraction", fraction, "fraction of the period to run");
+  reference_command->add_option("--steps", steps_per_cycle, "coupling steps per period");
+  reference_command->add_option("--coupling", method, "aitken or iqn-ils");
+  CLI11_PARSE(app, argc, argv);
+
+  MPI_Init(&argc, &argv);
+  int code = 0;
+  {
+    fsidoe::cases::PetscSession petsc;
+    code = plunge_command->parsed() ? plunge(cells, ks, re, cycles)
+                                    : reference(reference_cells, fraction, steps_per_cycle, method);
+  }
+  MPI_Finalize();
+  return code;
+}
