@@ -217,6 +217,33 @@ TEST(Ns2dFreeStream, OneAndTwoRanksAgree) {
   EXPECT_LE(velocity, 1e-10);
 }
 
+// A cylinder spinning counter-clockwise in the stream (surface speed U/2) is pushed towards -y (Magnus):
+// the markers' forces, summed per component through their vectors' stride of 2, give that lift.
+TEST(Ns2dFreeStream, SpinningCylinderFeelsALift) {
+  const StaggeredGrid grid(PETSC_COMM_WORLD, channel(48, 24, 8, 4, 1));
+  FractionalStep solver(grid, 0.05, 0.4 * grid.hx(), ConvectionScheme::quick);
+  double segment = 0;
+  const Markers markers = circle(grid, 0, 0, 1, segment);
+  solver.set_immersed_boundary(markers, segment);
+  PetscInt block = 0, low = 0, high = 0;
+  NS2D_CHECK(VecGetBlockSize(solver.marker_force(), &block));
+  EXPECT_EQ(block, 2);
+  NS2D_CHECK(VecGetOwnershipRange(solver.marker_velocity(), &low, &high));
+  PetscScalar* a = nullptr;
+  NS2D_CHECK(VecGetArray(solver.marker_velocity(), &a));
+  for (PetscInt row = low; row < high; ++row)  // 0.5 (-y, x) / r, r = 1/2
+    a[row - low] = row % 2 == 0 ? -markers[row / 2][1] : markers[row / 2][0];
+  NS2D_CHECK(VecRestoreArray(solver.marker_velocity(), &a));
+  for (int k = 0; k < 30; ++k) solver.step();
+  PetscScalar force[2] = {0, 0};
+  NS2D_CHECK(VecStrideSumAll(solver.marker_force(), force));
+  const double drag = -2 * force[0] * solver.marker_volume(), lift = -2 * force[1] * solver.marker_volume();
+  NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "spinning cylinder, Re 20, t = %.2f: C_D %.3f, C_L %.3f\n",
+                         solver.time(), drag, lift));
+  EXPECT_GT(drag, 1);
+  EXPECT_LT(lift, -0.5);
+}
+
 TEST(Ns2dFreeStream, RefusesAPeriodicStreamwiseDirectionAndABackwardStream) {
   GridSpec s = channel(8, 8, 1, 1, 1);
   s.periodic_x = true;

@@ -47,6 +47,9 @@ OwnedMat create_interpolation(const StaggeredGrid& grid, const Markers& markers)
   OwnedMat E;
   NS2D_CHECK(MatCreate(grid.comm(), E.out()));
   NS2D_CHECK(MatSetSizes(E, PETSC_DECIDE, local_columns, rows, columns));
+  // Block size 2 both ways: a marker's (u, v) stay on one rank, and the marker vectors' strides are the
+  // components (VecStrideSumAll then sums the x and the y forces apart).
+  NS2D_CHECK(MatSetBlockSizes(E, 2, 2));
   NS2D_CHECK(MatSetType(E, MATAIJ));
   NS2D_CHECK(MatSetOptionsPrefix(E, "ns2d_E_"));
   // A marker's 9 faces may all belong to other ranks.
