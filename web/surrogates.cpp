@@ -8,6 +8,7 @@
 
 #include "surrogates/ensemble.hpp"
 #include "surrogates/power_law.hpp"
+#include "web/prediction_request.hpp"
 
 namespace fsidoe::web {
 namespace {
@@ -239,58 +240,19 @@ std::string SurrogateService::predict(store::Store& reader, const std::string& n
                                       const std::string& objective, const std::string& body) {
   const auto k = known(reader, name);
   require_objective(*k, objective);
-  const json document = api::parse_body(body);
-  if (!document.is_object()) throw ApiError(400, "expected an object {\"points\": [...]}", "/");
-  for (const auto& [key, value] : document.items())
-    if (key != "points") throw ApiError(400, "unknown member (expected \"points\")", "/" + key);
-  const auto points = document.find("points");
-  if (points == document.end()) throw ApiError(400, "missing \"points\"", "/points");
-  if (!points->is_array() || points->empty() || points->size() > kMaxPredictPoints)
-    throw ApiError(400, "expected an array of 1 to " + std::to_string(kMaxPredictPoints) + " points",
-                   "/points");
-  const auto& variables = k->campaign.variables;
-  std::string expected;
-  for (const auto& v : variables) expected += (expected.empty() ? "" : ", ") + v.name;
-  Eigen::MatrixXd X(static_cast<Eigen::Index>(points->size()), static_cast<Eigen::Index>(variables.size()));
-  json extrapolation = json::array();
-  for (std::size_t i = 0; i < points->size(); ++i) {
-    const auto& p = (*points)[i];
-    // Built on error only: one string per point is a measurable part of a 100 000-point batch.
-    const auto at = [i](const std::string& member) { return "/points/" + std::to_string(i) + member; };
-    if (!p.is_object()) throw ApiError(400, "expected an object with " + expected, at(""));
-    for (const auto& [key, value] : p.items()) {
-      const bool known_variable =
-          std::any_of(variables.begin(), variables.end(), [&](const auto& v) { return v.name == key; });
-      if (!known_variable) throw ApiError(400, "unknown variable (expected " + expected + ")", at("/" + key));
-    }
-    json outside = json::array();
-    for (std::size_t j = 0; j < variables.size(); ++j) {
-      const auto& v = variables[j];
-      const auto value = p.find(v.name);
-      if (value == p.end()) throw ApiError(400, "missing variable", at("/" + v.name));
-      if (!value->is_number()) throw ApiError(400, "expected a number", at("/" + v.name));
-      const double x = value->get<double>();
-      if (!std::isfinite(x)) throw ApiError(400, "expected a finite number", at("/" + v.name));
-      if (v.scale == campaign::Scale::log && !(x > 0))
-        throw ApiError(400, "must be > 0 (the variable is log-scaled)", at("/" + v.name));
-      if (x < v.min || x > v.max) outside.push_back(v.name);
-      X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v.to_scaled(x);
-    }
-    if (!outside.empty()) extrapolation.push_back({{"point", i}, {"variables", outside}});
-  }
+  auto request = read_prediction_request(body, k->campaign.variables, kMaxPredictPoints);
   const auto m = model(reader, *k, objective);
-  const auto prediction = m->ensemble.predict(X);
+  const auto prediction = m->ensemble.predict(request.X);
   // The answer is written as text: up to 100 000 points times (2 + members) numbers through a json tree
   // (allocation, grisu2, destruction) took longer than the prediction itself.
-  std::string out = json{
-      {"campaign", k->row.name},
-      {"objective", objective},
-      {"version", m->version},
-      {"points", points->size()},
-      {"extrapolation",
-       extrapolation}}.dump();
+  std::string out = json{{"campaign", k->row.name},
+                         {"objective", objective},
+                         {"version", m->version},
+                         {"points", request.X.rows()},
+                         {"extrapolation", std::move(request.extrapolation)}}
+                        .dump();
   out.pop_back();  // the closing brace: the arrays follow
-  out.reserve(out.size() + (2 + m->ensemble.size()) * points->size() * 24);
+  out.reserve(out.size() + (2 + m->ensemble.size()) * static_cast<std::size_t>(request.X.rows()) * 24);
   out += ",\"mean\":";
   append_numbers(out, prediction.mean);
   out += ",\"uncertainty\":";

@@ -766,11 +766,28 @@ TEST_F(SurrogateTest, BadPredictionRequestsAre400NamingTheField) {
       {R"({"points": [{"St": null, "h_s_star": 1e-3}]})", "/points/0/St"},
       {R"({"points": [{"St": 0.2, "h_s_star": -1e-3}]})", "/points/0/h_s_star"},
       {R"({"points": [{"St": 1e999, "h_s_star": 1e-3}]})", "/"},
+      // What is named first, as a reader of the whole document would: unknown members (alphabetically),
+      // then "points", then the first bad point, and in a point an unknown variable before bad values.
+      {R"({"points": [{"St": 0.2, "h_s_star": 1e-3}], "x": 1, "a": 2})", "/a"},
+      {R"({"points": [1], "x": 1})", "/x"},
+      {R"({"points": [{"St": 0.2, "h_s_star": 1e-3}, 5, {"St": "x"}]})", "/points/1"},
+      {R"({"points": [[0.2, 1e-3]]})", "/points/0"},
+      {R"({"points": [{"St": {"value": 0.2}, "h_s_star": 1e-3}]})", "/points/0/St"},
+      {R"({"points": [{"Re": 1, "St": "x", "h_s_star": 1e-3}]})", "/points/0/Re"},
+      {R"({"points": [{"St": 0.2, "h_s_star": 1e-3}]} trailing)", "/"},
   };
   for (const auto& [body, path] : cases) {
     const auto refused = post(kPredict, body, {}, 400);
     EXPECT_EQ(refused["path"], path) << body << " -> " << refused.dump();
   }
+  // Integers are numbers; a repeated member counts once, the last time (as in a JSON object).
+  const auto accepted =
+      post(kPredict,
+           R"({"points": 1, "points": [{"St": 0, "h_s_star": 1, "St": 0.4}, {"St": 0, "h_s_star": 1e-3}]})",
+           {}, 200);
+  EXPECT_EQ(accepted["points"], 2);
+  EXPECT_EQ(accepted["extrapolation"],
+            json::parse(R"([{"point": 0, "variables": ["h_s_star"]}, {"point": 1, "variables": ["St"]}])"));
   EXPECT_EQ(post("/api/campaigns/plunging-airfoil/surrogates/lift/predict", "{}", {}, 404)["path"],
             "/api/campaigns/plunging-airfoil/surrogates/lift");
   EXPECT_EQ(post("/api/campaigns/nope/surrogates/thrust/predict", "{}", {}, 404)["path"],
