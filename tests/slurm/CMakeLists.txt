@@ -26,7 +26,9 @@ target_link_libraries(slurm_test PRIVATE GTest::gtest nlohmann_json::nlohmann_js
 target_compile_definitions(slurm_test PRIVATE FSIDOE_BIN="$<TARGET_FILE:fsidoe>"
                                               FAULT_SOLVER="$<TARGET_FILE:fsidoe-fault-solver>"
                                               FSI_SOLVE="$<TARGET_FILE:fsi-solve>"
-                                              FSIDOE_SLURM_CONF="${cluster_dir}/slurm.conf")
+                                              FSIDOE_SLURM_CONF="${cluster_dir}/slurm.conf"
+                                              CLUSTER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/cluster.sh"
+                                              CLUSTER_DIR="${cluster_dir}")
 add_dependencies(slurm_test fsidoe fsidoe-fault-solver fsi-solve)
 gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 120)

@@ -3,11 +3,14 @@
 #   cluster.sh start DIR   starts munged, slurmctld and `slurmd -N localhost` with a generated slurm.conf
 #                          (DIR/slurm.conf: export SLURM_CONF=DIR/slurm.conf) and waits for the node to be idle
 #   cluster.sh stop DIR    stops the daemons this script started in DIR, by the pids it recorded
+#   cluster.sh stop-controller DIR | start-controller DIR
+#                          stops slurmctld alone (jobs go on under slurmd) and starts it again from its saved
+#                          state: for tests of an unresponsive controller
 # A DIR left by an earlier run is stopped and wiped first. On any failure of `start` the daemons are stopped.
 set -euo pipefail
 
 usage() {
-  echo "usage: $0 start|stop DIR" >&2
+  echo "usage: $0 start|stop|stop-controller|start-controller DIR" >&2
   exit 2
 }
 [[ $# -eq 2 ]] || usage
@@ -156,5 +159,11 @@ EOF
 case $action in
   start) start ;;
   stop) stop_all ;;
+  stop-controller) stop_daemon slurmctld ;;
+  start-controller)
+    export SLURM_CONF=$dir/slurm.conf
+    start_daemon slurmctld slurmctld -D -i
+    wait_for slurmctld 20 controller_up
+    ;;
   *) usage ;;
 esac

@@ -194,6 +194,44 @@ TEST_F(Slurm, AJobCancelledFromOutsideIsDetectedAndRetried) {
   EXPECT_EQ(job_state(job_id("p0001", 1)), "CANCELLED");
 }
 
+TEST_F(Slurm, ARequeuedJobIsFollowedToItsEndNotSubmittedAgain) {
+  write_plan({{"p0001", {{{"do", "succeed"}, {"wait_for", "release"}}, {{"do", "succeed"}}}}});
+  auto runner = start_run();
+  ASSERT_TRUE(eventually([&] { return launch_count("p0001") == 1; }, 30)) << runner->err();
+  const auto id = job_id("p0001");
+  // As a preemption with PreemptMode=REQUEUE does: the job is killed and queued again under its id.
+  ASSERT_EQ(std::system(("scontrol requeue " + id).c_str()), 0);
+  ASSERT_TRUE(eventually([&] { return job_state(id) == "PENDING"; }, 30));
+  // A requeued job waits (BeginTime) before it may start again; here it may at once.
+  ASSERT_EQ(std::system(("scontrol update JobId=" + id + " StartTime=now").c_str()), 0);
+  ASSERT_EQ(runner->wait(90), 0) << runner->err();
+  expect_attempts("p0001", {{"done", "0", ""}});
+  EXPECT_EQ(launch_count("p0001"), 2) << "the batch script ran again";
+  EXPECT_EQ(submissions(), kPoints);
+}
+
+TEST_F(Slurm, AControllerThatStopsAnsweringDelaysButFailsNothing) {
+  write_campaign(slurm_campaign({{"executor", {{"slots", 12}}}}));
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run();
+  ASSERT_TRUE(eventually(
+      [&] { return submissions() == kPoints && fs::exists(point_dir(label(kPoints)) / "attempt-1.jobid"); },
+      30))
+      << runner->err();
+  ASSERT_TRUE(eventually([&] { return launch_count("p0001") == 1; }, 30));
+  ASSERT_EQ(std::system("'" CLUSTER_SCRIPT "' stop-controller '" CLUSTER_DIR "'"), 0);
+  release();  // the running solvers finish while nobody answers squeue
+  ASSERT_TRUE(eventually(
+      [&] { return runner->err().find("Unable to contact slurm controller") != std::string::npos; }, 30));
+  ASSERT_EQ(std::system("'" CLUSTER_SCRIPT "' start-controller '" CLUSTER_DIR "'"), 0);
+  ASSERT_EQ(runner->wait(90), 0) << runner->err();
+  expect_complete_with_single_launches();
+  EXPECT_EQ(submissions(), kPoints);
+  EXPECT_NE(runner->err().find("warning: squeue: slurm_load_jobs error: Unable to contact slurm controller"),
+            std::string::npos)
+      << runner->err();
+}
+
 TEST_F(Slurm, AJobPastItsTimeoutIsStoppedAndClassifiedAsATimeout) {
   // p0001 checkpoints on SIGTERM (scancel --signal=TERM reaches the solver under srun: exit 4);
   // p0002 ignores it and is killed (scancel) after kill_grace_s.

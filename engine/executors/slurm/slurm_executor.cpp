@@ -249,13 +249,20 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   std::optional<ExitStatus> ending = ExitStatus{};  // not in the queue: the controller forgot it
   if (const auto it = queue_.find(id); it != queue_.end()) {
     ending = job_ending(it->second.state);
-    if (!ending) return std::nullopt;
+    if (!ending) {
+      ended_seen_at_.erase(id);
+      return std::nullopt;
+    }
   }
   // The script may have recorded the exit between the first look and squeue.
-  if (auto late = read_exit_file(job.files.exit()))
-    ending = late;
-  else
-    gone = true;
+  if (auto late = read_exit_file(job.files.exit())) {
+    forget(id);
+    return late;
+  }
+  // A job being requeued passes through an ended state (FAILED) on its way back to PENDING: an ending
+  // without an exit record counts once a later look still shows it.
+  if (ended_seen_at_.emplace(id, queue_taken_at_).first->second == queue_taken_at_) return std::nullopt;
+  gone = true;
   forget(id);
   return ending;
 }
@@ -294,6 +301,7 @@ void SlurmExecutor::kill(const Job& job) {
 void SlurmExecutor::forget(const std::string& id) {
   submitted_at_.erase(id);
   cancels_.erase(id);
+  ended_seen_at_.erase(id);
 }
 
 void SlurmExecutor::retry_cancels() {

@@ -77,8 +77,9 @@ class SlurmExecutor : public Executor {
   mutable double queue_taken_at_ = -1;               // when queue_ was read; < 0: never
   mutable double next_refresh_ = 0, backoff_s_ = 0;
   mutable bool last_look_ok_ = false;
-  std::map<std::string, double> submitted_at_;  // job id -> when sbatch returned it, for live jobs
-  std::map<std::string, double> cancels_;       // job id -> when to retry a scancel that failed
+  std::map<std::string, double> submitted_at_;   // job id -> when sbatch returned it, for live jobs
+  std::map<std::string, double> cancels_;        // job id -> when to retry a scancel that failed
+  std::map<std::string, double> ended_seen_at_;  // job id -> the first look that showed it ended, unrecorded
 };
 
 }  // namespace fsidoe::executors

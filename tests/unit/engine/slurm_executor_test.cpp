@@ -208,6 +208,7 @@ TEST_F(FakeSlurm, ASilentControllerDelaysSubmissionAndTrackingButEndsNothing) {
   queue("RUNNING");
   EXPECT_FALSE(executor.poll(job, gone));
   queue("TIMEOUT");
+  EXPECT_FALSE(executor.poll(job, gone)) << "an ending without an exit record counts at the second look";
   const auto status = executor.poll(job, gone);
   ASSERT_TRUE(status);
   EXPECT_TRUE(gone);
@@ -228,12 +229,30 @@ TEST_F(FakeSlurm, AnExitRecordWinsOverTheQueueAndAForgottenJobIsGone) {
 
   fs::remove(job.files.exit());
   write_text(dir_ / "queue", "");
+  EXPECT_FALSE(executor.poll(job, gone));
   status = executor.poll(job, gone);
   ASSERT_TRUE(status);
   EXPECT_TRUE(gone);
   EXPECT_EQ(status->cause, "");
   EXPECT_EQ(scheduler::classify(*status, gone, false, false).message,
             "the solver vanished without recording an exit status");
+}
+
+TEST_F(FakeSlurm, ARequeuedJobPassingThroughFailedIsNotEnded) {
+  SlurmExecutor executor(settings_);
+  const auto job = executor.launch(spec_in(dir_ / "point"));
+  bool gone = false;
+  for (const char* state : {"RUNNING", "FAILED", "PENDING", "RUNNING", "COMPLETING"}) {
+    queue(state);
+    EXPECT_FALSE(executor.poll(job, gone)) << state;
+  }
+  queue("OUT_OF_MEMORY");
+  EXPECT_FALSE(executor.poll(job, gone));
+  const auto status = executor.poll(job, gone);
+  ASSERT_TRUE(status);
+  EXPECT_TRUE(gone);
+  EXPECT_EQ(scheduler::classify(*status, gone, false, false).message,
+            "the job ran out of memory (OUT_OF_MEMORY)");
 }
 
 TEST_F(FakeSlurm, AdoptionFindsAJobByNameAndCommentWhenItsIdFileIsMissing) {
