@@ -77,9 +77,10 @@ std::int64_t spawn_detached(std::vector<std::string> arguments, const fs::path& 
     // Nothing else of the server's may leak into the runner: not its listening socket (the port would
     // stay taken), not a campaign lock of the `fsidoe run` it lives in.
     ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
-    // The server's threads block SIGCHLD (the local executor) and, under `fsidoe serve`, SIGINT/SIGTERM.
+    // A runner as if started from a shell: the server's threads block SIGCHLD (the local executor) and,
+    // under `fsidoe serve`, SIGINT and SIGTERM; whoever started the server may have ignored some.
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
-    ::signal(SIGPIPE, SIG_DFL);
+    for (int s = 1; s < NSIG; ++s) ::signal(s, SIG_DFL);  // SIGKILL, SIGSTOP: refused, harmlessly
     ::execve(argv[0], argv.data(), environ);
     const int error = errno;
     (void)!::write(write_end.fd, &error, sizeof error);
