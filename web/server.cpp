@@ -305,6 +305,10 @@ void Server::Impl::routes() {
     if (response.has_header("Content-Type")) return;  // a handler's own reply
     std::string message = "HTTP status " + std::to_string(response.status);
     if (response.status == 400) message = "malformed request";
+    // httplib takes a POST's body by its length only (`curl -X POST` without -d sends none).
+    if (response.status == 400 && request.method == "POST" && !request.has_header("Content-Length") &&
+        !request.has_header("Transfer-Encoding"))
+      message = "malformed request: a POST needs a Content-Length (0 for no body; curl: -d '')";
     if (response.status == 404) message = "no such endpoint: " + request.method + " " + request.path;
     if (response.status == 413) message = "request body too large";
     if (response.status == 414) message = "request URI too long";
@@ -331,6 +335,8 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->http.set_tcp_nodelay(true);
   impl_->http.set_keep_alive_max_count(100000);
   impl_->http.set_payload_max_length(impl_->options.max_body_bytes);
+  const auto read_us = static_cast<long>(impl_->options.read_timeout_s * 1e6);
+  impl_->http.set_read_timeout(read_us / 1000000, read_us % 1000000);
   // httplib's default adds SO_REUSEPORT, which lets a second server silently share the port (and split the
   // requests between two stores); SO_REUSEADDR alone still allows a quick restart.
   impl_->http.set_socket_options([](socket_t sock) {

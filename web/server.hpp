@@ -23,6 +23,9 @@ struct ServerOptions {
   // each open stream holds a pool thread, so none may hold one for ever.
   double event_stream_s = 30;
   std::size_t max_body_bytes = 32u << 20;  // larger request bodies are refused with 413
+  // How long a request may take to arrive; a client that sends less than it announced (or a POST without
+  // Content-Length, read up to the end) holds a pool thread this long.
+  double read_timeout_s = 5;
   // Writing endpoints need "Authorization: Bearer TOKEN"; empty: the token file beside the store,
   // created on first start (web/token.hpp).
   std::string token{};

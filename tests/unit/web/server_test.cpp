@@ -43,6 +43,7 @@ class ServerTest : public ::testing::Test {
     options.threads = 4;
     options.event_stream_s = 0.5;
     options.max_body_bytes = 4096;
+    options.read_timeout_s = 0.3;
     start();
   }
   void TearDown() override {
@@ -258,6 +259,28 @@ TEST_F(ServerTest, MalformedRequestsAre400AndTheServerGoesOn) {
     }
   }
   get("/api/campaigns", 200);
+}
+
+TEST_F(ServerTest, APostWithoutContentLengthIsToldWhatItLacks) {
+  // A raw request without Content-Length, as `curl -X POST` without -d sends it: httplib reads a body up
+  // to the end of the connection, until its read timeout, then refuses it.
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(server->port()));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string request = "POST /api/campaigns/plunging-airfoil/cancel HTTP/1.1\r\nHost: x\r\n\r\n";
+  ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
+  std::string answer;
+  char buffer[4096];
+  for (ssize_t n; answer.find('}') == std::string::npos && (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;)
+    answer.append(buffer, static_cast<size_t>(n));
+  ::close(fd);
+  EXPECT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u) << answer;
+  EXPECT_NE(answer.find("a POST needs a Content-Length (0 for no body; curl: -d '')"), std::string::npos)
+      << answer;
 }
 
 TEST_F(ServerTest, RandomPathsNeverCrashOrEscapeJson) {
