@@ -9,7 +9,6 @@
 #include <iostream>
 #include <set>
 #include <sstream>
-#include <thread>
 
 #include "executors/slurm/command.hpp"
 
@@ -213,6 +212,7 @@ Job SlurmExecutor::launch(const LaunchSpec& spec) {
     throw std::runtime_error("sbatch printed no job id: " + trim(r.out));
   write_atomically(f.job_id(), id + "\n");
   submitted_at_[id] = now_s();
+  exit_watch_.watch(f.directory);
   return Job{f, 0, id};
 }
 
@@ -225,6 +225,7 @@ bool SlurmExecutor::was_started(const AttemptFiles& files) const {
 }
 
 std::optional<Job> SlurmExecutor::adopt(const AttemptFiles& files) {
+  exit_watch_.watch(files.directory);
   const auto id = find_job(files);
   // Found by name: the id file the killed fsidoe did not get to write.
   if (id && !std::filesystem::exists(files.job_id())) write_atomically(files.job_id(), *id + "\n");
@@ -240,7 +241,7 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   retry_cancels();
   const auto id = job_id(job);
   if (auto status = read_exit_file(job.files.exit())) {
-    forget(id);
+    forget(job, id);
     return status;
   }
   if (!refresh()) return std::nullopt;
@@ -256,14 +257,14 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   }
   // The script may have recorded the exit between the first look and squeue.
   if (auto late = read_exit_file(job.files.exit())) {
-    forget(id);
+    forget(job, id);
     return late;
   }
   // A job being requeued passes through an ended state (FAILED) on its way back to PENDING: an ending
   // without an exit record counts once a later look still shows it.
   if (ended_seen_at_.emplace(id, queue_taken_at_).first->second == queue_taken_at_) return std::nullopt;
   gone = true;
-  forget(id);
+  forget(job, id);
   return ending;
 }
 
@@ -298,7 +299,8 @@ void SlurmExecutor::kill(const Job& job) {
   }
 }
 
-void SlurmExecutor::forget(const std::string& id) {
+void SlurmExecutor::forget(const Job& job, const std::string& id) {
+  exit_watch_.unwatch(job.files.directory);
   submitted_at_.erase(id);
   cancels_.erase(id);
   ended_seen_at_.erase(id);
@@ -321,8 +323,6 @@ void SlurmExecutor::retry_cancels() {
   }
 }
 
-void SlurmExecutor::wait_for_activity(double max_seconds) {
-  std::this_thread::sleep_for(std::chrono::duration<double>(max_seconds));
-}
+void SlurmExecutor::wait_for_activity(double max_seconds) { exit_watch_.wait(max_seconds); }
 
 }  // namespace fsidoe::executors

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "executors/executor.hpp"
+#include "executors/slurm/exit_watch.hpp"
 
 namespace fsidoe::executors {
 
@@ -70,15 +71,16 @@ class SlurmExecutor : public Executor {
   std::optional<std::string> find_job(const AttemptFiles& files) const;
   std::string job_id(const Job& job) const;
   void retry_cancels();
-  void forget(const std::string& id);  // an ended job
+  void forget(const Job& job, const std::string& id);  // an ended job
 
   SlurmSettings settings_;
   mutable std::map<std::string, QueueEntry> queue_;  // our jobs in the queue, by id
   mutable double queue_taken_at_ = -1;               // when queue_ was read; < 0: never
   mutable double next_refresh_ = 0, backoff_s_ = 0;
   mutable bool last_look_ok_ = false;
-  std::map<std::string, double> submitted_at_;   // job id -> when sbatch returned it, for live jobs
-  std::map<std::string, double> cancels_;        // job id -> when to retry a scancel that failed
+  std::map<std::string, double> submitted_at_;  // job id -> when sbatch returned it, for live jobs
+  std::map<std::string, double> cancels_;       // job id -> when to retry a scancel that failed
+  ExitWatch exit_watch_;
   std::map<std::string, double> ended_seen_at_;  // job id -> the first look that showed it ended, unrecorded
 };
 
