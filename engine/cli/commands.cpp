@@ -356,8 +356,11 @@ int status(const std::string& db, const std::string& name, bool as_json) {
       if (!name.empty() && c.name != name) continue;
       const auto n = store->counts(c.id);
       json running = json::array();
-      for (const auto& [point, attempt] : store->running_attempts(c.id))
-        running.push_back({{"id", point.label}, {"attempt", attempt.number}, {"progress", attempt.progress}});
+      for (const auto& [point, attempt] : store->running_attempts(c.id)) {
+        json entry = {{"id", point.label}, {"attempt", attempt.number}, {"progress", attempt.progress}};
+        if (attempt.job_id) entry["job_id"] = *attempt.job_id;  // a Slurm job
+        running.push_back(entry);
+      }
       out.push_back({{"campaign", c.name},
                      {"state", c.state},
                      {"total", n.total()},
@@ -384,6 +387,7 @@ int status(const std::string& db, const std::string& name, bool as_json) {
                 << c["cancelled"] << " cancelled\n";
       for (const auto& r : c["running_points"]) {
         std::cout << "  " << r["id"].get<std::string>() << " attempt " << r["attempt"];
+        if (r.contains("job_id")) std::cout << " (job " << r["job_id"].get<std::string>() << ")";
         if (r["progress"].contains("step"))
           std::cout << ": step " << r["progress"]["step"] << "/" << r["progress"].value("steps", 0);
         std::cout << "\n";

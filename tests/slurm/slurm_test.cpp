@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -232,6 +233,25 @@ TEST_F(Slurm, AControllerThatStopsAnsweringDelaysButFailsNothing) {
       << runner->err();
 }
 
+TEST_F(Slurm, MaxQueuedBoundsTheJobsWaitingInTheQueue) {
+  // 12 slots on a node that runs 4 jobs at once: without max_queued 8 jobs would wait in the queue.
+  write_campaign(slurm_campaign({{"executor", {{"slots", 12}, {"max_queued", 2}}}}));
+  write_plan({{"default", {{"do", "succeed"}, {"sleep_s", 0.5}}}});
+  auto runner = start_run();
+  int most_pending = 0;
+  while (!runner->wait(0.1)) {
+    int pending = 0;
+    if (FILE* p = ::popen("squeue --noheader --states=PENDING --format=%i 2>/dev/null", "r")) {
+      for (char line[64]; std::fgets(line, sizeof line, p);) ++pending;
+      ::pclose(p);
+    }
+    most_pending = std::max(most_pending, pending);
+  }
+  EXPECT_EQ(runner->wait(0), 0) << runner->err();
+  expect_complete_with_single_launches();
+  EXPECT_EQ(most_pending, 2);
+}
+
 TEST_F(Slurm, AJobPastItsTimeoutIsStoppedAndClassifiedAsATimeout) {
   // p0001 checkpoints on SIGTERM (scancel --signal=TERM reaches the solver under srun: exit 4);
   // p0002 ignores it and is killed (scancel) after kill_grace_s.
@@ -259,6 +279,12 @@ TEST_F(Slurm, CancelWithoutARunnerScancelsTheCampaignsJobs) {
       << runner->err();
   ASSERT_TRUE(eventually(
       [&] { return submissions() == 4 && fs::exists(point_dir("p0004") / "attempt-1.jobid"); }, 30));
+  // `fsidoe status` names each running point's job.
+  const auto status = fsidoe({"status", "--db", db_.string(), "--json"});
+  ASSERT_EQ(status.code, 0) << status.err;
+  const auto running = json::parse(status.out).at("campaigns").at(0).at("running_points");
+  ASSERT_EQ(running.size(), 4u);
+  for (const auto& r : running) EXPECT_EQ(r.at("job_id"), job_id(r.at("id"))) << r;
   runner->kill9();
   const auto o = fsidoe({"cancel", "t", "--db", db_.string()});
   ASSERT_EQ(o.code, 0) << o.err;
