@@ -17,6 +17,8 @@ namespace {
 
 const char* const kCommentPrefix = "fsidoe:";
 const char* const kNameLine = "# job name: ";
+// How long the queue is searched for a job whose sbatch did not answer (its controller was that slow).
+constexpr double kUnansweredLook_s = 300;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -161,7 +163,19 @@ bool SlurmExecutor::refresh() const {
   last_look_ok_ = true;
   backoff_s_ = 0;
   next_refresh_ = now + settings_.poll_interval_s;
+  cancel_unanswered();
   return true;
+}
+
+void SlurmExecutor::cancel_unanswered() const {
+  for (auto it = unanswered_.begin(); it != unanswered_.end();) {
+    const auto& [comment, entry] = *it;
+    std::string found;
+    for (const auto& [id, job] : queue_)
+      if (job.comment == comment && job.name == entry.first) found = id;
+    if (!found.empty()) run_command({"scancel", found}, settings_.command_timeout_s);
+    it = !found.empty() || queue_taken_at_ > entry.second ? unanswered_.erase(it) : std::next(it);
+  }
 }
 
 std::optional<std::string> SlurmExecutor::find_job(const AttemptFiles& files) const {
@@ -204,6 +218,8 @@ Job SlurmExecutor::launch(const LaunchSpec& spec) {
   write_atomically(f.script(), job_script(spec));
   const auto r = run_command(sbatch_arguments(spec, settings_), settings_.command_timeout_s);
   if (!r.ok()) {
+    // sbatch gave up on the controller, which may have queued the job all the same.
+    if (r.timed_out) unanswered_[job_comment(f)] = {spec.job_name, now_s() + kUnansweredLook_s};
     if (transient_failure(r)) throw Unavailable("sbatch failed: " + r.problem());
     throw std::runtime_error("sbatch failed: " + r.problem());
   }
@@ -225,15 +241,15 @@ bool SlurmExecutor::was_started(const AttemptFiles& files) const {
 }
 
 std::optional<Job> SlurmExecutor::adopt(const AttemptFiles& files) {
-  exit_watch_.watch(files.directory);
   const auto id = find_job(files);
   // Found by name: the id file the killed fsidoe did not get to write.
   if (id && !std::filesystem::exists(files.job_id())) write_atomically(files.job_id(), *id + "\n");
-  if (std::filesystem::exists(files.exit())) return Job{files, 0, id.value_or("")};
-  if (!id) return std::nullopt;
   // Known to the controller (alive, or ended in a state poll() reports), or not known because it is silent.
-  if (!refresh() || queue_.count(*id)) return Job{files, 0, *id};
-  return std::nullopt;
+  const bool exited = std::filesystem::exists(files.exit());
+  if (!exited && (!id || (refresh() && !queue_.count(*id)))) return std::nullopt;
+  if (id) submitted_at_.emplace(*id, 0);
+  exit_watch_.watch(files.directory);
+  return Job{files, 0, id.value_or("")};
 }
 
 std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {

@@ -69,6 +69,7 @@ class SlurmExecutor : public Executor {
   // silent controller). Returns whether the snapshot in queue_ is usable.
   bool refresh() const;
   std::optional<std::string> find_job(const AttemptFiles& files) const;
+  void cancel_unanswered() const;
   std::string job_id(const Job& job) const;
   void retry_cancels();
   void forget(const Job& job, const std::string& id);  // an ended job
@@ -78,8 +79,11 @@ class SlurmExecutor : public Executor {
   mutable double queue_taken_at_ = -1;               // when queue_ was read; < 0: never
   mutable double next_refresh_ = 0, backoff_s_ = 0;
   mutable bool last_look_ok_ = false;
-  std::map<std::string, double> submitted_at_;  // job id -> when sbatch returned it, for live jobs
-  std::map<std::string, double> cancels_;       // job id -> when to retry a scancel that failed
+  std::map<std::string, double> submitted_at_;  // our live jobs: id -> when sbatch returned it (0: adopted)
+  // Submissions that failed on our side (no answer in time) but may have reached the controller: comment ->
+  // {job name, until when to look}. Such a job belongs to an attempt already given up: it is cancelled.
+  mutable std::map<std::string, std::pair<std::string, double>> unanswered_;
+  std::map<std::string, double> cancels_;  // job id -> when to retry a scancel that failed
   ExitWatch exit_watch_;
   std::map<std::string, double> ended_seen_at_;  // job id -> the first look that showed it ended, unrecorded
 };

@@ -255,6 +255,26 @@ TEST_F(FakeSlurm, ARequeuedJobPassingThroughFailedIsNotEnded) {
             "the job ran out of memory (OUT_OF_MEMORY)");
 }
 
+TEST_F(FakeSlurm, AJobWhoseSubmissionGotNoAnswerIsCancelledWhenItShowsUp) {
+  script("sbatch", "[ -e '" + dir_.string() + "/slow' ] && sleep 5\ncat '" + dir_.string() + "/submit'\n");
+  settings_.command_timeout_s = 0.3;
+  SlurmExecutor executor(settings_);
+  write_text(dir_ / "slow", "");
+  EXPECT_THROW(executor.launch(spec_in(dir_ / "point")), Unavailable);
+  // The controller had queued it all the same (as job 88); the point's next attempt is job 77.
+  fs::remove(dir_ / "slow");
+  auto again = spec_in(dir_ / "point");
+  again.files.attempt = 2;
+  const auto job = executor.launch(again);
+  write_text(dir_ / "queue", "88|PENDING|camp-0123abcd|" + job_comment({dir_ / "point", 1}) +
+                                 "\n77|PENDING|camp-0123abcd|" + job_comment(again.files) + "\n");
+  bool gone = false;
+  EXPECT_FALSE(executor.poll(job, gone));
+  const auto calls = read_text(dir_ / "calls");
+  EXPECT_NE(calls.find("scancel 88\n"), std::string::npos) << calls;
+  EXPECT_EQ(calls.find("scancel 77"), std::string::npos) << calls;
+}
+
 TEST_F(FakeSlurm, AdoptionFindsAJobByNameAndCommentWhenItsIdFileIsMissing) {
   {
     SlurmExecutor before_the_kill(settings_);
