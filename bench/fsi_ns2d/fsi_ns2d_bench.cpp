@@ -2,7 +2,7 @@
 //   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3]
 //       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
 //       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
-//   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100]
+//   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100] [--reuse 8]
 //       the reference point (Re 9000, ρ* 7.8, h_s* 1.41e-3, St 0.25, h_a/c 0.194) with the flexible plate
 //       over `fraction` of one period: wall time (and its extrapolation to the whole period), coupling
 //       steps, <N_FSI>, fluid steps, Poisson iterations per fluid step, mean C_T over what ran
@@ -102,7 +102,7 @@ int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double 
   return 0;
 }
 
-int reference(int cells, double fraction, int steps_per_cycle, const std::string& method) {
+int reference(int cells, double fraction, int steps_per_cycle, const std::string& method, int reuse) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
@@ -117,7 +117,7 @@ int reference(int cells, double fraction, int steps_per_cycle, const std::string
         {"panels", 40},
         {"convection", "quick"}}},
       {"structure", {{"model", "beam"}, {"elements", 20}}},
-      {"coupling", {{"method", method}, {"tolerance", 1e-6}, {"max_iterations", 100}}},
+      {"coupling", {{"method", method}, {"tolerance", 1e-6}, {"max_iterations", 100}, {"reuse", reuse}}},
       {"time", {{"cycles", 1}, {"steps_per_cycle", steps_per_cycle}, {"average_last_cycles", 1}}},
       {"parameters",
        {{"Re", 9000},
@@ -137,8 +137,8 @@ int reference(int cells, double fraction, int steps_per_cycle, const std::string
     std::printf(
         "reference point, Re 9000, h_s* 1.41e-3, St 0.25, h_a/c 0.194, %s: %d cells per chord "
         "(%d x %d), %d fluid sub-steps per coupling step, %d of %d coupling steps, %d ranks\n",
-        method.c_str(), cells, io::ns2d_cells(spec.fluid.ns2d, 0), io::ns2d_cells(spec.fluid.ns2d, 1),
-        fluid.substeps(), steps, airfoil.steps(), ranks);
+        method.c_str(), cells, fluid.cells(0), fluid.cells(1), fluid.substeps(), steps, airfoil.steps(),
+        ranks);
   double thrust = 0;
   for (int n = 0; n < steps; ++n) {
     const io::HistoryRow& row = airfoil.advance();
@@ -186,7 +186,9 @@ int main(int argc, char** argv) {
   reference_command->add_option("--cells", reference_cells, "cells per chord");
   reference_command->add_option("--fraction", fraction, "fraction of the period to run");
   reference_command->add_option("--steps", steps_per_cycle, "coupling steps per period");
-  reference_command->add_option("--coupling", method, "aitken or iqn-ils");
+  reference_command->add_option("--coupling", method, "iqn-ils or aitken");
+  int reuse = 8;
+  reference_command->add_option("--reuse", reuse, "IQN-ILS: time steps reused");
   CLI11_PARSE(app, argc, argv);
 
   MPI_Init(&argc, &argv);
@@ -194,7 +196,7 @@ int main(int argc, char** argv) {
   {
     fsidoe::cases::PetscSession petsc;
     code = plunge_command->parsed() ? plunge(cells, ks, re, cycles)
-                                    : reference(reference_cells, fraction, steps_per_cycle, method);
+                                    : reference(reference_cells, fraction, steps_per_cycle, method, reuse);
   }
   MPI_Finalize();
   return code;

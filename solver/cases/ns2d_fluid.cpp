@@ -68,8 +68,14 @@ void read_line(std::istream& in, fluid::CamberLine& line) {
 
 ns2d::GridSpec grid_spec(const io::Ns2dConfig& c) {
   ns2d::GridSpec g;
-  g.nx = io::ns2d_cells(c, 0);
-  g.ny = io::ns2d_cells(c, 1);
+  if (c.stretched) {
+    const double h = 1.0 / c.cells_per_chord;
+    g.stretch_x = {h, c.box_x_min, c.box_x_max, c.stretch_ratio};
+    g.stretch_y = {h, c.box_y_min, c.box_y_max, c.stretch_ratio};
+  } else {
+    g.nx = io::ns2d_cells(c, 0);
+    g.ny = io::ns2d_cells(c, 1);
+  }
   g.lx = c.x_max - c.x_min;
   g.ly = c.y_max - c.y_min;
   g.x0 = c.x_min;
@@ -154,19 +160,23 @@ void Ns2dFluid::set_markers(const fluid::CamberLine& before, const fluid::Camber
                                blend(before.vy, after.vy)};
   double segment = 0;
   places_ = place_markers(body, segment);
-  const io::Ns2dConfig& c = options_.config;
+  const io::Ns2dConfig::Region box = options_.config.uniform_region();
   const double margin = kWallCells * grid_->hx();
   ns2d::Markers markers(markers_);
   Eigen::VectorXd velocities(2 * markers_);
   for (int m = 0; m < markers_; ++m) {
     const auto [i, a] = places_[m];
     const double x = (1 - a) * body.x[i] + a * body.x[i + 1], y = (1 - a) * body.y[i] + a * body.y[i + 1];
-    if (!(x > c.x_min + margin && x < c.x_max - margin && y > c.y_min + margin && y < c.y_max - margin)) {
+    // A coupling iterate far from the answer may swing the plate out of the uniform cells: the fluid
+    // sees it held at their edge (the loads then push it back), and advance() refuses such a step.
+    const double held_x = std::clamp(x, box.x_min + margin, box.x_max - margin);
+    const double held_y = std::clamp(y, box.y_min + margin, box.y_max - margin);
+    if (held_x != x || held_y != y) {
       std::ostringstream s;
-      s << "ns2d: the plate left the fluid box (a marker at x = " << x << ", y = " << y << ")";
-      throw DivergenceError(s.str());
+      s << "ns2d: the plate left the uniform cells (a marker at x = " << x << ", y = " << y << ")";
+      outside_ = s.str();
     }
-    markers[m] = {x, y};
+    markers[m] = {held_x, held_y};
     velocities[2 * m] = (1 - a) * body.vx[i] + a * body.vx[i + 1];
     velocities[2 * m + 1] = (1 - a) * body.vy[i] + a * body.vy[i + 1];
   }
@@ -185,6 +195,7 @@ fluid::Loads Ns2dFluid::solve(const fluid::CamberLine& body, double dt) {
     throw std::logic_error("Ns2dFluid: solve() with another step than coupling_dt");
   if (body.x.size() < 2) throw std::invalid_argument("Ns2dFluid: a camber line needs two nodes or more");
   flow_->rewind(accepted_);
+  outside_.clear();
   // The first step starts impulsively: the body stands where the step ends.
   const fluid::CamberLine& before = accepted_body_.x.size() == body.x.size() ? accepted_body_ : body;
   for (int q = 1; q <= substeps_; ++q) {
@@ -232,6 +243,7 @@ fluid::Loads Ns2dFluid::loads(const fluid::CamberLine& body) const {
 
 void Ns2dFluid::advance() {
   if (trial_body_.x.size() == 0) throw std::logic_error("Ns2dFluid: advance() before solve()");
+  if (!outside_.empty()) throw DivergenceError(outside_);
   // Explicit convection turns unstable from a CFL number of about 0.7 (AB2 with QUICK); past 1 the run
   // stops with the reason rather than later, once the fields have overflowed. On the accepted step only:
   // a coupling iterate far from the answer may drive the flow hard without harm, it is not kept.

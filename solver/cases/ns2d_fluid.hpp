@@ -56,6 +56,8 @@ class Ns2dFluid final : public FluidModel {
   int substeps() const { return substeps_; }
   int markers() const { return markers_; }
   double grid_spacing() const { return grid_->hx(); }
+  // Cells along x (axis 0) or y (axis 1).
+  int cells(int axis) const { return axis == 0 ? grid_->spec().nx : grid_->spec().ny; }
   // Fluid steps taken (sub-iterations repeat them) and their pressure iterations, since construction.
   long fluid_steps() const { return fluid_steps_; }
   long poisson_iterations() const { return flow_->poisson_iterations_total(); }
@@ -78,6 +80,7 @@ class Ns2dFluid final : public FluidModel {
   fluid::CamberLine accepted_body_;       // the body there; empty before the first step
   fluid::CamberLine trial_body_;          // that of the last solve()
   std::vector<MarkerPlace> places_;       // the markers of the last sub-step
+  std::string outside_;  // why the last solve()'s plate was not inside the uniform cells, if it was not
   int substeps_ = 1, markers_ = 0;
   long fluid_steps_ = 0;
 };

@@ -36,8 +36,29 @@ Ns2dConfig parse_ns2d(JsonObjectReader& reader) {
     if (domain.has("y"))
       std::tie(n.y_min, n.y_max) = parse_interval(domain.raw("y"), child_path(domain.path(), "y"));
     domain.reject_unknown_keys();
-    cells_along(n.x_max - n.x_min, n.cells_per_chord, child_path(domain.path(), "x"));
-    cells_along(n.y_max - n.y_min, n.cells_per_chord, child_path(domain.path(), "y"));
+  }
+  if (reader.has("box")) {
+    JsonObjectReader box = reader.object("box", false);
+    const std::string x_path = child_path(box.path(), "x"), y_path = child_path(box.path(), "y");
+    std::tie(n.box_x_min, n.box_x_max) = parse_interval(box.raw("x"), x_path);
+    std::tie(n.box_y_min, n.box_y_max) = parse_interval(box.raw("y"), y_path);
+    box.reject_unknown_keys();
+    if (n.box_x_min < n.x_min || n.box_x_max > n.x_max)
+      throw ConfigError(x_path, "must lie inside the domain");
+    if (n.box_y_min < n.y_min || n.box_y_max > n.y_max)
+      throw ConfigError(y_path, "must lie inside the domain");
+    cells_along(n.box_x_max - n.box_x_min, n.cells_per_chord, x_path);
+    cells_along(n.box_y_max - n.box_y_min, n.cells_per_chord, y_path);
+    n.stretched = true;
+    n.stretch_ratio = reader.number(
+        "stretch_ratio", n.stretch_ratio, [](double v) { return v >= 1 && v <= 1.2; },
+        "a number in [1, 1.2]");
+  } else {
+    if (reader.has("stretch_ratio"))
+      throw ConfigError(child_path(reader.path(), "stretch_ratio"), "only with a box (a stretched grid)");
+    const std::string domain_path = child_path(reader.path(), "domain");
+    cells_along(n.x_max - n.x_min, n.cells_per_chord, child_path(domain_path, "x"));
+    cells_along(n.y_max - n.y_min, n.cells_per_chord, child_path(domain_path, "y"));
   }
   if (reader.has("cfl") && reader.has("dt"))
     throw ConfigError(child_path(reader.path(), "dt"),
@@ -75,16 +96,18 @@ FluidConfig parse_fluid(JsonObjectReader reader) {
   return f;
 }
 
-// The plate's path must lie inside the box, half a chord from its sides (the immersed boundary's
-// kernel must stay clear of the walls, and a bending plate needs room).
+// The plate's path must lie inside the uniform cells, half a chord from their edges (the immersed
+// boundary's kernel must stay clear of the walls and of stretched cells, and a bending plate needs room).
 void check_ns2d_domain(const Ns2dConfig& n, double h_a_star) {
   constexpr double kClearance = 0.5;
   const double y_reach = h_a_star + kClearance;
-  if (n.x_min > -kClearance || n.x_max < 1 + kClearance || n.y_min > -y_reach || n.y_max < y_reach) {
+  const Ns2dConfig::Region r = n.uniform_region();
+  if (r.x_min > -kClearance || r.x_max < 1 + kClearance || r.y_min > -y_reach || r.y_max < y_reach) {
     std::ostringstream s;
-    s << "the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] and y over ["
-      << -y_reach << ", " << y_reach << "] at least";
-    throw ConfigError("/fluid/domain", s.str());
+    s << "the " << (n.stretched ? "box" : "domain")
+      << " must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] and y over [" << -y_reach
+      << ", " << y_reach << "] at least";
+    throw ConfigError(n.stretched ? "/fluid/box" : "/fluid/domain", s.str());
   }
 }
 

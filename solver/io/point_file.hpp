@@ -21,6 +21,11 @@ struct Ns2dConfig {
   int cells_per_chord = 32;      // uniform grid spacing h = 1 / cells_per_chord
   double x_min = -2, x_max = 6;  // the box, in chords
   double y_min = -3, y_max = 3;
+  // A stretched grid: the uniform cells over this box only (a whole number of them), their widths growing
+  // by stretch_ratio per cell from there to the domain's edges; without it the whole domain is uniform.
+  bool stretched = false;
+  double box_x_min = 0, box_x_max = 0, box_y_min = 0, box_y_max = 0;
+  double stretch_ratio = 1.05;
   int panels = 40;  // camber-line panels: the beam's interface nodes and the loads' panels
   // Fluid steps per coupling step: the fewest that keep dt_f (U + ω h_a) / h <= cfl, or dt_f <= dt when
   // dt is given (dt = 0: from cfl). The flow round the plate's sharp edges runs at 2-3 times U + ω h_a
@@ -30,6 +35,15 @@ struct Ns2dConfig {
   Boundaries boundaries = Boundaries::free_stream;
   Convection convection = Convection::central;
   std::string petsc_options;  // added to PETSc's options database (after PETSC_OPTIONS)
+
+  // Where the cells are uniform, hence where the plate's markers may go: the box, or the whole domain.
+  struct Region {
+    double x_min, x_max, y_min, y_max;
+  };
+  Region uniform_region() const {
+    return stretched ? Region{box_x_min, box_x_max, box_y_min, box_y_max}
+                     : Region{x_min, x_max, y_min, y_max};
+  }
 };
 
 struct FluidConfig {
@@ -64,7 +78,7 @@ struct PointSpec {
   nondim::Scaling scaling;  // resolved from the parameters by nondim
 };
 
-// Cells of the ns2d box along x (axis 0) or y (axis 1).
+// Cells of an unstretched ns2d domain along x (axis 0) or y (axis 1).
 int ns2d_cells(const Ns2dConfig& config, int axis);
 
 // Throws ConfigError.

@@ -146,6 +146,61 @@ TEST(Ns2dFluid, FixedPlateAtIncidenceLiftsAndDragsLikeThePanelMethod) {
   EXPECT_NEAR(normal, std::sin(alpha) * a.fx.sum() + std::cos(alpha) * a.fy.sum(), 1e-9);
 }
 
+// The same plate on a stretched grid (uniform cells of the same size over a box round the plate, growing
+// by 5 % a cell out to a domain twice as large each way): the loads of the uniform grid, less its
+// blockage (-8 % lift).
+TEST(Ns2dFluid, StretchedGridGivesTheLoadsOfTheUniformOne) {
+  const double alpha = 6 * kPi / 180, dt = 0.02;
+  const int steps = 50;
+  Ns2dFluidOptions o;
+  o.config = box(20, -2, 4, 2);
+  o.config.cfl = 0.4;
+  o.Re = 100;
+  o.coupling_dt = dt;
+  Ns2dFluid uniform(o, PETSC_COMM_WORLD);
+  const fluid::Loads a = drive(uniform, o.config.panels, alpha, 0, 0, steps, 1, dt).last;
+  o.config.x_min = -4;
+  o.config.x_max = 8;
+  o.config.y_min = -4;
+  o.config.y_max = 4;
+  o.config.stretched = true;
+  o.config.box_x_min = -0.75;
+  o.config.box_x_max = 2.25;
+  o.config.box_y_min = -1;
+  o.config.box_y_max = 1;
+  Ns2dFluid stretched(o, PETSC_COMM_WORLD);
+  const fluid::Loads b = drive(stretched, o.config.panels, alpha, 0, 0, steps, 1, dt).last;
+  std::cout << "stretched grid " << stretched.cells(0) << " x " << stretched.cells(1) << " cells against "
+            << uniform.cells(0) << " x " << uniform.cells(1) << ": C_L " << b.lift_coefficient << " / "
+            << a.lift_coefficient << ", C_T " << b.thrust_coefficient << " / " << a.thrust_coefficient
+            << "\n";
+  // A third of the cells a uniform grid of the large domain would need (240 x 160).
+  EXPECT_LT(stretched.cells(0) * stretched.cells(1), 240 * 160 / 3);
+  EXPECT_NEAR(b.lift_coefficient / a.lift_coefficient, 1.0, 0.1);
+  EXPECT_NEAR(b.thrust_coefficient / a.thrust_coefficient, 1.0, 0.1);
+}
+
+// A coupling iterate may put the plate outside the uniform cells: solve() holds it at their edge, and
+// advance() refuses to keep such a step.
+TEST(Ns2dFluid, APlateOutsideTheUniformCellsIsHeldAndNotAccepted) {
+  Ns2dFluidOptions o;
+  o.config = box(16, -1, 3, 1.5);
+  o.Re = 100;
+  o.coupling_dt = 0.02;
+  Ns2dFluid fluid(o, PETSC_COMM_WORLD);
+  const fluid::Loads loads = fluid.solve(rigid_plate(o.config.panels, 0, 1.45, 0), o.coupling_dt);
+  EXPECT_TRUE(std::isfinite(loads.lift_coefficient));
+  try {
+    fluid.advance();
+    FAIL() << "accepted a plate outside the box";
+  } catch (const DivergenceError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("ns2d: the plate left the uniform cells (a marker at x = ", 0), 0u)
+        << e.what();
+  }
+  fluid.solve(rigid_plate(o.config.panels, 0, 0.1, 0), o.coupling_dt);
+  EXPECT_NO_THROW(fluid.advance());
+}
+
 // Garrick's mean thrust of the rigid plunging plate at h_a/c = 0.194 and reduced frequency k.
 double garrick(double k) {
   std::ifstream in(std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv");

@@ -130,6 +130,7 @@ TEST(PointFile, Ns2dDefaultsAndEverySetting) {
   EXPECT_EQ(defaults.boundaries, Ns2dConfig::Boundaries::free_stream);
   EXPECT_EQ(defaults.convection, Ns2dConfig::Convection::central);
   EXPECT_EQ(defaults.petsc_options, "");
+  EXPECT_FALSE(defaults.stretched);
   EXPECT_EQ(parse_point(point).fluid.panels(), 40);
 
   point["fluid"] = {{"model", "ns2d"},
@@ -151,6 +152,20 @@ TEST(PointFile, Ns2dDefaultsAndEverySetting) {
   EXPECT_EQ(n.boundaries, Ns2dConfig::Boundaries::walls);
   EXPECT_EQ(n.convection, Ns2dConfig::Convection::quick);
   EXPECT_EQ(n.petsc_options, "-ns2d_pc_type gamg");
+
+  point["fluid"] = {{"model", "ns2d"},
+                    {"domain", {{"x", {-10.3, 20}}, {"y", {-7.7, 7.7}}}},
+                    {"box", {{"x", {-0.75, 2.25}}, {"y", {-1, 1}}}},
+                    {"stretch_ratio", 1.08}};
+  const Ns2dConfig s = parse_point(point).fluid.ns2d;
+  EXPECT_TRUE(s.stretched);
+  EXPECT_EQ(s.x_min, -10.3);
+  EXPECT_EQ(s.box_x_min, -0.75);
+  EXPECT_EQ(s.box_x_max, 2.25);
+  EXPECT_EQ(s.box_y_min, -1);
+  EXPECT_EQ(s.box_y_max, 1);
+  EXPECT_EQ(s.stretch_ratio, 1.08);
+  EXPECT_EQ(s.uniform_region().x_min, -0.75);
 }
 
 TEST(PointFile, Ns2dErrorsNameTheJsonPath) {
@@ -170,12 +185,23 @@ TEST(PointFile, Ns2dErrorsNameTheJsonPath) {
             "/fluid/domain/x: the length times cells_per_chord must be a whole number of cells");
   EXPECT_EQ(
       ns2d_error({{"domain", {{"y", {-0.5, 3}}}}}),
-      "/fluid/domain: the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
+      "/fluid/domain: the domain must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
       "and y over [-0.694, 0.694] at least");
   EXPECT_EQ(
       ns2d_error({{"domain", {{"x", {0, 6}}}}}),
-      "/fluid/domain: the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
+      "/fluid/domain: the domain must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
       "and y over [-0.694, 0.694] at least");
+  EXPECT_EQ(ns2d_error({{"box", {{"x", {-1, 2}}}}}), "/fluid/box/y: missing (expected a value)");
+  EXPECT_EQ(ns2d_error({{"box", {{"x", {-3, 2}}, {"y", {-1, 1}}}}}),
+            "/fluid/box/x: must lie inside the domain");
+  EXPECT_EQ(ns2d_error({{"box", {{"x", {-1, 2}}, {"y", {-1, 1.01}}}}}),
+            "/fluid/box/y: the length times cells_per_chord must be a whole number of cells");
+  EXPECT_EQ(ns2d_error({{"box", {{"x", {-0.25, 2}}, {"y", {-1, 1}}}}}),
+            "/fluid/box: the box must hold the plate's path with half a chord to spare: x over [-0.5, 1.5] "
+            "and y over [-0.694, 0.694] at least");
+  EXPECT_EQ(ns2d_error({{"box", {{"x", {-1, 2}}, {"y", {-1, 1}}}}, {"stretch_ratio", 1.5}}),
+            "/fluid/stretch_ratio: expected a number in [1, 1.2]");
+  EXPECT_EQ(ns2d_error({{"stretch_ratio", 1.1}}), "/fluid/stretch_ratio: only with a box (a stretched grid)");
   EXPECT_EQ(ns2d_error({{"cfl", 0}}), "/fluid/cfl: expected a number in (0, 2]");
   EXPECT_EQ(ns2d_error({{"dt", -1}}), "/fluid/dt: expected a number in (0, 10)");
   EXPECT_EQ(ns2d_error({{"cfl", 0.5}, {"dt", 0.01}}),
