@@ -387,6 +387,7 @@ async function showSurrogate() {
   if (!entry || entry.version === null) {
     status.textContent = entry ? entry.error : '';
     Plotly.purge('surrogate-plot');
+    Plotly.purge('slice-plot');
     return;
   }
   for (const m of entry.members) {
