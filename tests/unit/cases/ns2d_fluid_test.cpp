@@ -319,6 +319,24 @@ TEST(Ns2dFluid, SaveAndLoadContinueBitIdentically) {
   }
 }
 
+// Fluid sub-steps per coupling step: the fewest that keep dt_f (U + ω h_a) / h <= cfl, or dt_f <= dt.
+TEST(Ns2dFluid, SubStepsFromCflOrDt) {
+  Ns2dFluidOptions o;
+  o.config = box(16, -1, 3, 1.5);
+  o.Re = 100;
+  o.coupling_dt = 0.04;
+  o.velocity_scale = 2.5;
+  EXPECT_EQ(Ns2dFluid(o, PETSC_COMM_WORLD).substeps(), 16);  // 0.04 * 2.5 * 16 / 0.1 = 16 exactly
+  o.config.cfl = 0.3;
+  EXPECT_EQ(Ns2dFluid(o, PETSC_COMM_WORLD).substeps(), 6);  // 5.33 rounded up
+  o.config.dt = 0.01;
+  EXPECT_EQ(Ns2dFluid(o, PETSC_COMM_WORLD).substeps(), 4);
+  o.config.dt = 0.1;
+  EXPECT_EQ(Ns2dFluid(o, PETSC_COMM_WORLD).substeps(), 1);
+  Ns2dFluid fluid(o, PETSC_COMM_WORLD);
+  EXPECT_THROW(fluid.solve(rigid_plate(o.config.panels, 0, 0, 0), 0.05), std::logic_error);
+}
+
 // A checkpoint of another grid is refused.
 TEST(Ns2dFluid, LoadRefusesAnotherGrid) {
   nlohmann::json document = coupled_point("iqn-ils");
