@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -57,6 +59,57 @@ void serve_file(const std::string& root, const std::string& relative, const http
   send(response, 200, content.str(), content_type(*file));
 }
 
+// A pool that starts a thread whenever a task would otherwise wait, up to `most`: each connection keeps
+// its thread while kept alive, so waiting tasks are clients that get no answer at all.
+class GrowingPool : public httplib::TaskQueue {
+ public:
+  explicit GrowingPool(std::size_t most) : most_(most) {}
+  ~GrowingPool() override = default;
+
+  void enqueue(std::function<void()> task) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    tasks_.push_back(std::move(task));
+    if (tasks_.size() > idle_ && threads_.size() < most_)
+      threads_.emplace_back([this] { work(); });
+    else
+      wake_.notify_one();
+  }
+
+  void shutdown() override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    for (auto& thread : threads_) thread.join();  // no enqueue after shutdown: threads_ stays as it is
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ++idle_;
+        wake_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
+        --idle_;
+        if (tasks_.empty()) return;  // stopping, nothing left
+        task = std::move(tasks_.front());
+        tasks_.pop_front();
+      }
+      task();
+    }
+  }
+
+  const std::size_t most_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::function<void()>> tasks_;
+  std::vector<std::thread> threads_;
+  std::size_t idle_ = 0;  // threads waiting for a task
+  bool stopping_ = false;
+};
+
 }  // namespace
 
 struct Server::Impl {
@@ -65,6 +118,7 @@ struct Server::Impl {
   std::thread thread;
   std::atomic<bool> listening_ended{false};
   int port = 0;
+  socket_t listening_socket = INVALID_SOCKET;
   std::unique_ptr<SurrogateService> surrogates;
   std::thread refitter;
 
@@ -339,12 +393,13 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
   impl_->http.set_read_timeout(read_us / 1000000, read_us % 1000000);
   // httplib's default adds SO_REUSEPORT, which lets a second server silently share the port (and split the
   // requests between two stores); SO_REUSEADDR alone still allows a quick restart.
-  impl_->http.set_socket_options([](socket_t sock) {
+  impl_->http.set_socket_options([impl = impl_.get()](socket_t sock) {
     int yes = 1;
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    impl->listening_socket = sock;  // the one httplib binds (its last try)
   });
-  const int threads = impl_->options.threads;
-  impl_->http.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  const auto threads = static_cast<std::size_t>(std::max(1, impl_->options.threads));
+  impl_->http.new_task_queue = [threads] { return new GrowingPool(threads); };
   impl_->routes();
 }
 
@@ -357,6 +412,10 @@ void Server::start() {
                             : (impl_->http.bind_to_port(o.bind, o.port) ? o.port : -1);
   if (impl_->port <= 0)
     throw std::runtime_error("cannot listen on " + o.bind + ":" + std::to_string(o.port) + " (in use?)");
+  // httplib listens with a queue of 5 (compiled into Debian's library): 64 clients connecting at once
+  // overflowed it, and each dropped SYN came back after the kernel's 1 s retransmission. Listening again
+  // on the bound socket resizes the queue.
+  ::listen(impl_->listening_socket, SOMAXCONN);
   impl_->listening_ended = false;
   {
     std::lock_guard<std::mutex> lock(impl_->stop_mutex);

@@ -15,7 +15,10 @@ struct ServerOptions {
   std::string db = "fsidoe.db";
   std::string bind = "127.0.0.1";
   int port = 8080;  // 0: any free port (see Server::port)
-  int threads = 8;
+  // The most pool threads. httplib serves a kept-alive connection on one thread until it closes, so the
+  // pool starts threads as connections arrive (a fixed pool of 8 left the 9th client waiting for another's
+  // keep-alive to run out); this bounds them.
+  int threads = 256;
   // The dashboard (index.html, app.js, style.css) and the plotting library, both served locally.
   std::string static_dir = FSIDOE_WEB_STATIC_DIR;
   std::string vendor_dir = FSIDOE_WEB_VENDOR_DIR;

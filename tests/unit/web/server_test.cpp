@@ -261,6 +261,40 @@ TEST_F(ServerTest, MalformedRequestsAre400AndTheServerGoesOn) {
   get("/api/campaigns", 200);
 }
 
+// httplib keeps a thread per kept-alive connection: clients that keep theirs open (browsers, wrk) must not
+// leave a newcomer unanswered until a keep-alive runs out.
+TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnce) {
+  options.threads = 96;
+  options.read_timeout_s = 5;  // connected first, asked later
+  start();
+  const auto connect = [&] {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    timeval timeout{2, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    sockaddr_in address{};
+    address.sin_family = AF_INET;
+    address.sin_port = htons(static_cast<uint16_t>(server->port()));
+    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    return fd;
+  };
+  const std::string request = "GET /api/openapi.json HTTP/1.1\r\nHost: x\r\n\r\n";
+  std::vector<int> open;
+  const auto begin = std::chrono::steady_clock::now();
+  // All at once, as wrk connects: a connection the listen queue has no room for waits for the kernel's
+  // SYN retransmission, a second later.
+  for (int i = 0; i < 64; ++i) open.push_back(connect());
+  for (std::size_t i = 0; i < open.size(); ++i) {  // each answered, then kept open
+    ASSERT_EQ(::send(open[i], request.data(), request.size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(request.size()));
+    char buffer[64];
+    ASSERT_GT(::recv(open[i], buffer, sizeof buffer, 0), 0) << "connection " << i << " got no answer";
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  EXPECT_LT(seconds, 0.9);
+  for (int fd : open) ::close(fd);
+}
+
 TEST_F(ServerTest, APostWithoutContentLengthIsToldWhatItLacks) {
   // A raw request without Content-Length, as `curl -X POST` without -d sends it: httplib reads a body up
   // to the end of the connection, until its read timeout, then refuses it.
