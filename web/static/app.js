@@ -20,7 +20,6 @@ const ROLE_SYMBOLS = {
 const view = {
   campaign: null,
   spec: null,
-  state: null,
   points: null,
   done: null,
   point: null,
@@ -141,7 +140,6 @@ async function selectCampaign(name) {
   const campaign = await getJson(`/api/campaigns/${encodeURIComponent(name)}`);
   if (name !== view.campaign) return;
   view.spec = campaign.spec;
-  view.state = campaign.state;
   say('', '');
   chooseCentre(campaign.spec.variables);
   document.getElementById('campaign').hidden = false;
@@ -156,7 +154,6 @@ async function selectCampaign(name) {
 
 function showProgress(campaign) {
   const c = campaign.counts;
-  view.state = campaign.state;
   document.getElementById('cancel-campaign').disabled =
       campaign.state === 'cancelled' || c.pending + c.running === 0;
   const finished = c.done + c.failed + c.timeout + c.cancelled;
