@@ -35,11 +35,11 @@ Classification classify(const executors::ExitStatus& status, bool gone, bool tim
   if (timed_out) return {Outcome::timeout, true, "exceeded the campaign's timeout_s"};
   if (status.time_limit)
     return {Outcome::timeout, true, "the batch system stopped it at its time limit (" + status.cause + ")"};
+  if (status.cause == "OUT_OF_MEMORY")
+    return {Outcome::crashed, true, "the job ran out of memory (OUT_OF_MEMORY)"};
   if (gone && status.cause == "CANCELLED")
     return {Outcome::crashed, true,
             "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status"};
-  if (gone && status.cause == "OUT_OF_MEMORY")
-    return {Outcome::crashed, true, "the job ran out of memory (OUT_OF_MEMORY)"};
   if (gone && !status.cause.empty())
     return {Outcome::crashed, true, "the job ended as " + status.cause + " without recording an exit status"};
   if (gone) return {Outcome::crashed, true, "the solver vanished without recording an exit status"};

@@ -29,6 +29,9 @@ target_compile_definitions(slurm_test PRIVATE FSIDOE_BIN="$<TARGET_FILE:fsidoe>"
                                               FSIDOE_SLURM_CONF="${cluster_dir}/slurm.conf"
                                               CLUSTER_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/cluster.sh"
                                               CLUSTER_DIR="${cluster_dir}")
+if(FSIDOE_LONG_TESTS)
+  target_compile_definitions(slurm_test PRIVATE FSIDOE_LONG_TESTS=1)
+endif()
 add_dependencies(slurm_test fsidoe fsidoe-fault-solver fsi-solve)
 gtest_discover_tests(slurm_test DISCOVERY_TIMEOUT 60 DISCOVERY_MODE PRE_TEST
-                     PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 120)
+                     PROPERTIES LABELS slurm FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster TIMEOUT 240)

@@ -272,6 +272,37 @@ TEST_F(Slurm, AJobPastItsTimeoutIsStoppedAndClassifiedAsATimeout) {
   expect_no_solver_alive();
 }
 
+// Slurm's own time limit (whole minutes, checked every 30 s or so: about 90 s), registered with
+// -DFSIDOE_LONG_TESTS=ON. The job's limit is cut to 1 minute while fsidoe's timeout_s is far away.
+TEST_F(Slurm, SlurmsTimeLimitIsClassifiedAsATimeout) {
+#ifndef FSIDOE_LONG_TESTS
+  GTEST_SKIP() << "a long test: configure with -DFSIDOE_LONG_TESTS=ON";
+#endif
+  write_campaign(slurm_campaign({{"solver", {{"timeout_s", 600}}},
+                                 {"executor", {{"retries", 0}}},
+                                 {"design", {{"training_points", 9}, {"test_points", 0}}}}));
+  write_plan({{"p0001", {{"do", "hang"}, {"ignore_sigterm", true}}}, {"p0002", {{"do", "hang"}}}});
+  auto runner = start_run();
+  ASSERT_TRUE(eventually([&] { return launch_count("p0001") == 1 && launch_count("p0002") == 1; }, 30))
+      << runner->err();
+  for (const char* p : {"p0001", "p0002"})
+    ASSERT_EQ(std::system(("scontrol update JobId=" + job_id(p) + " TimeLimit=1").c_str()), 0);
+  ASSERT_EQ(runner->wait(180), 1) << runner->err();
+  // Slurm signals the batch shell too: whether it lives to record srun's exit code (137: killed after
+  // KillWait; 4: checkpointed on SIGTERM) varies, the job's final state TIMEOUT classifies it either way.
+  for (const char* p : {"p0001", "p0002"}) {
+    EXPECT_EQ(
+        scalar("SELECT a.outcome || ': ' || a.message FROM attempts a JOIN points p ON p.id = a.point_id "
+               "WHERE p.label = '" +
+               std::string(p) + "'"),
+        "timeout: the batch system stopped it at its time limit (TIMEOUT)")
+        << p;
+    EXPECT_EQ(point_state(p), "timeout");
+  }
+  EXPECT_EQ(job_state(job_id("p0001")), "TIMEOUT");
+  EXPECT_EQ(submissions(), 9);
+}
+
 TEST_F(Slurm, CancelWithoutARunnerScancelsTheCampaignsJobs) {
   write_plan({{"default", {{"do", "hang"}}}});
   auto runner = start_run();

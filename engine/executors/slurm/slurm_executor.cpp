@@ -19,6 +19,8 @@ const char* const kCommentPrefix = "fsidoe:";
 const char* const kNameLine = "# job name: ";
 // How long the queue is searched for a job whose sbatch did not answer (its controller was that slow).
 constexpr double kUnansweredLook_s = 300;
+// How long a failed exit record waits for its job's final state in the queue.
+constexpr double kFinalStateWait_s = 10;
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -257,6 +259,7 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   retry_cancels();
   const auto id = job_id(job);
   if (auto status = read_exit_file(job.files.exit())) {
+    if (status->exit_code != 0 && !final_state(id, *status)) return std::nullopt;
     forget(job, id);
     return status;
   }
@@ -282,6 +285,20 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   gone = true;
   forget(job, id);
   return ending;
+}
+
+bool SlurmExecutor::final_state(const std::string& id, ExitStatus& status) {
+  // The script records srun's exit code also when Slurm stopped the job at its time limit (the solver
+  // exits 4 after its checkpoint, or 137 once killed): the job's final state says why it failed.
+  const double first_seen = failed_seen_at_.emplace(id, now_s()).first->second;
+  if (id.empty() || !refresh()) return true;
+  const auto it = queue_.find(id);
+  if (it == queue_.end()) return true;
+  const auto ending = job_ending(it->second.state);
+  if (!ending) return now_s() - first_seen > kFinalStateWait_s;  // still completing
+  status.cause = ending->cause;
+  status.time_limit = ending->time_limit;
+  return true;
 }
 
 bool SlurmExecutor::is_queued(const Job& job) {
@@ -320,6 +337,7 @@ void SlurmExecutor::forget(const Job& job, const std::string& id) {
   submitted_at_.erase(id);
   cancels_.erase(id);
   ended_seen_at_.erase(id);
+  failed_seen_at_.erase(id);
 }
 
 void SlurmExecutor::retry_cancels() {

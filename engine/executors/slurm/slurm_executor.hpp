@@ -70,6 +70,9 @@ class SlurmExecutor : public Executor {
   bool refresh() const;
   std::optional<std::string> find_job(const AttemptFiles& files) const;
   void cancel_unanswered() const;
+  // For a failed exit record: whether the job's final state is known (or not to be had), copied into
+  // `status` as its cause. False while the job is still completing.
+  bool final_state(const std::string& id, ExitStatus& status);
   std::string job_id(const Job& job) const;
   void retry_cancels();
   void forget(const Job& job, const std::string& id);  // an ended job
@@ -85,7 +88,8 @@ class SlurmExecutor : public Executor {
   mutable std::map<std::string, std::pair<std::string, double>> unanswered_;
   std::map<std::string, double> cancels_;  // job id -> when to retry a scancel that failed
   ExitWatch exit_watch_;
-  std::map<std::string, double> ended_seen_at_;  // job id -> the first look that showed it ended, unrecorded
+  std::map<std::string, double> failed_seen_at_;  // job id -> when its failed exit record was first read
+  std::map<std::string, double> ended_seen_at_;   // job id -> the first look that showed it ended, unrecorded
 };
 
 }  // namespace fsidoe::executors

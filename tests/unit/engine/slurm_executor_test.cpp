@@ -238,6 +238,25 @@ TEST_F(FakeSlurm, AnExitRecordWinsOverTheQueueAndAForgottenJobIsGone) {
             "the solver vanished without recording an exit status");
 }
 
+TEST_F(FakeSlurm, AFailedExitRecordWaitsForTheJobsFinalState) {
+  SlurmExecutor executor(settings_);
+  const auto job = executor.launch(spec_in(dir_ / "point"));
+  // Slurm's time limit: the script still records srun's code (137 for a solver killed after KillWait).
+  write_text(job.files.exit(), "exit 137\n");
+  bool gone = true;
+  queue("COMPLETING");
+  EXPECT_FALSE(executor.poll(job, gone));
+  queue("TIMEOUT");
+  const auto status = executor.poll(job, gone);
+  ASSERT_TRUE(status);
+  EXPECT_FALSE(gone);
+  EXPECT_EQ(status->exit_code, 137);
+  EXPECT_TRUE(status->time_limit);
+  const auto c = scheduler::classify(*status, gone, false, false);
+  EXPECT_EQ(c.outcome, store::Outcome::timeout);
+  EXPECT_EQ(c.message, "the batch system stopped it at its time limit (TIMEOUT)");
+}
+
 TEST_F(FakeSlurm, ARequeuedJobPassingThroughFailedIsNotEnded) {
   SlurmExecutor executor(settings_);
   const auto job = executor.launch(spec_in(dir_ / "point"));
