@@ -49,7 +49,7 @@ struct ExitStatus {
   std::optional<int> exit_code;  // the solver's exit code when it exited
   std::optional<int> signal;     // the signal that ended it otherwise
   bool time_limit = false;       // a batch system ended it at its time limit
-  std::string cause;             // a batch system's state for a job that ended without an exit record
+  std::string cause;             // a batch system's final state of the job (TIMEOUT, CANCELLED, ...)
 };
 
 // The exit record DIR/attempt-N.exit: "exit CODE" or "signal N". Nothing while it is missing or partial.
@@ -78,10 +78,10 @@ class Executor {
   virtual Job launch(const LaunchSpec& spec) = 0;
   // After a restart: the job of an attempt whose files say it was started and is still alive.
   virtual std::optional<Job> adopt(const AttemptFiles& files) = 0;
-  // Whether an attempt's process was ever started (its pid file exists).
+  // Whether an attempt's process was ever started (local: its pid file exists; Slurm: it was submitted).
   virtual bool was_started(const AttemptFiles& files) const = 0;
   // How the job ended, or nothing while it runs. `gone` is set when the process vanished without
-  // recording its exit (killed together with its supervisor).
+  // recording its exit (killed together with its supervisor, a batch job ended without its exit file).
   virtual std::optional<ExitStatus> poll(const Job& job, bool& gone) = 0;
   // Whether the job still waits in a batch queue: its timeout runs from its start, not its submission.
   virtual bool is_queued(const Job&) { return false; }
