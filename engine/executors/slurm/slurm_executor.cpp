@@ -65,8 +65,10 @@ std::optional<std::string> script_job_name(const std::filesystem::path& script) 
 }
 
 // sbatch's words for a controller that is down, busy or unreachable: the submission may work later.
+// A command that cannot be executed at all (no Slurm client here) will not work later either.
 bool transient_failure(const CommandResult& r) {
-  if (!r.started || r.timed_out) return true;
+  if (!r.started) return false;
+  if (r.timed_out) return true;
   for (const char* word : {"Unable to contact", "Socket timed out", "temporarily", "Zero Bytes",
                            "Connection refused", "Communication connection failure", "Transport endpoint"})
     if (r.err.find(word) != std::string::npos) return true;

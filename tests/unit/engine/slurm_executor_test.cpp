@@ -197,6 +197,16 @@ TEST_F(FakeSlurm, ASilentControllerDelaysSubmissionAndTrackingButEndsNothing) {
         "sbatch failed: sbatch: error: Batch job submission failed: Invalid partition name specified");
   }
   fs::remove(dir_ / "reject");
+  setenv("PATH", "/nonexistent", 1);
+  try {
+    executor.launch(spec_in(dir_ / "point"));
+    ADD_FAILURE() << "without sbatch there is nothing to wait for";
+  } catch (const Unavailable&) {
+    ADD_FAILURE() << "without sbatch there is nothing to wait for";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "sbatch failed: cannot execute: sbatch: No such file or directory");
+  }
+  setenv("PATH", (dir_.string() + "/bin:" + path_).c_str(), 1);
   const auto job = executor.launch(spec_in(dir_ / "point"));
   write_text(dir_ / "down", "");
   bool gone = true;
