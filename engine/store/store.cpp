@@ -90,7 +90,8 @@ CampaignChanged::CampaignChanged(const std::string& name, std::vector<std::strin
       }()),
       changed_paths_(std::move(changed_paths)) {}
 
-Store::Store(const std::string& path, Database::Mode mode) : db_(path, mode) {
+Store::Store(const std::string& path, Database::Mode mode)
+    : db_(path, mode), read_only_(mode == Database::Mode::read_only) {
   if (mode == Database::Mode::read_write) migrate();
   const int version = schema_version();
   if (version > kSchemaVersion)
@@ -294,10 +295,19 @@ std::vector<TrainingRow> Store::training_results(Id campaign_id) {
 }
 
 std::vector<std::string> Store::training_labels(Id campaign_id) {
+  std::int64_t version = 0;
+  if (read_only_) {  // a read-write connection's own commits do not move its data_version
+    auto pragma = db_.prepare("PRAGMA data_version");
+    pragma.step();
+    version = pragma.integer(0);
+    const auto known = training_labels_.find(campaign_id);
+    if (known != training_labels_.end() && known->second.first == version) return known->second.second;
+  }
   auto s = db_.prepare(std::string("SELECT p.label") + kTrainingFrom);
   s.bind(1, campaign_id);
   std::vector<std::string> labels;
   while (s.step()) labels.push_back(s.text(0));
+  if (read_only_) training_labels_[campaign_id] = {version, labels};  // read after the version: no older
   return labels;
 }
 

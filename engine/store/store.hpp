@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -135,6 +136,8 @@ class Store {
   // Done points other than test points (those check a surrogate, never train it), in id order. The labels
   // alone are what a fitted model's version is keyed on, read per prediction: one cheap query.
   std::vector<TrainingRow> training_results(Id campaign_id);
+  // A read-only connection answers from its last answer while no other connection has committed since
+  // (SQLite's data_version): the query was most of a one-point prediction's cost.
   std::vector<std::string> training_labels(Id campaign_id);
   // Training (non-test) points still pending or running: none left means the surrogates can be fitted.
   int unfinished_training(Id campaign_id);
@@ -180,6 +183,9 @@ class Store {
   AttemptRow read_attempt(Statement& s, int first_column);
 
   Database db_;
+  const bool read_only_;
+  // By campaign: the data_version the labels were read at, and the labels.
+  std::map<Id, std::pair<std::int64_t, std::vector<std::string>>> training_labels_;
 };
 
 // Re-using a name with a different campaign: what changed, as JSON paths.

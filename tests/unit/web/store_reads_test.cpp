@@ -100,3 +100,17 @@ TEST_F(StoreReads, TheLastEventIdIsTheNewestEventsOrZero) {
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(store->last_event_id(), events.back().id);
 }
+
+// A read-only connection keeps its last training labels only while nobody has committed since.
+TEST_F(StoreReads, AReadOnlyConnectionSeesEveryCommitSinceItsLastAnswer) {
+  const auto id = register_reference();
+  store::Store reader(store->path(), store::Database::Mode::read_only);
+  EXPECT_TRUE(reader.training_labels(id).empty());
+  EXPECT_TRUE(reader.training_labels(id).empty());  // answered again without a change
+  end(id, "p0002", store::PointState::done, 1.0);
+  EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0002"}));
+  store->add_event(id, std::nullopt, "note", json::object());  // any commit, even one that changes no label
+  EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0002"}));
+  end(id, "p0001", store::PointState::done, 1.0);
+  EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0001", "p0002"}));
+}
