@@ -1,10 +1,11 @@
-// Staggered (MAC) Cartesian grid of Harlow & Welch (1965), uniform spacing, distributed with PETSc DMDAs.
+// Staggered (MAC) Cartesian grid of Harlow & Welch (1965), uniform or stretched, distributed with PETSc
+// DMDAs.
 //
 // Cell (i, j), 0 <= i < nx, 0 <= j < ny, holds the pressure at its centre, u on its east face and v on
-// its north face: u(i, j) sits at x = x0 + (i + 1) hx, y = y0 + (j + 1/2) hy and v(i, j) at
-// x = x0 + (i + 1/2) hx, y = y0 + (j + 1) hy. The velocity is one DMDA of two dofs (u, v), the pressure a
-// DMDA of one dof with the same ownership ranges, so that a rank owns whole cells and the operators between
-// them need no communication beyond one ghost layer.
+// its north face: on a uniform grid u(i, j) sits at x = x0 + (i + 1) hx, y = y0 + (j + 1/2) hy and
+// v(i, j) at x = x0 + (i + 1/2) hx, y = y0 + (j + 1) hy (face_x, face_y in general). The velocity is one DMDA
+// of two dofs (u, v), the pressure a DMDA of one dof with the same ownership ranges, so that a rank owns
+// whole cells and the operators between them need no communication beyond one ghost layer.
 //
 // Each direction is periodic or closed by two boundaries. In a closed direction the faces on the east
 // (north) boundary stay in the vectors as boundary values ("pinned" faces, not unknowns: zero on a wall,
