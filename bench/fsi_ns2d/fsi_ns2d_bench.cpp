@@ -1,5 +1,5 @@
 // The Navier–Stokes fluid in the plunging-airfoil case (issue 6): longer comparisons than the unit tests.
-//   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3]
+//   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3] [--stretched]
 //       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
 //       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
 //   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100] [--reuse 8]
@@ -62,7 +62,8 @@ double plunge_thrust(cases::FluidModel& fluid, int panels, double k, int steps, 
   return mean;
 }
 
-int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double re, int cycles) {
+int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double re, int cycles,
+           bool stretched) {
   const auto reference = garrick();
   const int panels = 20, steps = 40;
   std::printf("rigid plunge, h_a/c %.3f, Re %g, mean C_T over cycle %d of %d, %d steps a cycle\n", kAmplitude,
@@ -70,7 +71,13 @@ int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double 
   std::printf("%5s %6s %9s %9s %9s %11s %11s %8s\n", "k", "St", "Garrick", "panel2d", "ns2d", "ns2d/Garr",
               "ns2d/panel", "wall_s");
   for (const int n : cells) {
-    std::printf("-- ns2d %d cells per chord, box [-1, 3] x [-1.25, 1.25], QUICK, cfl 0.1\n", n);
+    if (stretched)
+      std::printf(
+          "-- ns2d %d cells per chord over [-0.75, 2.25] x [-1, 1], stretched by 1.05 to [-5, 10] x [-5, 5], "
+          "QUICK, cfl 0.1\n",
+          n);
+    else
+      std::printf("-- ns2d %d cells per chord, box [-1, 3] x [-1.25, 1.25], QUICK, cfl 0.1\n", n);
     for (const double k : ks) {
       cases::Ns2dFluidOptions o;
       o.config.cells_per_chord = n;
@@ -80,6 +87,17 @@ int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double 
       o.config.y_max = 1.25;
       o.config.panels = panels;
       o.config.convection = io::Ns2dConfig::Convection::quick;
+      if (stretched) {
+        o.config.x_min = -5;
+        o.config.x_max = 10;
+        o.config.y_min = -5;
+        o.config.y_max = 5;
+        o.config.stretched = true;
+        o.config.box_x_min = -0.75;
+        o.config.box_x_max = 2.25;
+        o.config.box_y_min = -1;
+        o.config.box_y_max = 1;
+      }
       o.Re = re;
       o.coupling_dt = kPi / k / steps;
       o.velocity_scale = 1 + 2 * k * kAmplitude;
@@ -179,6 +197,9 @@ int main(int argc, char** argv) {
   plunge_command->add_option("--k", ks, "reduced frequencies")->delimiter(',');
   plunge_command->add_option("--re", re, "Reynolds number");
   plunge_command->add_option("--cycles", cycles, "periods (the last one averaged)");
+  bool stretched = false;
+  plunge_command->add_flag("--stretched", stretched,
+                           "a large stretched domain instead of the small uniform box");
   int reference_cells = 128, steps_per_cycle = 100;
   double fraction = 1;
   std::string method = "iqn-ils";
@@ -195,7 +216,7 @@ int main(int argc, char** argv) {
   int code = 0;
   {
     fsidoe::cases::PetscSession petsc;
-    code = plunge_command->parsed() ? plunge(cells, ks, re, cycles)
+    code = plunge_command->parsed() ? plunge(cells, ks, re, cycles, stretched)
                                     : reference(reference_cells, fraction, steps_per_cycle, method, reuse);
   }
   MPI_Finalize();
