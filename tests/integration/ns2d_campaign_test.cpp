@@ -29,11 +29,6 @@ TEST_F(Ns2dCampaign, RunsEndToEndWithSaneObjectives) {
   write_campaign(c);
   const auto out = fsidoe(
       {"run", campaign_file_.string(), "--db", db_.string(), "--solver", FSI_SOLVE, "--no-serve"}, 240);
-  // The engine keeps its own list of fluid models (engine/campaign, kFluidModels): until "ns2d" is on
-  // it, the campaign is refused before fsi-solve --check sees it.
-  if (out.code == 2 &&
-      out.err.find("/solver/fluid/model: expected one of \"panel2d\", got \"ns2d\"") != std::string::npos)
-    GTEST_SKIP() << "the engine does not accept \"model\": \"ns2d\" yet: " << out.err;
   ASSERT_EQ(out.code, 0) << out.out << out.err;
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM points"), "5");
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), "5");
