@@ -43,7 +43,8 @@ std::vector<UnitPoint> fccd(size_t n) {
     for (size_t j = 0; j < n; ++j) p[j] = (corner >> j) & 1 ? 1.0 : 0.0;
     points.push_back(p);
   }
-  for (size_t j = 0; j < n; ++j) {
+  // In one dimension the face centres are the vertices: 3 points, not 2^1 + 2 + 1.
+  for (size_t j = 0; n >= 2 && j < n; ++j) {
     for (double side : {0.0, 1.0}) {
       UnitPoint p(n, 0.5);
       p[j] = side;

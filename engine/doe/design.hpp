@@ -28,7 +28,8 @@ struct DesignPoint {
   std::string key;                   // hash of the normalized scaled vector
 };
 
-// All 2^n vertices, the 2n face centres and the centre of [0, 1]^n.
+// All 2^n vertices, the 2n face centres and the centre of [0, 1]^n (for n = 1 the face centres are the
+// vertices: 3 points).
 std::vector<UnitPoint> fccd(size_t dimensions);
 
 double min_pairwise_distance(const std::vector<UnitPoint>& points);

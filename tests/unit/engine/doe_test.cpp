@@ -37,6 +37,11 @@ TEST(Fccd, CountsAreVerticesFaceCentresAndCentre) {
   }
 }
 
+TEST(Fccd, OneVariableHasTheEndsAndTheCentreOnce) {
+  const std::vector<doe::UnitPoint> expected = {{0}, {1}, {0.5}};
+  EXPECT_EQ(doe::fccd(1), expected);
+}
+
 TEST(Fccd, CoordinatesInTwoDimensions) {
   const std::vector<doe::UnitPoint> expected = {{0, 0},   {1, 0},   {0, 1},   {1, 1},    {0, 0.5},
                                                 {1, 0.5}, {0.5, 0}, {0.5, 1}, {0.5, 0.5}};
