@@ -20,14 +20,18 @@ namespace fsidoe::ns2d::bench {
 struct CylinderSetup {
   double reynolds = 100;                                   // U D / nu
   int cells_per_diameter = 20;                             // D / h
-  double upstream = 10, downstream = 20, half_width = 10;  // domain, in diameters from the centre
+  double upstream = 10, downstream = 20, half_width = 15;  // domain, in diameters from the centre
   // Uniform cells over [-box_upstream, box_downstream] x [-box_half_width, box_half_width], widths
   // growing by `ratio` per cell outside.
   double box_upstream = 1.5, box_downstream = 4, box_half_width = 1.5, ratio = 1.05;
   double cfl = 0.3;          // U dt / h: 0.5 diverged once the wake formed (AB2 + QUICK, local speeds ~1.5 U)
   double end = 100;          // t U / D
   double average_from = 60;  // the window analysed: [average_from, end]
-  double spin_until = 3;     // a rotation of the body (surface speed U/2) that breaks the symmetry
+  // Markers this many grid spacings inside the surface (Breugem 2012, J. Comput. Phys. 231): the
+  // regularized kernel spreads the forcing half a kernel width outwards, thickening the body: C_D 1.428
+  // at D/h 20 with the markers on the surface, 1.383 with 0.3 (and a half-width of 15 D).
+  double marker_retraction = 0.3;
+  double spin_until = 3;  // a rotation of the body (surface speed U/2) that breaks the symmetry
   ConvectionScheme convection = ConvectionScheme::quick;
   double report_every = 0;  // print t, C_D, C_L this often (0: never)
 };
@@ -75,7 +79,7 @@ inline CylinderHistory run_cylinder(MPI_Comm comm, const CylinderSetup& c) {
   FractionalStep solver(grid, 1 / c.reynolds, dt, c.convection);
 
   // Markers one grid spacing apart (Uhlmann 2005).
-  const double radius = 0.5;
+  const double radius = 0.5 - c.marker_retraction * h;
   const int count = static_cast<int>(std::lround(2 * kPi * radius / h));
   const double segment = 2 * kPi * radius / count;
   Markers markers;

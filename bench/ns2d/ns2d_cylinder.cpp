@@ -2,9 +2,9 @@
 // cylinder_flow.hpp): the Strouhal number from the lift's upward zero crossings, mean C_D and the C_L
 // amplitude over the whole cycles after -cyl_average_from, against the published ranges, and the wall
 // time:   mpirun -np 2 ns2d_cylinder [-cyl_cells_per_diameter 20] [-cyl_end 100] [-cyl_average_from 60]
-//         [-cyl_upstream 10] [-cyl_downstream 20] [-cyl_half_width 10] [-cyl_box_upstream 1.5]
+//         [-cyl_upstream 10] [-cyl_downstream 20] [-cyl_half_width 15] [-cyl_box_upstream 1.5]
 //         [-cyl_box_downstream 4] [-cyl_box_half_width 1.5] [-cyl_ratio 1.05] [-cyl_cfl 0.3]
-//         [-cyl_history FILE]
+//         [-cyl_marker_retraction 0.3] [-cyl_history FILE]
 // The history (t, C_D, C_L) is written before the analysis, which fails if the lift has not crossed
 // zero upwards three times after -cyl_average_from.
 // Any other option (-ns2d_pc_type, -log_view) goes to PETSc.
@@ -43,6 +43,7 @@ void bench() {
   real_option("-cyl_ratio", c.ratio);
   real_option("-cyl_cfl", c.cfl);
   real_option("-cyl_re", c.reynolds);
+  real_option("-cyl_marker_retraction", c.marker_retraction);
   c.report_every = 10;
   char history[PETSC_MAX_PATH_LEN] = "";
   PetscBool write_history = PETSC_FALSE;
