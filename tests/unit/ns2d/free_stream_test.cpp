@@ -10,6 +10,7 @@
 
 #include "fields.hpp"
 #include "fluid/ns2d/fractional_step.hpp"
+#include "orders.hpp"
 
 namespace fsidoe::ns2d {
 namespace {
@@ -187,14 +188,8 @@ TEST(Ns2dFreeStream, LaplacianAndConvectionAreSecondOrderWithTheseBoundaries) {
     NS2D_CHECK(MatMult(N, v, result));
     errors[1].push_back(testing::max_error(grid, result, off_outlet(convection)));
   }
-  for (int k = 0; k < 2; ++k) {
-    for (size_t m = 1; m < errors[k].size(); ++m) {
-      const double order = std::log2(errors[k][m - 1] / errors[k][m]);
-      NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "free-stream %s: error %.3e -> %.3e, order %.2f\n",
-                             k == 0 ? "Laplacian" : "convection", errors[k][m - 1], errors[k][m], order));
-      EXPECT_GE(order, 1.9);
-    }
-  }
+  testing::expect_order(errors[0], 1.9, "free-stream Laplacian");
+  testing::expect_order(errors[1], 1.9, "free-stream convection");
 }
 
 TEST(Ns2dFreeStream, OneAndTwoRanksAgree) {

@@ -9,9 +9,13 @@
 #include <vector>
 
 #include "fields.hpp"
+#include "orders.hpp"
 
 namespace fsidoe::ns2d {
 namespace {
+
+using testing::apply;
+using testing::expect_order;
 
 using testing::kPi;
 using testing::max_error;
@@ -23,23 +27,6 @@ GridSpec unit_cavity(int n) {
   GridSpec s;
   s.nx = s.ny = n;
   return s;
-}
-
-OwnedVec apply(Mat A, Vec x, DM range) {
-  OwnedVec y;
-  NS2D_CHECK(DMCreateGlobalVector(range, y.out()));
-  NS2D_CHECK(MatMult(A, x, y));
-  return y;
-}
-
-// Observed orders between successive grids, printed, each expected >= `at_least`.
-void expect_order(const std::vector<double>& errors, double at_least, const char* what) {
-  for (size_t k = 1; k < errors.size(); ++k) {
-    const double order = std::log2(errors[k - 1] / errors[k]);
-    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "%s: error %.3e -> %.3e, order %.2f\n", what, errors[k - 1],
-                           errors[k], order));
-    EXPECT_GE(order, at_least) << what;
-  }
 }
 
 TEST(Ns2dOperators, GradientIsExactOnLinearPressure) {

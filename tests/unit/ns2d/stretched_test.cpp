@@ -9,9 +9,13 @@
 
 #include "fields.hpp"
 #include "fluid/ns2d/fractional_step.hpp"
+#include "orders.hpp"
 
 namespace fsidoe::ns2d {
 namespace {
+
+using testing::apply;
+using testing::expect_order;
 
 using testing::kPi;
 using testing::max_error;
@@ -24,22 +28,6 @@ GridSpec stretched_cavity(int level) {
   const double h = 0.25 / (4 << level), ratio = std::pow(1.2, 1.0 / (1 << level));
   s.stretch_x = s.stretch_y = Stretching{h, 0.375, 0.625, ratio};
   return s;
-}
-
-OwnedVec apply(Mat A, Vec x, DM range) {
-  OwnedVec y;
-  NS2D_CHECK(DMCreateGlobalVector(range, y.out()));
-  NS2D_CHECK(MatMult(A, x, y));
-  return y;
-}
-
-void expect_order(const std::vector<double>& errors, double at_least, const char* what) {
-  for (size_t k = 1; k < errors.size(); ++k) {
-    const double order = std::log2(errors[k - 1] / errors[k]);
-    NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "stretched %s: error %.3e -> %.3e, order %.2f\n", what,
-                           errors[k - 1], errors[k], order));
-    EXPECT_GE(order, at_least) << what;
-  }
 }
 
 TEST(Ns2dStretchedGrid, UniformInTheBoxGrowingOutsideEndingAtTheDomain) {
@@ -96,11 +84,11 @@ TEST(Ns2dStretchedGrid, OperatorsAreSecondOrder) {
       }));
     }
   }
-  expect_order(gradient, 1.9, "gradient");
-  expect_order(divergence, 1.8, "divergence");  // 1.85, 1.93: the box's edge, where widths kink
-  expect_order(laplacian, 1.9, "Laplacian");
-  expect_order(central, 1.9, "convection, central");
-  expect_order(quick, 1.9, "convection, QUICK");
+  expect_order(gradient, 1.9, "stretched gradient");
+  expect_order(divergence, 1.8, "stretched divergence");  // 1.85, 1.93: the box's edge, where widths kink
+  expect_order(laplacian, 1.9, "stretched Laplacian");
+  expect_order(central, 1.9, "stretched convection, central");
+  expect_order(quick, 1.9, "stretched convection, QUICK");
 }
 
 // The finite-volume forms behind the symmetric systems the solver solves.
@@ -186,7 +174,7 @@ TEST(Ns2dStretchedGrid, TaylorGreenInAFreeSlipBoxIsSecondOrder) {
     NS2D_CHECK(PetscPrintf(PETSC_COMM_WORLD, "stretched Taylor-Green: %d x %d cells, rms error %.3e\n",
                            grid.spec().nx, grid.spec().ny, errors.back()));
   }
-  expect_order(errors, 1.8, "Taylor-Green");
+  expect_order(errors, 1.8, "stretched Taylor-Green");
 }
 
 TEST(Ns2dStretchedGrid, OneAndTwoRanksAgreeInAFreeStream) {
