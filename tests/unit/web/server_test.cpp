@@ -28,6 +28,30 @@ using namespace fsidoe;
 using nlohmann::json;
 namespace fs = std::filesystem;
 
+namespace {
+
+// A raw TCP connection to the server, for requests httplib's client would not send; -1 on failure.
+// `receive_timeout_s` > 0 bounds each recv().
+int connect_loopback(int port, int receive_timeout_s = 0) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return -1;
+  if (receive_timeout_s > 0) {
+    timeval timeout{receive_timeout_s, 0};
+    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  }
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
 class ServerTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -243,13 +267,8 @@ TEST_F(ServerTest, MalformedRequestsAre400AndTheServerGoesOn) {
   for (const std::string& garbage :
        {std::string("GARBAGE\r\n\r\n"), std::string("GET\r\n\r\n"), std::string("GET / HTTP/9\r\n\r\n"),
         std::string("GET /\0x HTTP/1.1\r\n\r\n", 20), std::string("\r\n\r\n")}) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    const int fd = connect_loopback(server->port());
     ASSERT_GE(fd, 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(server->port()));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
     ASSERT_EQ(::send(fd, garbage.data(), garbage.size(), MSG_NOSIGNAL), static_cast<ssize_t>(garbage.size()));
     char buffer[4096];
     const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
@@ -268,14 +287,8 @@ TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnce) {
   options.read_timeout_s = 5;  // connected first, asked later
   start();
   const auto connect = [&] {
-    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-    timeval timeout{2, 0};
-    ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<uint16_t>(server->port()));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+    const int fd = connect_loopback(server->port(), 2);
+    EXPECT_GE(fd, 0);
     return fd;
   };
   const std::string request = "GET /api/openapi.json HTTP/1.1\r\nHost: x\r\n\r\n";
@@ -298,13 +311,8 @@ TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnce) {
 TEST_F(ServerTest, APostWithoutContentLengthIsToldWhatItLacks) {
   // A raw request without Content-Length, as `curl -X POST` without -d sends it: httplib reads a body up
   // to the end of the connection, until its read timeout, then refuses it.
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int fd = connect_loopback(server->port());
   ASSERT_GE(fd, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_port = htons(static_cast<uint16_t>(server->port()));
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
   const std::string request = "POST /api/campaigns/plunging-airfoil/cancel HTTP/1.1\r\nHost: x\r\n\r\n";
   ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
   std::string answer;
