@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 
 #include "cases/runner.hpp"
@@ -42,6 +43,10 @@ int main(int argc, char** argv) {
 
   // Before MPI_Init (which takes a while) and again after it, in case the MPI library replaced it.
   std::signal(SIGTERM, on_sigterm);
+  // Started without mpirun (one rank), Open MPI's singleton start-up launches a helper daemon: 0.12 s
+  // and a burst of CPU per solver start, against 0.02 s isolated. fsi-solve never spawns processes, so
+  // it needs no daemon; a user's own setting wins, and under mpirun or srun the setting is not used.
+  ::setenv("OMPI_MCA_ess_singleton_isolated", "1", /*overwrite=*/0);
   MPI_Init(&argc, &argv);
   std::signal(SIGTERM, on_sigterm);
   fsidoe::cases::RunRequest request;
