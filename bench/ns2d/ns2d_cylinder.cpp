@@ -14,6 +14,7 @@
 #include <stdexcept>
 
 #include "cylinder_flow.hpp"
+#include "petsc_bench_main.hpp"
 
 namespace {
 
@@ -89,14 +90,4 @@ void bench() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (PetscInitialize(&argc, &argv, nullptr, nullptr) != 0) return 1;
-  int status = 0;
-  try {
-    bench();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    status = 1;
-  }
-  return PetscFinalize() != 0 ? 1 : status;
-}
+int main(int argc, char** argv) { return fsidoe::ns2d::bench::petsc_bench_main(argc, argv, bench); }
