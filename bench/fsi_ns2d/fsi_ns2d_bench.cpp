@@ -3,9 +3,11 @@
 //       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
 //       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
 //   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100] [--reuse 8]
+//                                         [--cfl 0.1] [--history FILE.csv]
 //       the reference point (Re 9000, ρ* 7.8, h_s* 1.41e-3, St 0.25, h_a/c 0.194) with the flexible plate
-//       over `fraction` of one period: wall time (and its extrapolation to the whole period), coupling
-//       steps, <N_FSI>, fluid steps, Poisson iterations per fluid step, mean C_T over what ran
+//       over `fraction` of one period from rest: wall time (and its extrapolation to the whole period),
+//       <N_FSI>, fluid steps, Poisson iterations per fluid step, the largest CFL number reached, mean C_T
+//       over what ran (running means every 5 % of it), and panel2d's mean C_T over the same steps
 #include <mpi.h>
 #include <petscsys.h>
 
@@ -16,6 +18,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cases/ns2d_fluid.hpp"
 #include "cases/panel2d_fluid.hpp"
@@ -120,23 +124,26 @@ int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double 
   return 0;
 }
 
-int reference(int cells, double fraction, int steps_per_cycle, const std::string& method, int reuse) {
-  int rank = 0, ranks = 1;
-  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+struct ReferenceRun {
+  int cells = 128;
+  double fraction = 1;
+  int steps_per_cycle = 100;
+  std::string method = "iqn-ils";
+  int reuse = 8;
+  double cfl = 0.1;
+  std::string history;  // per-step CSV, rewritten at every progress line (so a killed run leaves it)
+};
+
+// The reference point with the given fluid block, over `cycles` periods.
+io::PointSpec reference_point(const nlohmann::json& fluid, const ReferenceRun& r, int cycles) {
   const nlohmann::json document = {
       {"campaign", "bench"},
       {"point", "reference"},
       {"case", "plunging_airfoil"},
-      {"fluid",
-       {{"model", "ns2d"},
-        {"cells_per_chord", cells},
-        {"domain", {{"x", {-1, 3}}, {"y", {-1.25, 1.25}}}},
-        {"panels", 40},
-        {"convection", "quick"}}},
+      {"fluid", fluid},
       {"structure", {{"model", "beam"}, {"elements", 20}}},
-      {"coupling", {{"method", method}, {"tolerance", 1e-6}, {"max_iterations", 100}, {"reuse", reuse}}},
-      {"time", {{"cycles", 1}, {"steps_per_cycle", steps_per_cycle}, {"average_last_cycles", 1}}},
+      {"coupling", {{"method", r.method}, {"tolerance", 1e-6}, {"max_iterations", 100}, {"reuse", r.reuse}}},
+      {"time", {{"cycles", cycles}, {"steps_per_cycle", r.steps_per_cycle}, {"average_last_cycles", 1}}},
       {"parameters",
        {{"Re", 9000},
         {"rho_star", 7.8},
@@ -145,39 +152,122 @@ int reference(int cells, double fraction, int steps_per_cycle, const std::string
         {"h_a_star", kAmplitude},
         {"nu", 0.3},
         {"E_star", 2.1e10}}}};
-  const io::PointSpec spec = io::parse_point(document);
+  return io::parse_point(document);
+}
+
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string one, five;
+  in >> one >> five;
+  return one + " " + five;
+}
+
+struct StepRecord {
+  io::HistoryRow row;
+  double courant = 0;  // fastest velocity * dt_f / h at the end of the step
+  double wall = 0;
+};
+
+void write_history(const std::string& path, const std::vector<StepRecord>& records) {
+  std::ofstream out(path);
+  out << "step,t,C_T,C_L,tip_deflection,n_fsi,cfl,wall_s\n";
+  for (std::size_t n = 0; n < records.size(); ++n) {
+    const StepRecord& s = records[n];
+    out << n + 1 << ',' << s.row.t << ',' << s.row.C_T << ',' << s.row.C_L << ',' << s.row.tip_deflection
+        << ',' << s.row.n_fsi << ',' << s.courant << ',' << s.wall << '\n';
+  }
+}
+
+// panel2d on the same point and coupling steps over four periods: the mean C_T of the first `steps`
+// steps (what the ns2d run covered, from the same impulsive start), of the first period and of the last
+// two periods (the periodic state).
+void panel2d_thrust(const ReferenceRun& r, int steps) {
+  const io::PointSpec spec = reference_point({{"model", "panel2d"}, {"panels", 40}}, r, 4);
+  cases::PlungingAirfoil airfoil(spec,
+                                 std::make_unique<cases::Panel2dFluid>(spec.fluid.panel2d, MPI_COMM_SELF));
+  const int period = r.steps_per_cycle;
+  double covered = 0, first = 0, periodic = 0;
+  for (int n = 0; n < 4 * period; ++n) {
+    const double c_t = airfoil.advance().C_T;
+    if (n < steps) covered += c_t / steps;
+    if (n < period) first += c_t / period;
+    if (n >= 2 * period) periodic += c_t / (2 * period);
+  }
+  std::printf(
+      "panel2d (40 panels, same steps): mean C_T over the steps run %.4f, period 1 %.4f, periods 3-4 %.4f\n",
+      covered, first, periodic);
+}
+
+int reference(const ReferenceRun& r) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+  const io::PointSpec spec = reference_point({{"model", "ns2d"},
+                                              {"cells_per_chord", r.cells},
+                                              {"domain", {{"x", {-1, 3}}, {"y", {-1.25, 1.25}}}},
+                                              {"panels", 40},
+                                              {"convection", "quick"},
+                                              {"cfl", r.cfl}},
+                                             r, 1);
   const auto start = std::chrono::steady_clock::now();
   auto owned = std::make_unique<cases::Ns2dFluid>(cases::ns2d_fluid_options(spec), PETSC_COMM_WORLD);
   const cases::Ns2dFluid& fluid = *owned;
   cases::PlungingAirfoil airfoil(spec, std::move(owned));
-  const int steps = std::max(1, static_cast<int>(std::lround(fraction * airfoil.steps())));
+  const int steps = std::max(1, static_cast<int>(std::lround(r.fraction * airfoil.steps())));
+  const double fluid_dt = airfoil.dt() / fluid.substeps();
   if (rank == 0)
     std::printf(
-        "reference point, Re 9000, h_s* 1.41e-3, St 0.25, h_a/c 0.194, %s: %d cells per chord "
-        "(%d x %d), %d fluid sub-steps per coupling step, %d of %d coupling steps, %d ranks\n",
-        method.c_str(), cells, fluid.cells(0), fluid.cells(1), fluid.substeps(), steps, airfoil.steps(),
-        ranks);
-  double thrust = 0;
+        "reference point, Re 9000, rho* 7.8, h_s* 1.41e-3, St 0.25 (k %.4f), h_a/c 0.194, beam 20 elements, "
+        "40 panels; ns2d box [-1, 3] x [-1.25, 1.25], QUICK, cfl %g: %d cells per chord (%d x %d), "
+        "%d fluid sub-steps per coupling step (dt_f %.3e); %s (reuse %d, tolerance 1e-6); %d of %d coupling "
+        "steps, %d ranks, load average %s\n",
+        spec.scaling.k, r.cfl, r.cells, fluid.cells(0), fluid.cells(1), fluid.substeps(), fluid_dt,
+        r.method.c_str(), r.reuse, steps, airfoil.steps(), ranks, load_average().c_str());
+  std::vector<StepRecord> records;
+  double thrust = 0, largest_courant = 0;
+  int largest_at = 0;
+  const int every = std::max(1, steps / 20);
   for (int n = 0; n < steps; ++n) {
-    const io::HistoryRow& row = airfoil.advance();
-    thrust += row.C_T / steps;
-    if (rank == 0 && (n + 1) % std::max(1, steps / 10) == 0) {
-      std::printf("  step %d t %.4f C_T %.4f C_L %.4f tip %.4f n_fsi %d wall %.1f s\n", n + 1, row.t, row.C_T,
-                  row.C_L, row.tip_deflection, row.n_fsi, seconds_since(start));
+    StepRecord record;
+    record.row = airfoil.advance();
+    PetscReal fastest = 0;
+    NS2D_CHECK(VecNorm(fluid.flow().velocity(), NORM_INFINITY, &fastest));
+    record.courant = fastest * fluid_dt / fluid.grid_spacing();
+    record.wall = seconds_since(start);
+    records.push_back(record);
+    thrust += record.row.C_T;
+    if (record.courant > largest_courant) {
+      largest_courant = record.courant;
+      largest_at = n + 1;
+    }
+    if (rank == 0 && ((n + 1) % every == 0 || n + 1 == steps)) {
+      std::printf(
+          "  step %d t %.4f C_T %.4f mean C_T %.4f C_L %.4f tip %.4f n_fsi %d <N_FSI> %.2f CFL %.3f "
+          "(largest %.3f) wall %.1f s\n",
+          n + 1, record.row.t, record.row.C_T, thrust / (n + 1), record.row.C_L, record.row.tip_deflection,
+          record.row.n_fsi, static_cast<double>(airfoil.fsi_iterations()) / (n + 1), record.courant,
+          largest_courant, record.wall);
       std::fflush(stdout);
+      if (!r.history.empty()) write_history(r.history, records);
     }
   }
   const double wall = seconds_since(start);
   if (rank == 0) {
-    std::printf("wall %.1f s for %d coupling steps (%.3f of the period); one period extrapolated: %.0f s\n",
-                wall, steps, static_cast<double>(steps) / airfoil.steps(), wall * airfoil.steps() / steps);
+    std::printf(
+        "wall %.1f s for %d coupling steps (%.3f of the period); one period extrapolated: %.0f s; "
+        "load average %s\n",
+        wall, steps, static_cast<double>(steps) / airfoil.steps(), wall * airfoil.steps() / steps,
+        load_average().c_str());
     std::printf(
         "<N_FSI> %.2f; fluid steps %ld (%.1f per coupling step), %.3f s each; Poisson iterations per "
         "fluid step %.2f\n",
         static_cast<double>(airfoil.fsi_iterations()) / steps, fluid.fluid_steps(),
         static_cast<double>(fluid.fluid_steps()) / steps, wall / fluid.fluid_steps(),
         static_cast<double>(fluid.poisson_iterations()) / fluid.fluid_steps());
-    std::printf("mean C_T over the steps run %.4f (panel2d, 4 cycles x 200 steps: 4.43)\n", thrust);
+    std::printf("largest CFL (fastest velocity * dt_f / h, accepted steps) %.3f at step %d; cfl asked %g\n",
+                largest_courant, largest_at, r.cfl);
+    std::printf("mean C_T over the steps run %.4f\n", thrust / steps);
+    panel2d_thrust(r, steps);
   }
   return 0;
 }
@@ -200,24 +290,22 @@ int main(int argc, char** argv) {
   bool stretched = false;
   plunge_command->add_flag("--stretched", stretched,
                            "a large stretched domain instead of the small uniform box");
-  int reference_cells = 128, steps_per_cycle = 100;
-  double fraction = 1;
-  std::string method = "iqn-ils";
+  ReferenceRun run;
   CLI::App* reference_command = app.add_subcommand("reference", "one period of the reference point");
-  reference_command->add_option("--cells", reference_cells, "cells per chord");
-  reference_command->add_option("--fraction", fraction, "fraction of the period to run");
-  reference_command->add_option("--steps", steps_per_cycle, "coupling steps per period");
-  reference_command->add_option("--coupling", method, "iqn-ils or aitken");
-  int reuse = 8;
-  reference_command->add_option("--reuse", reuse, "IQN-ILS: time steps reused");
+  reference_command->add_option("--cells", run.cells, "cells per chord");
+  reference_command->add_option("--fraction", run.fraction, "fraction of the period to run");
+  reference_command->add_option("--steps", run.steps_per_cycle, "coupling steps per period");
+  reference_command->add_option("--coupling", run.method, "iqn-ils or aitken");
+  reference_command->add_option("--reuse", run.reuse, "IQN-ILS: time steps reused");
+  reference_command->add_option("--cfl", run.cfl, "fluid sub-steps: dt_f (U + omega h_a) / h <= cfl");
+  reference_command->add_option("--history", run.history, "per-step CSV (t, C_T, C_L, tip, n_fsi, CFL)");
   CLI11_PARSE(app, argc, argv);
 
   MPI_Init(&argc, &argv);
   int code = 0;
   {
     fsidoe::cases::PetscSession petsc;
-    code = plunge_command->parsed() ? plunge(cells, ks, re, cycles, stretched)
-                                    : reference(reference_cells, fraction, steps_per_cycle, method, reuse);
+    code = plunge_command->parsed() ? plunge(cells, ks, re, cycles, stretched) : reference(run);
   }
   MPI_Finalize();
   return code;
