@@ -6,9 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <fstream>
-#include <functional>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -20,6 +18,7 @@
 #include "executors/make_executor.hpp"
 #include "store/store.hpp"
 #include "web/api.hpp"
+#include "web/multiplexing_server.hpp"
 #include "web/runner.hpp"
 #include "web/static_files.hpp"
 #include "web/surrogates.hpp"
@@ -59,62 +58,12 @@ void serve_file(const std::string& root, const std::string& relative, const http
   send(response, 200, content.str(), content_type(*file));
 }
 
-// A pool that starts a thread whenever a task would otherwise wait, up to `most`: each connection keeps
-// its thread while kept alive, so waiting tasks are clients that get no answer at all.
-class GrowingPool : public httplib::TaskQueue {
- public:
-  explicit GrowingPool(std::size_t most) : most_(most) {}
-  ~GrowingPool() override = default;
-
-  void enqueue(std::function<void()> task) override {
-    std::lock_guard<std::mutex> lock(mutex_);
-    tasks_.push_back(std::move(task));
-    if (tasks_.size() > idle_ && threads_.size() < most_)
-      threads_.emplace_back([this] { work(); });
-    else
-      wake_.notify_one();
-  }
-
-  void shutdown() override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stopping_ = true;
-    }
-    wake_.notify_all();
-    for (auto& thread : threads_) thread.join();  // no enqueue after shutdown: threads_ stays as it is
-  }
-
- private:
-  void work() {
-    for (;;) {
-      std::function<void()> task;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        ++idle_;
-        wake_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
-        --idle_;
-        if (tasks_.empty()) return;  // stopping, nothing left
-        task = std::move(tasks_.front());
-        tasks_.pop_front();
-      }
-      task();
-    }
-  }
-
-  const std::size_t most_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::deque<std::function<void()>> tasks_;
-  std::vector<std::thread> threads_;
-  std::size_t idle_ = 0;  // threads waiting for a task
-  bool stopping_ = false;
-};
-
 }  // namespace
 
 struct Server::Impl {
+  explicit Impl(ServerOptions o) : options(std::move(o)), http(options.workers, options.threads) {}
   ServerOptions options;
-  httplib::Server http;
+  MultiplexingServer http;
   std::thread thread;
   std::atomic<bool> listening_ended{false};
   int port = 0;
@@ -122,13 +71,13 @@ struct Server::Impl {
   std::unique_ptr<SurrogateService> surrogates;
   std::thread refitter;
 
-  // Open event streams: each holds a pool thread, so at most half the pool may stream.
+  // Open event streams: each holds a thread, so at most half the threads may stream.
   std::atomic<int> streams{0};
   std::mutex stop_mutex;
   std::condition_variable stop_signal;
   bool stopping = false;
 
-  // One read-only connection per pool thread, opened on its first request: opening one per request
+  // One read-only connection per worker thread, opened on its first request: opening one per request
   // halved the requests a second. No connection is shared across threads, and no finished statement
   // keeps a read transaction open (store::Statement resets), so each request sees the latest commits.
   store::Store& reader() const {
@@ -206,6 +155,7 @@ void Server::Impl::events(const httplib::Request& request, httplib::Response& re
     ~Slot() { --count; }
   };
   auto slot = std::shared_ptr<Slot>(new Slot{streams});  // no temporary Slot: its destructor counts
+  MultiplexingServer::release_current_worker();          // this thread streams; another takes the requests
   const auto now = Clock::now();
   const auto lifetime =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.event_stream_s));
@@ -381,8 +331,7 @@ void Server::Impl::routes() {
       });
 }
 
-Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
-  impl_->options = std::move(options);
+Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   impl_->surrogates = std::make_unique<SurrogateService>(impl_->options.db);
   // Without TCP_NODELAY every response waits on Nagle + delayed ACK (~40 ms); the default keep-alive
   // limit of 5 requests makes clients reconnect constantly under load (DESIGN.md).
@@ -398,8 +347,6 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>()) {
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     impl->listening_socket = sock;  // the one httplib binds (its last try)
   });
-  const auto threads = static_cast<std::size_t>(std::max(1, impl_->options.threads));
-  impl_->http.new_task_queue = [threads] { return new GrowingPool(threads); };
   impl_->routes();
 }
 
@@ -448,13 +395,14 @@ void Server::start() {
 void Server::stop() {
   if (!impl_->thread.joinable()) return;
   {
-    // Open event streams end first: the pool's threads join only once their handlers return.
+    // Open event streams end first: the worker threads join only once their handlers return.
     std::lock_guard<std::mutex> lock(impl_->stop_mutex);
     impl_->stopping = true;
   }
   impl_->stop_signal.notify_all();
   impl_->http.stop();
   impl_->thread.join();
+  impl_->http.close_connections();
   impl_->refitter.join();
 }
 

@@ -15,19 +15,21 @@ struct ServerOptions {
   std::string db = "fsidoe.db";
   std::string bind = "127.0.0.1";
   int port = 8080;  // 0: any free port (see Server::port)
-  // The most pool threads. httplib serves a kept-alive connection on one thread until it closes, so the
-  // pool starts threads as connections arrive (a fixed pool of 8 left the 9th client waiting for another's
-  // keep-alive to run out); this bounds them.
+  // Threads that answer requests, whatever the number of kept-alive connections (web/multiplexing_server):
+  // 0 is one per core, at least 2.
+  int workers = 0;
+  // The most threads: the workers, more while every worker is blocked for long, and one per open event
+  // stream (at most half of them).
   int threads = 256;
   // The dashboard (index.html, app.js, style.css) and the plotting library, both served locally.
   std::string static_dir = FSIDOE_WEB_STATIC_DIR;
   std::string vendor_dir = FSIDOE_WEB_VENDOR_DIR;
   // An event stream ends after this long and the browser's EventSource reconnects with Last-Event-ID:
-  // each open stream holds a pool thread, so none may hold one for ever.
+  // each open stream holds a thread, so none may hold one for ever.
   double event_stream_s = 30;
   std::size_t max_body_bytes = 32u << 20;  // larger request bodies are refused with 413
   // How long a request may take to arrive; a client that sends less than it announced (or a POST without
-  // Content-Length, read up to the end) holds a pool thread this long.
+  // Content-Length, read up to the end) holds a worker this long.
   double read_timeout_s = 5;
   // Writing endpoints need "Authorization: Bearer TOKEN"; empty: the token file beside the store,
   // created on first start (web/token.hpp).

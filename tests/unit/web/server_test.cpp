@@ -280,12 +280,18 @@ TEST_F(ServerTest, MalformedRequestsAre400AndTheServerGoesOn) {
   get("/api/campaigns", 200);
 }
 
-// httplib keeps a thread per kept-alive connection: clients that keep theirs open (browsers, wrk) must not
-// leave a newcomer unanswered until a keep-alive runs out.
-TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnce) {
-  options.threads = 96;
+static int threads_of_this_process() {
+  return static_cast<int>(std::distance(fs::directory_iterator("/proc/self/task"), fs::directory_iterator()));
+}
+
+// Clients that keep their connections open (browsers, wrk) are all answered at once, and by the same few
+// workers: httplib alone keeps a thread per connection, and 64 runnable threads on 2 cores made a latency
+// tail of the scheduler's making.
+TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnceByAFewWorkers) {
+  options.workers = 2;
   options.read_timeout_s = 5;  // connected first, asked later
   start();
+  const int threads_before = threads_of_this_process();
   const auto connect = [&] {
     const int fd = connect_loopback(server->port(), 2);
     EXPECT_GE(fd, 0);
@@ -297,15 +303,56 @@ TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnce) {
   // All at once, as wrk connects: a connection the listen queue has no room for waits for the kernel's
   // SYN retransmission, a second later.
   for (int i = 0; i < 64; ++i) open.push_back(connect());
-  for (std::size_t i = 0; i < open.size(); ++i) {  // each answered, then kept open
-    ASSERT_EQ(::send(open[i], request.data(), request.size(), MSG_NOSIGNAL),
-              static_cast<ssize_t>(request.size()));
-    char buffer[64];
-    ASSERT_GT(::recv(open[i], buffer, sizeof buffer, 0), 0) << "connection " << i << " got no answer";
+  for (int round = 0; round < 2; ++round) {
+    for (std::size_t i = 0; i < open.size(); ++i) {  // each answered, then kept open
+      ASSERT_EQ(::send(open[i], request.data(), request.size(), MSG_NOSIGNAL),
+                static_cast<ssize_t>(request.size()));
+      char buffer[64];
+      ASSERT_GT(::recv(open[i], buffer, sizeof buffer, 0), 0) << "connection " << i << " got no answer";
+      // The rest of the document (a few kB) is left unread here: the kernel buffers it.
+    }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   EXPECT_LT(seconds, 0.9);
+  EXPECT_LE(threads_of_this_process(), threads_before + 1);  // + a worker if one was slow to answer
   for (int fd : open) ::close(fd);
+}
+
+TEST_F(ServerTest, PipelinedRequestsAreAllAnswered) {
+  const int fd = connect_loopback(server->port(), 2);
+  ASSERT_GE(fd, 0);
+  const std::string one = "GET /api/campaigns HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string three = one + one + one;  // one write: the second and third are read ahead
+  ASSERT_EQ(::send(fd, three.data(), three.size(), MSG_NOSIGNAL), static_cast<ssize_t>(three.size()));
+  const auto answered = [](const std::string& text) {
+    int n = 0;
+    for (auto at = text.find("HTTP/1.1 200"); at != std::string::npos; at = text.find("HTTP/1.1 200", at + 1))
+      ++n;
+    return n;
+  };
+  std::string answers;
+  char buffer[4096];
+  for (ssize_t n; answered(answers) < 3 && (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;)
+    answers.append(buffer, static_cast<size_t>(n));
+  ::close(fd);
+  EXPECT_EQ(answered(answers), 3) << answers;
+}
+
+// A client that sends half a request holds its worker until the read timeout; the others are answered
+// meanwhile by a worker started for them.
+TEST_F(ServerTest, AStalledClientDoesNotHoldUpTheOthers) {
+  options.workers = 1;
+  options.read_timeout_s = 5;
+  start();
+  const int stalled = connect_loopback(server->port(), 10);
+  ASSERT_GE(stalled, 0);
+  const std::string half = "GET /api/campaigns HTTP/1.1\r\nHost:";
+  ASSERT_EQ(::send(stalled, half.data(), half.size(), MSG_NOSIGNAL), static_cast<ssize_t>(half.size()));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // the only worker is reading it now
+  const auto begin = std::chrono::steady_clock::now();
+  get("/api/campaigns", 200);
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(2));
+  ::close(stalled);
 }
 
 TEST_F(ServerTest, APostWithoutContentLengthIsToldWhatItLacks) {
@@ -391,8 +438,9 @@ TEST_F(ServerTest, EventsRefuseBadCursorsAndUnknownCampaigns) {
   EXPECT_EQ(get("/api/events?campaign=nope", 404)["path"], "?campaign");
 }
 
-TEST_F(ServerTest, EventStreamsAreLimitedToHalfThePool) {
+TEST_F(ServerTest, EventStreamsAreLimitedToHalfTheThreadsAndHoldNoWorker) {
   options.event_stream_s = 2;
+  options.workers = 1;
   start();
   auto first = std::async(std::launch::async, [this] {
     httplib::Client other("127.0.0.1", server->port());
@@ -405,7 +453,9 @@ TEST_F(ServerTest, EventStreamsAreLimitedToHalfThePool) {
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto refused = get("/api/events", 503);
   EXPECT_EQ(refused["error"], "too many open event streams (2); retry later");
-  get("/api/campaigns", 200);  // the other half of the pool still answers
+  const auto begin = std::chrono::steady_clock::now();
+  get("/api/campaigns", 200);  // each stream gave its worker's place to a new one
+  EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(1));  // the streams last 2 s
   first.get();
   second.get();
 }

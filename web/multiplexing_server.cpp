@@ -1,0 +1,345 @@
+#include "web/multiplexing_server.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace fsidoe::web {
+
+struct MultiplexingServer::Connection {
+  socket_t sock = INVALID_SOCKET;
+  std::array<char, 4096> buffer{};  // read ahead of the request being parsed
+  std::size_t begin = 0, end = 0;
+  std::size_t requests = 0;
+  bool busy = false;  // handed to a worker (queued or being answered): the idle sweep leaves it alone
+  Clock::time_point idle_since{};
+};
+
+struct MultiplexingServer::Worker {
+  std::thread thread;
+  bool in_pool = true;  // false once released to a long response
+};
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A request waiting this long while every worker is busy means a handler blocks (a slow client, a very
+// large batch): one more worker, up to most_threads.
+constexpr auto kStuckAfter = std::chrono::milliseconds(200);
+// A worker beyond the base count leaves after this long without a request.
+constexpr auto kIdleExit = std::chrono::seconds(10);
+
+// The worker a handler runs on, for release_current_worker.
+thread_local MultiplexingServer* current_server = nullptr;
+thread_local void* current_worker = nullptr;
+
+// Runs httplib's per-connection task in its accept loop: the task only registers the connection.
+class InlineQueue final : public httplib::TaskQueue {
+ public:
+  void enqueue(std::function<void()> task) override { task(); }
+  void shutdown() override {}
+};
+
+template <typename Call>
+auto retry_interrupted(Call call) {
+  for (;;) {
+    const auto result = call();
+    if (result >= 0 || errno != EINTR) return result;
+  }
+}
+
+bool wait_until_ready(socket_t sock, short events, int timeout_ms) {
+  pollfd fd{sock, events, 0};
+  return retry_interrupted([&] { return ::poll(&fd, 1, timeout_ms); }) > 0;
+}
+
+int milliseconds(time_t seconds, time_t microseconds) {
+  return static_cast<int>(seconds * 1000 + microseconds / 1000);
+}
+
+void address_of(socket_t sock, bool peer, std::string& ip, int& port) {
+  sockaddr_storage address{};
+  socklen_t length = sizeof address;
+  auto* a = reinterpret_cast<sockaddr*>(&address);
+  if ((peer ? ::getpeername(sock, a, &length) : ::getsockname(sock, a, &length)) != 0) return;
+  char text[INET6_ADDRSTRLEN] = "";
+  if (address.ss_family == AF_INET) {
+    const auto* v4 = reinterpret_cast<sockaddr_in*>(&address);
+    ::inet_ntop(AF_INET, &v4->sin_addr, text, sizeof text);
+    port = ntohs(v4->sin_port);
+  } else if (address.ss_family == AF_INET6) {
+    const auto* v6 = reinterpret_cast<sockaddr_in6*>(&address);
+    ::inet_ntop(AF_INET6, &v6->sin6_addr, text, sizeof text);
+    port = ntohs(v6->sin6_port);
+  }
+  ip = text;
+}
+
+}  // namespace
+
+// One request's view of a connection; what it reads ahead stays in the connection for the next request.
+class ConnectionStream final : public httplib::Stream {
+ public:
+  ConnectionStream(MultiplexingServer::Connection& connection, int read_timeout_ms, int write_timeout_ms)
+      : c_(connection), read_ms_(read_timeout_ms), write_ms_(write_timeout_ms) {}
+
+  bool is_readable() const override {
+    return c_.begin < c_.end || wait_until_ready(c_.sock, POLLIN, read_ms_);
+  }
+  bool is_writable() const override { return wait_until_ready(c_.sock, POLLOUT, write_ms_); }
+
+  ssize_t read(char* ptr, size_t size) override {
+    if (c_.begin == c_.end) {
+      if (!wait_until_ready(c_.sock, POLLIN, read_ms_)) return -1;
+      if (size >= c_.buffer.size())  // a large body straight into its destination
+        return retry_interrupted([&] { return ::recv(c_.sock, ptr, size, 0); });
+      const ssize_t n =
+          retry_interrupted([&] { return ::recv(c_.sock, c_.buffer.data(), c_.buffer.size(), 0); });
+      if (n <= 0) return n;
+      c_.begin = 0;
+      c_.end = static_cast<std::size_t>(n);
+    }
+    const std::size_t count = std::min(size, c_.end - c_.begin);
+    std::memcpy(ptr, c_.buffer.data() + c_.begin, count);
+    c_.begin += count;
+    return static_cast<ssize_t>(count);
+  }
+
+  ssize_t write(const char* ptr, size_t size) override {
+    if (!is_writable()) return -1;
+    return retry_interrupted([&] { return ::send(c_.sock, ptr, size, MSG_NOSIGNAL); });
+  }
+
+  void get_remote_ip_and_port(std::string& ip, int& port) const override {
+    address_of(c_.sock, true, ip, port);
+  }
+  void get_local_ip_and_port(std::string& ip, int& port) const override {
+    address_of(c_.sock, false, ip, port);
+  }
+  socket_t socket() const override { return c_.sock; }
+
+ private:
+  MultiplexingServer::Connection& c_;
+  int read_ms_, write_ms_;
+};
+
+MultiplexingServer::MultiplexingServer(int workers, int most_threads)
+    : base_workers_(static_cast<std::size_t>(
+          workers > 0 ? workers : std::max(2, static_cast<int>(std::thread::hardware_concurrency())))),
+      most_threads_(std::max(base_workers_, static_cast<std::size_t>(std::max(1, most_threads)))) {
+  epoll_ = ::epoll_create1(EPOLL_CLOEXEC);
+  wake_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  epoll_event wake{};
+  wake.events = EPOLLIN;
+  wake.data.ptr = nullptr;
+  if (epoll_ < 0 || wake_ < 0 || ::epoll_ctl(epoll_, EPOLL_CTL_ADD, wake_, &wake) != 0) {
+    const std::string reason = std::strerror(errno);
+    if (epoll_ >= 0) ::close(epoll_);
+    if (wake_ >= 0) ::close(wake_);
+    throw std::runtime_error("web server: cannot create its epoll set: " + reason);
+  }
+  new_task_queue = [] { return new InlineQueue; };
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < base_workers_; ++i) start_worker(true);
+  }
+  poller_ = std::thread([this] { poll_connections(); });
+}
+
+MultiplexingServer::~MultiplexingServer() { close_connections(); }
+
+bool MultiplexingServer::process_and_close_socket(socket_t sock) {
+  int yes = 1;
+  ::setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
+  auto connection = std::make_unique<Connection>();
+  connection->sock = sock;
+  connection->idle_since = Clock::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  epoll_event event{};
+  event.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+  event.data.ptr = connection.get();
+  if (closed_ || ::epoll_ctl(epoll_, EPOLL_CTL_ADD, sock, &event) != 0) {
+    ::close(sock);
+    return false;
+  }
+  connections_[sock] = std::move(connection);
+  return true;
+}
+
+void MultiplexingServer::poll_connections() {
+  std::array<epoll_event, 64> events{};
+  auto last_sweep = Clock::now();
+  for (;;) {
+    int timeout_ms = 1000;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+      if (!ready_.empty()) timeout_ms = 5;  // watching for stuck workers
+    }
+    const int n = ::epoll_wait(epoll_, events.data(), static_cast<int>(events.size()), timeout_ms);
+    std::vector<std::unique_ptr<Worker>> ended;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) return;
+      const auto now = Clock::now();
+      for (int i = 0; i < n; ++i) {
+        if (events[static_cast<std::size_t>(i)].data.ptr == nullptr) continue;  // the wake-up
+        auto* connection = static_cast<Connection*>(events[static_cast<std::size_t>(i)].data.ptr);
+        connection->busy = true;
+        ready_.emplace_back(connection, now);
+        work_ready_.notify_one();
+      }
+      if (!ready_.empty() && busy_ >= pool_ && now - ready_.front().second > kStuckAfter &&
+          threads_.size() < most_threads_)
+        start_worker(true);
+      // Kept-alive connections idle longer than httplib's keep-alive timeout are closed, as httplib does.
+      if (now - last_sweep > std::chrono::seconds(1)) {
+        last_sweep = now;
+        const auto timeout = std::chrono::seconds(keep_alive_timeout_sec_);
+        for (auto it = connections_.begin(); it != connections_.end();) {
+          if (it->second->busy || now - it->second->idle_since < timeout) {
+            ++it;
+            continue;
+          }
+          ::epoll_ctl(epoll_, EPOLL_CTL_DEL, it->first, nullptr);
+          ::shutdown(it->first, SHUT_RDWR);
+          ::close(it->first);
+          it = connections_.erase(it);
+        }
+      }
+      ended.swap(finished_);
+    }
+    for (auto& worker : ended) worker->thread.join();
+  }
+}
+
+void MultiplexingServer::start_worker(bool in_pool) {
+  auto worker = std::make_unique<Worker>();
+  worker->in_pool = in_pool;
+  if (in_pool) ++pool_;
+  Worker* self = worker.get();
+  threads_[self] = std::move(worker);
+  self->thread = std::thread([this, self] { work(*self); });
+}
+
+void MultiplexingServer::work(Worker& self) {
+  current_server = this;
+  current_worker = &self;
+  std::unique_lock<std::mutex> lock(mutex_);
+  for (;;) {
+    const bool woken = work_ready_.wait_for(lock, kIdleExit, [this] { return stopping_ || !ready_.empty(); });
+    if (stopping_) break;
+    if (!woken) {
+      if (pool_ > base_workers_) break;
+      continue;
+    }
+    Connection* connection = ready_.front().first;
+    ready_.pop_front();
+    ++busy_;
+    lock.unlock();
+    serve(*connection, self);
+    lock.lock();
+    if (!self.in_pool) break;  // released: busy_ and pool_ no longer count it
+    --busy_;
+  }
+  if (self.in_pool) --pool_;
+  const auto it = threads_.find(&self);
+  finished_.push_back(std::move(it->second));
+  threads_.erase(it);
+  threads_ended_.notify_all();
+}
+
+void MultiplexingServer::serve(Connection& connection, const Worker& self) {
+  const int read_ms = milliseconds(read_timeout_sec_, read_timeout_usec_);
+  const int write_ms = milliseconds(write_timeout_sec_, write_timeout_usec_);
+  for (;;) {
+    ConnectionStream stream(connection, read_ms, write_ms);
+    const bool last = ++connection.requests >= keep_alive_max_count_;
+    bool closed = false;
+    const bool answered = process_request(stream, last, closed, nullptr);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (stopping_) closed = true;
+    }
+    if (!answered || closed || last) return drop(connection);
+    // A request that arrived behind this one (pipelined) is read already: no readiness will announce it.
+    if (connection.begin == connection.end || !self.in_pool) break;
+  }
+  wait_for_next_request(connection);
+}
+
+void MultiplexingServer::wait_for_next_request(Connection& connection) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    connection.busy = false;
+    connection.idle_since = Clock::now();
+  }
+  epoll_event event{};
+  event.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+  event.data.ptr = &connection;
+  if (::epoll_ctl(epoll_, EPOLL_CTL_MOD, connection.sock, &event) != 0) drop(connection);
+}
+
+void MultiplexingServer::drop(Connection& connection) {
+  const socket_t sock = connection.sock;
+  std::lock_guard<std::mutex> lock(mutex_);
+  ::epoll_ctl(epoll_, EPOLL_CTL_DEL, sock, nullptr);
+  ::shutdown(sock, SHUT_RDWR);
+  ::close(sock);
+  connections_.erase(sock);
+}
+
+void MultiplexingServer::release_current_worker() {
+  if (current_server == nullptr) return;
+  current_server->release(*static_cast<Worker*>(current_worker));
+}
+
+void MultiplexingServer::release(Worker& worker) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!worker.in_pool) return;
+  worker.in_pool = false;
+  --pool_;
+  --busy_;
+  if (pool_ < base_workers_ && threads_.size() < most_threads_) start_worker(true);
+}
+
+void MultiplexingServer::close_connections() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (closed_) return;
+    closed_ = stopping_ = true;
+  }
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t woken = ::write(wake_, &one, sizeof one);  // else within 1 s anyway
+  if (poller_.joinable()) poller_.join();
+  work_ready_.notify_all();
+  std::vector<std::unique_ptr<Worker>> ended;
+  {
+    std::unique_lock<std::mutex> lock(mutex_);
+    threads_ended_.wait(lock, [this] { return threads_.empty(); });
+    ended.swap(finished_);
+  }
+  for (auto& worker : ended) worker->thread.join();
+  for (auto& [sock, connection] : connections_) {
+    ::shutdown(sock, SHUT_RDWR);
+    ::close(sock);
+  }
+  connections_.clear();
+  ::close(epoll_);
+  ::close(wake_);
+}
+
+}  // namespace fsidoe::web

@@ -1,0 +1,72 @@
+// httplib's server with its kept-alive connections multiplexed onto a few worker threads. httplib itself
+// keeps a thread per connection for as long as the connection lives: 64 clients meant 64 runnable threads
+// on 2 cores, served in whatever order the kernel's scheduler picked, and a latency tail of its making.
+// Here idle connections wait in one epoll set, and a worker per core answers requests in the order they
+// arrived. A response that takes long on purpose (an event stream) hands its worker's place to a new one.
+#pragma once
+
+#include <httplib.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace fsidoe::web {
+
+class MultiplexingServer : public httplib::Server {
+ public:
+  // `workers`: threads that answer requests (0: one per core, at least 2); `most_threads`: workers plus
+  // threads released to long responses, at most.
+  MultiplexingServer(int workers, int most_threads);
+  ~MultiplexingServer() override;
+
+  // Ends the workers (each after the request it is answering) and closes every connection; after
+  // httplib::Server::stop() has ended the listening loop. Idempotent.
+  void close_connections();
+
+  // From a handler whose response lasts (an event stream): its thread leaves the pool once the response
+  // has ended, and a new worker takes its place now. No effect outside a worker.
+  static void release_current_worker();
+
+  struct Connection;
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  struct Worker;
+
+  // httplib's accept loop hands each new connection here (through a task queue that runs it at once).
+  bool process_and_close_socket(socket_t sock) override;
+
+  void poll_connections();
+  void work(Worker& self);
+  void serve(Connection& connection, const Worker& self);
+  void wait_for_next_request(Connection& connection);
+  void drop(Connection& connection);
+  void start_worker(bool in_pool);  // under mutex_
+  void release(Worker& worker);
+
+  std::size_t base_workers_;
+  std::size_t most_threads_;
+  int epoll_ = -1;
+  int wake_ = -1;  // an eventfd in the epoll set: close_connections wakes the poller through it
+  std::thread poller_;
+
+  std::mutex mutex_;
+  std::condition_variable work_ready_;
+  std::condition_variable threads_ended_;
+  std::deque<std::pair<Connection*, Clock::time_point>> ready_;  // readable, with the time they became so
+  std::map<socket_t, std::unique_ptr<Connection>> connections_;
+  std::map<Worker*, std::unique_ptr<Worker>> threads_;  // running or ending
+  std::vector<std::unique_ptr<Worker>> finished_;       // ended, not joined yet
+  std::size_t pool_ = 0;                                // workers taking requests (not released)
+  std::size_t busy_ = 0;                                // of those, answering one now
+  bool stopping_ = false;
+  bool closed_ = false;
+};
+
+}  // namespace fsidoe::web
