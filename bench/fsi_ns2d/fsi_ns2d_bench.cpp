@@ -2,12 +2,14 @@
 //   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3] [--stretched]
 //       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
 //       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
-//   mpirun -np R fsi_ns2d_bench reference [--cells 128] [--fraction 1] [--steps 100] [--reuse 8]
-//                                         [--cfl 0.1] [--history FILE.csv]
+//   fsi_ns2d_bench reference [--cells 64,96,128] [--reuse 8 | --reuse 8,8,0] [--cfl 0.1] [--fraction 1]
+//                            [--steps 100] [--coupling iqn-ils] [--history PREFIX]
 //       the reference point (Re 9000, ρ* 7.8, h_s* 1.41e-3, St 0.25, h_a/c 0.194) with the flexible plate
-//       over `fraction` of one period from rest: wall time (and its extrapolation to the whole period),
-//       <N_FSI>, fluid steps, Poisson iterations per fluid step, the largest CFL number reached, mean C_T
-//       over what ran (running means every 5 % of it), and panel2d's mean C_T over the same steps
+//       over `fraction` of one period from rest, one run per grid (under mpirun -np R for R ranks): per
+//       grid its wall time, <N_FSI>, fluid steps per coupling step, Poisson iterations per fluid step, the
+//       largest CFL number reached (fastest velocity · dt_f / h after each accepted step), mean C_T (with
+//       running means every 5 % of the run); then the table, the C_T change between successive grids, the
+//       observed order and Richardson's C_T from three grids, and panel2d's mean C_T over the same steps.
 #include <mpi.h>
 #include <petscsys.h>
 
@@ -17,6 +19,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -125,24 +128,30 @@ int plunge(const std::vector<int>& cells, const std::vector<double>& ks, double 
 }
 
 struct ReferenceRun {
-  int cells = 128;
+  std::vector<int> cells = {64, 96, 128};
+  std::vector<int> reuse = {8};  // IQN-ILS time steps reused: one for all grids, or one per grid
   double fraction = 1;
   int steps_per_cycle = 100;
   std::string method = "iqn-ils";
-  int reuse = 8;
   double cfl = 0.1;
-  std::string history;  // per-step CSV, rewritten at every progress line (so a killed run leaves it)
+  std::string history;  // per-step CSV prefix (<prefix><cells>.csv), rewritten at every progress line
+};
+
+// One grid's figures over what ran.
+struct GridResult {
+  int cells = 0, nx = 0, ny = 0, substeps = 0, steps = 0, reuse = 0;
+  double wall = 0, n_fsi = 0, fluid_steps = 0, poisson = 0, courant = 0, thrust = 0;
 };
 
 // The reference point with the given fluid block, over `cycles` periods.
-io::PointSpec reference_point(const nlohmann::json& fluid, const ReferenceRun& r, int cycles) {
+io::PointSpec reference_point(const nlohmann::json& fluid, const ReferenceRun& r, int reuse, int cycles) {
   const nlohmann::json document = {
       {"campaign", "bench"},
       {"point", "reference"},
       {"case", "plunging_airfoil"},
       {"fluid", fluid},
       {"structure", {{"model", "beam"}, {"elements", 20}}},
-      {"coupling", {{"method", r.method}, {"tolerance", 1e-6}, {"max_iterations", 100}, {"reuse", r.reuse}}},
+      {"coupling", {{"method", r.method}, {"tolerance", 1e-6}, {"max_iterations", 100}, {"reuse", reuse}}},
       {"time", {{"cycles", cycles}, {"steps_per_cycle", r.steps_per_cycle}, {"average_last_cycles", 1}}},
       {"parameters",
        {{"Re", 9000},
@@ -182,7 +191,7 @@ void write_history(const std::string& path, const std::vector<StepRecord>& recor
 // steps (what the ns2d run covered, from the same impulsive start), of the first period and of the last
 // two periods (the periodic state).
 void panel2d_thrust(const ReferenceRun& r, int steps) {
-  const io::PointSpec spec = reference_point({{"model", "panel2d"}, {"panels", 40}}, r, 4);
+  const io::PointSpec spec = reference_point({{"model", "panel2d"}, {"panels", 40}}, r, 8, 4);
   cases::PlungingAirfoil airfoil(spec,
                                  std::make_unique<cases::Panel2dFluid>(spec.fluid.panel2d, MPI_COMM_SELF));
   const int period = r.steps_per_cycle;
@@ -198,17 +207,18 @@ void panel2d_thrust(const ReferenceRun& r, int steps) {
       covered, first, periodic);
 }
 
-int reference(const ReferenceRun& r) {
+// The reference point on `cells` per chord; nothing when the run diverged (reported on stdout).
+std::optional<GridResult> reference_grid(const ReferenceRun& r, int cells, int reuse) {
   int rank = 0, ranks = 1;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
   const io::PointSpec spec = reference_point({{"model", "ns2d"},
-                                              {"cells_per_chord", r.cells},
+                                              {"cells_per_chord", cells},
                                               {"domain", {{"x", {-1, 3}}, {"y", {-1.25, 1.25}}}},
                                               {"panels", 40},
                                               {"convection", "quick"},
                                               {"cfl", r.cfl}},
-                                             r, 1);
+                                             r, reuse, 1);
   const auto start = std::chrono::steady_clock::now();
   auto owned = std::make_unique<cases::Ns2dFluid>(cases::ns2d_fluid_options(spec), PETSC_COMM_WORLD);
   const cases::Ns2dFluid& fluid = *owned;
@@ -221,15 +231,26 @@ int reference(const ReferenceRun& r) {
         "40 panels; ns2d box [-1, 3] x [-1.25, 1.25], QUICK, cfl %g: %d cells per chord (%d x %d), "
         "%d fluid sub-steps per coupling step (dt_f %.3e); %s (reuse %d, tolerance 1e-6); %d of %d coupling "
         "steps, %d ranks, load average %s\n",
-        spec.scaling.k, r.cfl, r.cells, fluid.cells(0), fluid.cells(1), fluid.substeps(), fluid_dt,
-        r.method.c_str(), r.reuse, steps, airfoil.steps(), ranks, load_average().c_str());
+        spec.scaling.k, r.cfl, cells, fluid.cells(0), fluid.cells(1), fluid.substeps(), fluid_dt,
+        r.method.c_str(), reuse, steps, airfoil.steps(), ranks, load_average().c_str());
+  std::fflush(stdout);
+  const std::string history = r.history.empty() ? "" : r.history + std::to_string(cells) + ".csv";
   std::vector<StepRecord> records;
   double thrust = 0, largest_courant = 0;
   int largest_at = 0;
   const int every = std::max(1, steps / 20);
   for (int n = 0; n < steps; ++n) {
     StepRecord record;
-    record.row = airfoil.advance();
+    try {
+      record.row = airfoil.advance();
+    } catch (const cases::DivergenceError& e) {
+      // Reported with what ran before it (the coupling's trial iterates may blow the flow up too).
+      if (rank == 0) {
+        std::printf("diverged in coupling step %d after %.1f s: %s\n", n + 1, seconds_since(start), e.what());
+        if (!history.empty()) write_history(history, records);
+      }
+      return std::nullopt;
+    }
     PetscReal fastest = 0;
     NS2D_CHECK(VecNorm(fluid.flow().velocity(), NORM_INFINITY, &fastest));
     record.courant = fastest * fluid_dt / fluid.grid_spacing();
@@ -248,7 +269,7 @@ int reference(const ReferenceRun& r) {
           record.row.n_fsi, static_cast<double>(airfoil.fsi_iterations()) / (n + 1), record.courant,
           largest_courant, record.wall);
       std::fflush(stdout);
-      if (!r.history.empty()) write_history(r.history, records);
+      if (!history.empty()) write_history(history, records);
     }
   }
   const double wall = seconds_since(start);
@@ -267,8 +288,71 @@ int reference(const ReferenceRun& r) {
     std::printf("largest CFL (fastest velocity * dt_f / h, accepted steps) %.3f at step %d; cfl asked %g\n",
                 largest_courant, largest_at, r.cfl);
     std::printf("mean C_T over the steps run %.4f\n", thrust / steps);
-    panel2d_thrust(r, steps);
   }
+  GridResult g;
+  g.cells = cells;
+  g.nx = fluid.cells(0);
+  g.ny = fluid.cells(1);
+  g.substeps = fluid.substeps();
+  g.steps = steps;
+  g.reuse = reuse;
+  g.wall = wall;
+  g.n_fsi = static_cast<double>(airfoil.fsi_iterations()) / steps;
+  g.fluid_steps = static_cast<double>(fluid.fluid_steps()) / steps;
+  g.poisson = static_cast<double>(fluid.poisson_iterations()) / fluid.fluid_steps();
+  g.courant = largest_courant;
+  g.thrust = thrust / steps;
+  return g;
+}
+
+// Observed order p of three grids h1 > h2 > h3 from C1, C2, C3 (any ratios): the root of
+// (h1^p − h2^p) / (h2^p − h3^p) = (C1 − C2) / (C2 − C3); none when the changes alternate in sign or
+// their ratio lies outside what p in [0.05, 8] gives.
+std::optional<double> observed_order(const GridResult& a, const GridResult& b, const GridResult& c) {
+  const double h1 = 1.0 / a.cells, h2 = 1.0 / b.cells, h3 = 1.0 / c.cells;
+  const double target = (a.thrust - b.thrust) / (b.thrust - c.thrust);
+  const auto ratio = [&](double p) {
+    return (std::pow(h1, p) - std::pow(h2, p)) / (std::pow(h2, p) - std::pow(h3, p));
+  };
+  double low = 0.05, high = 8;
+  if (!(target > ratio(low) && target < ratio(high))) return std::nullopt;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (low + high);
+    (ratio(mid) < target ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+int reference(const ReferenceRun& r) {
+  std::vector<GridResult> grids;
+  for (std::size_t i = 0; i < r.cells.size(); ++i) {
+    const auto g = reference_grid(r, r.cells[i], r.reuse[r.reuse.size() == 1 ? 0 : i]);
+    if (!g) return 3;
+    grids.push_back(*g);
+  }
+  int rank = 0;
+  MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
+  if (rank != 0) return 0;
+  std::printf("\n%6s %10s %5s %7s %9s %7s %10s %9s %8s %8s %9s\n", "cells", "grid", "steps", "wall_s",
+              "<N_FSI>", "reuse", "fluid/step", "Poisson", "max CFL", "mean C_T", "change");
+  for (std::size_t i = 0; i < grids.size(); ++i) {
+    const GridResult& g = grids[i];
+    const std::string grid = std::to_string(g.nx) + "x" + std::to_string(g.ny);
+    std::printf("%6d %10s %5d %7.1f %9.2f %7d %10.1f %9.2f %8.3f %8.4f", g.cells, grid.c_str(), g.steps,
+                g.wall, g.n_fsi, g.reuse, g.fluid_steps, g.poisson, g.courant, g.thrust);
+    if (i > 0) std::printf(" %+8.2f%%", 100 * (g.thrust / grids[i - 1].thrust - 1));
+    std::printf("\n");
+  }
+  if (grids.size() == 3) {
+    if (const auto p = observed_order(grids[0], grids[1], grids[2])) {
+      const double refinement = static_cast<double>(grids[2].cells) / grids[1].cells;
+      std::printf("observed order %.2f; Richardson C_T %.4f\n", *p,
+                  grids[2].thrust + (grids[2].thrust - grids[1].thrust) / (std::pow(refinement, *p) - 1));
+    } else {
+      std::printf("no observed order: the changes alternate in sign or are out of the asymptotic range\n");
+    }
+  }
+  panel2d_thrust(r, grids.back().steps);
   return 0;
 }
 
@@ -292,14 +376,20 @@ int main(int argc, char** argv) {
                            "a large stretched domain instead of the small uniform box");
   ReferenceRun run;
   CLI::App* reference_command = app.add_subcommand("reference", "one period of the reference point");
-  reference_command->add_option("--cells", run.cells, "cells per chord");
+  reference_command->add_option("--cells", run.cells, "cells per chord, one run each")->delimiter(',');
   reference_command->add_option("--fraction", run.fraction, "fraction of the period to run");
   reference_command->add_option("--steps", run.steps_per_cycle, "coupling steps per period");
   reference_command->add_option("--coupling", run.method, "iqn-ils or aitken");
-  reference_command->add_option("--reuse", run.reuse, "IQN-ILS: time steps reused");
+  reference_command->add_option("--reuse", run.reuse, "IQN-ILS: time steps reused (one, or one per grid)")
+      ->delimiter(',');
   reference_command->add_option("--cfl", run.cfl, "fluid sub-steps: dt_f (U + omega h_a) / h <= cfl");
-  reference_command->add_option("--history", run.history, "per-step CSV (t, C_T, C_L, tip, n_fsi, CFL)");
+  reference_command->add_option("--history", run.history,
+                                "per-step CSV prefix: PREFIX<cells>.csv (t, C_T, C_L, tip, n_fsi, CFL)");
   CLI11_PARSE(app, argc, argv);
+  if (run.reuse.size() != 1 && run.reuse.size() != run.cells.size()) {
+    std::fprintf(stderr, "error: --reuse: give one value, or one per --cells\n");
+    return 2;
+  }
 
   MPI_Init(&argc, &argv);
   int code = 0;
