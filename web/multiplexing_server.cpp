@@ -13,6 +13,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -23,21 +24,23 @@ struct MultiplexingServer::Connection {
   std::array<char, 4096> buffer{};  // read ahead of the request being parsed
   std::size_t begin = 0, end = 0;
   std::size_t requests = 0;
-  bool busy = false;  // handed to a worker (queued or being answered): the idle sweep leaves it alone
+  bool busy = false;     // a worker has it: the idle sweep leaves it alone
+  bool closing = false;  // shut down by the idle sweep; the worker that sees it readable closes it
   Clock::time_point idle_since{};
 };
 
 struct MultiplexingServer::Worker {
   std::thread thread;
   bool in_pool = true;  // false once released to a long response
+  std::optional<Clock::time_point> answering_since;
 };
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// A request waiting this long while every worker is busy means a handler blocks (a slow client, a very
-// large batch): one more worker, up to most_threads.
+// Every worker answering one request for this long means handlers block (slow clients, very large
+// batches): one more worker, up to most_threads.
 constexpr auto kStuckAfter = std::chrono::milliseconds(200);
 // A worker beyond the base count leaves after this long without a request.
 constexpr auto kIdleExit = std::chrono::seconds(10);
@@ -154,9 +157,9 @@ MultiplexingServer::MultiplexingServer(int workers, int most_threads)
   new_task_queue = [] { return new InlineQueue; };
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (std::size_t i = 0; i < base_workers_; ++i) start_worker(true);
+    for (std::size_t i = 0; i < base_workers_; ++i) start_worker();
   }
-  poller_ = std::thread([this] { poll_connections(); });
+  housekeeper_ = std::thread([this] { look_after_workers(); });
 }
 
 MultiplexingServer::~MultiplexingServer() { close_connections(); }
@@ -179,57 +182,9 @@ bool MultiplexingServer::process_and_close_socket(socket_t sock) {
   return true;
 }
 
-void MultiplexingServer::poll_connections() {
-  std::array<epoll_event, 64> events{};
-  auto last_sweep = Clock::now();
-  for (;;) {
-    int timeout_ms = 1000;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopping_) return;
-      if (!ready_.empty()) timeout_ms = 5;  // watching for stuck workers
-    }
-    const int n = ::epoll_wait(epoll_, events.data(), static_cast<int>(events.size()), timeout_ms);
-    std::vector<std::unique_ptr<Worker>> ended;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (stopping_) return;
-      const auto now = Clock::now();
-      for (int i = 0; i < n; ++i) {
-        if (events[static_cast<std::size_t>(i)].data.ptr == nullptr) continue;  // the wake-up
-        auto* connection = static_cast<Connection*>(events[static_cast<std::size_t>(i)].data.ptr);
-        connection->busy = true;
-        ready_.emplace_back(connection, now);
-        work_ready_.notify_one();
-      }
-      if (!ready_.empty() && busy_ >= pool_ && now - ready_.front().second > kStuckAfter &&
-          threads_.size() < most_threads_)
-        start_worker(true);
-      // Kept-alive connections idle longer than httplib's keep-alive timeout are closed, as httplib does.
-      if (now - last_sweep > std::chrono::seconds(1)) {
-        last_sweep = now;
-        const auto timeout = std::chrono::seconds(keep_alive_timeout_sec_);
-        for (auto it = connections_.begin(); it != connections_.end();) {
-          if (it->second->busy || now - it->second->idle_since < timeout) {
-            ++it;
-            continue;
-          }
-          ::epoll_ctl(epoll_, EPOLL_CTL_DEL, it->first, nullptr);
-          ::shutdown(it->first, SHUT_RDWR);
-          ::close(it->first);
-          it = connections_.erase(it);
-        }
-      }
-      ended.swap(finished_);
-    }
-    for (auto& worker : ended) worker->thread.join();
-  }
-}
-
-void MultiplexingServer::start_worker(bool in_pool) {
+void MultiplexingServer::start_worker() {
   auto worker = std::make_unique<Worker>();
-  worker->in_pool = in_pool;
-  if (in_pool) ++pool_;
+  ++pool_;
   Worker* self = worker.get();
   threads_[self] = std::move(worker);
   self->thread = std::thread([this, self] { work(*self); });
@@ -238,28 +193,62 @@ void MultiplexingServer::start_worker(bool in_pool) {
 void MultiplexingServer::work(Worker& self) {
   current_server = this;
   current_worker = &self;
-  std::unique_lock<std::mutex> lock(mutex_);
+  auto idle_since = Clock::now();
   for (;;) {
-    const bool woken = work_ready_.wait_for(lock, kIdleExit, [this] { return stopping_ || !ready_.empty(); });
+    // One connection at a time (EPOLLONESHOT: no other worker gets it until it is armed again).
+    epoll_event event{};
+    const int n = ::epoll_wait(epoll_, &event, 1, 1000);
+    std::unique_lock<std::mutex> lock(mutex_);
     if (stopping_) break;
-    if (!woken) {
-      if (pool_ > base_workers_) break;
+    if (n <= 0 || event.data.ptr == nullptr) {
+      if (pool_ > base_workers_ && Clock::now() - idle_since > kIdleExit) break;
       continue;
     }
-    Connection* connection = ready_.front().first;
-    ready_.pop_front();
-    ++busy_;
+    auto& connection = *static_cast<Connection*>(event.data.ptr);
+    connection.busy = true;
+    self.answering_since = Clock::now();
     lock.unlock();
-    serve(*connection, self);
+    serve(connection, self);
     lock.lock();
-    if (!self.in_pool) break;  // released: busy_ and pool_ no longer count it
-    --busy_;
+    self.answering_since.reset();
+    if (!self.in_pool) break;  // released: pool_ no longer counts it
+    idle_since = Clock::now();
   }
   if (self.in_pool) --pool_;
   const auto it = threads_.find(&self);
   finished_.push_back(std::move(it->second));
   threads_.erase(it);
   threads_ended_.notify_all();
+}
+
+void MultiplexingServer::look_after_workers() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  auto last_sweep = Clock::now();
+  while (!stop_signal_.wait_for(lock, std::chrono::milliseconds(50), [this] { return stopping_; })) {
+    const auto now = Clock::now();
+    const bool all_stuck =
+        pool_ > 0 && std::all_of(threads_.begin(), threads_.end(), [&](const auto& entry) {
+          const Worker& w = *entry.first;
+          return !w.in_pool || (w.answering_since && now - *w.answering_since > kStuckAfter);
+        });
+    if (all_stuck && threads_.size() < most_threads_) start_worker();
+    // Kept-alive connections idle longer than httplib's keep-alive timeout are closed, as httplib does:
+    // shut down here, closed by the worker their end of file wakes (only a worker frees a connection).
+    if (now - last_sweep > std::chrono::seconds(1)) {
+      last_sweep = now;
+      const auto timeout = std::chrono::seconds(keep_alive_timeout_sec_);
+      for (auto& [sock, connection] : connections_) {
+        if (connection->busy || connection->closing || now - connection->idle_since < timeout) continue;
+        connection->closing = true;
+        ::shutdown(sock, SHUT_RDWR);
+      }
+    }
+    std::vector<std::unique_ptr<Worker>> ended;
+    ended.swap(finished_);
+    lock.unlock();
+    for (auto& worker : ended) worker->thread.join();
+    lock.lock();
+  }
 }
 
 void MultiplexingServer::serve(Connection& connection, const Worker& self) {
@@ -312,8 +301,7 @@ void MultiplexingServer::release(Worker& worker) {
   if (!worker.in_pool) return;
   worker.in_pool = false;
   --pool_;
-  --busy_;
-  if (pool_ < base_workers_ && threads_.size() < most_threads_) start_worker(true);
+  if (pool_ < base_workers_ && threads_.size() < most_threads_) start_worker();
 }
 
 void MultiplexingServer::close_connections() {
@@ -322,10 +310,10 @@ void MultiplexingServer::close_connections() {
     if (closed_) return;
     closed_ = stopping_ = true;
   }
+  stop_signal_.notify_all();
   const std::uint64_t one = 1;
   [[maybe_unused]] const ssize_t woken = ::write(wake_, &one, sizeof one);  // else within 1 s anyway
-  if (poller_.joinable()) poller_.join();
-  work_ready_.notify_all();
+  if (housekeeper_.joinable()) housekeeper_.join();
   std::vector<std::unique_ptr<Worker>> ended;
   {
     std::unique_lock<std::mutex> lock(mutex_);

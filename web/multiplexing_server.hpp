@@ -1,15 +1,15 @@
 // httplib's server with its kept-alive connections multiplexed onto a few worker threads. httplib itself
 // keeps a thread per connection for as long as the connection lives: 64 clients meant 64 runnable threads
 // on 2 cores, served in whatever order the kernel's scheduler picked, and a latency tail of its making.
-// Here idle connections wait in one epoll set, and a worker per core answers requests in the order they
-// arrived. A response that takes long on purpose (an event stream) hands its worker's place to a new one.
+// Here idle connections wait in one epoll set, and a worker per core takes them from it as they become
+// readable, in the order they did. A response that takes long on purpose (an event stream) hands its worker's
+// place to a new one.
 #pragma once
 
 #include <httplib.h>
 
 #include <chrono>
 #include <condition_variable>
-#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -42,29 +42,27 @@ class MultiplexingServer : public httplib::Server {
   // httplib's accept loop hands each new connection here (through a task queue that runs it at once).
   bool process_and_close_socket(socket_t sock) override;
 
-  void poll_connections();
   void work(Worker& self);
   void serve(Connection& connection, const Worker& self);
   void wait_for_next_request(Connection& connection);
   void drop(Connection& connection);
-  void start_worker(bool in_pool);  // under mutex_
+  void look_after_workers();  // stuck workers, idle connections, ended threads
+  void start_worker();        // under mutex_
   void release(Worker& worker);
 
   std::size_t base_workers_;
   std::size_t most_threads_;
-  int epoll_ = -1;
-  int wake_ = -1;  // an eventfd in the epoll set: close_connections wakes the poller through it
-  std::thread poller_;
+  int epoll_ = -1;  // every worker waits on it for its next readable connection (leader/followers)
+  int wake_ = -1;   // an eventfd in the epoll set, readable from close_connections on: wakes every worker
+  std::thread housekeeper_;
 
   std::mutex mutex_;
-  std::condition_variable work_ready_;
+  std::condition_variable stop_signal_;
   std::condition_variable threads_ended_;
-  std::deque<std::pair<Connection*, Clock::time_point>> ready_;  // readable, with the time they became so
   std::map<socket_t, std::unique_ptr<Connection>> connections_;
   std::map<Worker*, std::unique_ptr<Worker>> threads_;  // running or ending
   std::vector<std::unique_ptr<Worker>> finished_;       // ended, not joined yet
   std::size_t pool_ = 0;                                // workers taking requests (not released)
-  std::size_t busy_ = 0;                                // of those, answering one now
   bool stopping_ = false;
   bool closed_ = false;
 };
