@@ -404,9 +404,9 @@ void parse_surrogates(Checker& c, const json& doc, Campaign& campaign) {
 
 void parse_executor(Checker& c, const json& doc, Campaign& campaign) {
   const json* executor = c.member(doc, "executor", "", false);
-  if (!executor ||
-      !c.object(*executor, "/executor",
-                {"backend", "slots", "retries", "kill_grace_s", "partition", "account", "max_queued"}))
+  if (!executor || !c.object(*executor, "/executor",
+                             {"backend", "slots", "retries", "kill_grace_s", "nice", "partition", "account",
+                              "max_queued"}))
     return;
   auto& e = campaign.executor;
   e.backend = c.choice(*executor, "backend", "/executor", false, kBackends).value_or("local");
@@ -428,6 +428,14 @@ void parse_executor(Checker& c, const json& doc, Campaign& campaign) {
   e.slots = c.integer(*executor, "slots", "/executor", false, 1).value_or(1);
   e.retries = c.integer(*executor, "retries", "/executor", false, 0).value_or(1);
   e.kill_grace_s = c.positive(*executor, "kill_grace_s", "/executor", false).value_or(10);
+  if (const json* nice = c.member(*executor, "nice", "/executor", false)) {
+    if (e.backend != "local")
+      c.fail("/executor/nice", "only for \"backend\": \"local\" (Slurm schedules its own jobs)");
+    else if (!nice->is_number_integer() || nice->get<long long>() < 0 || nice->get<long long>() > 19)
+      c.fail("/executor/nice", "expected an integer in [0, 19], got " + nice->dump());
+    else
+      e.nice = nice->get<int>();
+  }
   if (e.slots < campaign.solver.ranks)
     c.fail("/executor/slots", "must be ≥ /solver/ranks (" + std::to_string(campaign.solver.ranks) +
                                   "): a point needs that many slots");
@@ -558,7 +566,9 @@ Campaign parse(const json& doc) {
         {"slots", e.slots},
         {"retries", e.retries},
         {"kill_grace_s", e.kill_grace_s}}}};
-  // Slurm's settings only where they apply: a local campaign's normalized form stays what it was.
+  // Settings only where they apply and differ from their defaults: a campaign's normalized form stays
+  // what it was before they existed.
+  if (e.backend == "local" && e.nice != Executor{}.nice) campaign.normalized["executor"]["nice"] = e.nice;
   if (e.backend == "slurm") {
     auto& normalized = campaign.normalized["executor"];
     if (!e.partition.empty()) normalized["partition"] = e.partition;

@@ -14,7 +14,7 @@ std::unique_ptr<Executor> make_executor(const campaign::Executor& settings,
     slurm.max_queued = settings.max_queued;
     return std::make_unique<SlurmExecutor>(slurm);
   }
-  if (settings.backend == "local") return std::make_unique<LocalExecutor>(fsidoe_executable);
+  if (settings.backend == "local") return std::make_unique<LocalExecutor>(fsidoe_executable, settings.nice);
   throw std::invalid_argument("unknown executor backend \"" + settings.backend + "\"");
 }
 

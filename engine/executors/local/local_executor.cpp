@@ -89,7 +89,8 @@ std::optional<unsigned long long> process_start_time(std::int64_t pid) {
   return stat->start_time;
 }
 
-LocalExecutor::LocalExecutor(std::filesystem::path supervisor) : supervisor_(std::move(supervisor)) {
+LocalExecutor::LocalExecutor(std::filesystem::path supervisor, int nice)
+    : supervisor_(std::move(supervisor)), nice_(nice) {
   sigemptyset(&sigchld_);
   sigaddset(&sigchld_, SIGCHLD);
   pthread_sigmask(SIG_BLOCK, &sigchld_, nullptr);
@@ -104,15 +105,11 @@ std::string LocalExecutor::host() const {
 Job LocalExecutor::launch(const LaunchSpec& spec) {
   if (spec.command.empty()) throw std::invalid_argument("empty solver command");
   const auto& f = spec.files;
-  std::vector<std::string> arguments = {supervisor_.string(),
-                                        kSuperviseArgument,
-                                        f.out().string(),
-                                        f.err().string(),
-                                        f.pid().string(),
-                                        f.exit().string(),
-                                        "--"};
+  std::vector<std::string> arguments = {
+      supervisor_.string(), kSuperviseArgument, f.out().string(),      f.err().string(),
+      f.pid().string(),     f.exit().string(),  std::to_string(nice_), "--"};
   arguments.insert(arguments.end(), spec.command.begin(), spec.command.end());
-  arguments[7] = resolve_executable(arguments[7]);
+  arguments[8] = resolve_executable(arguments[8]);
   std::vector<char*> argv;
   for (auto& a : arguments) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -14,7 +14,8 @@ class LocalExecutor : public Executor {
   // `supervisor` is the fsidoe executable (run as `fsidoe __supervise ...`); /proc/self/exe stays valid
   // even when the file is rebuilt while a campaign runs. Blocks SIGCHLD in the calling
   // thread (threads created later inherit it), so that wait_for_activity wakes as soon as a supervisor exits.
-  explicit LocalExecutor(std::filesystem::path supervisor);
+  // The solvers run at niceness `nice` (see supervise).
+  explicit LocalExecutor(std::filesystem::path supervisor, int nice = 0);
 
   std::string name() const override { return "local"; }
   std::string host() const override;
@@ -28,6 +29,7 @@ class LocalExecutor : public Executor {
 
  private:
   std::filesystem::path supervisor_;
+  int nice_;
   sigset_t sigchld_;
 };
 

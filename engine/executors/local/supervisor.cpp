@@ -1,6 +1,7 @@
 #include "executors/local/supervisor.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "executors/local/local_executor.hpp"
@@ -38,11 +40,30 @@ void write_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
+std::optional<int> niceness(const std::string& text) {
+  if (text.empty() || text.size() > 2 || text.find_first_not_of("0123456789") != std::string::npos)
+    return std::nullopt;
+  const int n = std::stoi(text);
+  return n <= 19 ? std::optional<int>(n) : std::nullopt;
+}
+
+// The supervisor leads a session of its own, which the kernel schedules as one group (autogroup) against
+// fsidoe's: the process's niceness alone would only rank it within that group, so the group's is set too
+// (where the kernel has autogroups). The solver inherits both.
+void lower_priority(int nice) {
+  if (nice == 0) return;
+  ::setpriority(PRIO_PROCESS, 0, nice);
+  if (std::FILE* group = std::fopen("/proc/self/autogroup", "w")) {
+    std::fprintf(group, "%d", nice);
+    std::fclose(group);
+  }
+}
+
 }  // namespace
 
 int supervise(const std::vector<std::string>& arguments) {
-  if (arguments.size() < 6 || arguments[4] != "--") {
-    std::cerr << "usage: fsidoe " << kSuperviseArgument << " OUT ERR PIDFILE EXITFILE -- COMMAND...\n";
+  if (arguments.size() < 7 || arguments[5] != "--" || !niceness(arguments[4])) {
+    std::cerr << "usage: fsidoe " << kSuperviseArgument << " OUT ERR PIDFILE EXITFILE NICE -- COMMAND...\n";
     return 2;
   }
   const std::string& out = arguments[0];
@@ -51,6 +72,7 @@ int supervise(const std::vector<std::string>& arguments) {
   const std::string& exit_file = arguments[3];
   // Nothing of fsidoe's stays open here: not the store, not the run lock a restarted fsidoe must take.
   ::close_range(3, ~0U, 0);
+  lower_priority(*niceness(arguments[4]));
 
   struct sigaction action {};
   action.sa_handler = forward_signal;
@@ -61,7 +83,7 @@ int supervise(const std::vector<std::string>& arguments) {
                                  std::to_string(process_start_time(::getpid()).value_or(0)) + "\n");
 
   std::vector<char*> argv;
-  for (size_t i = 5; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
+  for (size_t i = 6; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
   argv.push_back(nullptr);
   const pid_t child = ::fork();
   if (child == 0) {

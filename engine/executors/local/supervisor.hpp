@@ -8,7 +8,8 @@
 
 namespace fsidoe::executors {
 
-// The argument that makes `fsidoe` act as a supervisor: fsidoe __supervise OUT ERR PIDFILE EXITFILE -- CMD...
+// The argument that makes `fsidoe` act as a supervisor: fsidoe __supervise OUT ERR PIDFILE EXITFILE NICE --
+// CMD... (NICE: the solver's niceness, 0-19)
 inline constexpr const char* kSuperviseArgument = "__supervise";
 
 // The supervisor's whole life; argv as after kSuperviseArgument. Returns the supervisor's exit code.

@@ -189,6 +189,23 @@ TEST(Campaign, SlurmExecutorFieldsParseAndEnterTheNormalizedForm) {
   EXPECT_EQ(parse(doc).executor.partition, "");
 }
 
+TEST(Campaign, LocalSolversRunNicedByDefault) {
+  auto doc = reference_campaign();
+  EXPECT_EQ(parse(doc).executor.nice, 19);
+  EXPECT_FALSE(parse(doc).normalized["executor"].contains("nice"));  // as before the setting existed
+  doc["executor"] = {{"backend", "local"}, {"nice", 0}};
+  EXPECT_EQ(parse(doc).executor.nice, 0);
+  EXPECT_EQ(parse(doc).normalized["executor"]["nice"], 0);
+  doc["executor"] = {{"backend", "local"}, {"nice", 20}};
+  EXPECT_TRUE(reports(doc, "/executor/nice: expected an integer in [0, 19], got 20"));
+  doc["executor"] = {{"backend", "local"}, {"nice", -1}};
+  EXPECT_TRUE(reports(doc, "/executor/nice: expected an integer in [0, 19], got -1"));
+  doc["executor"] = {{"backend", "local"}, {"nice", "low"}};
+  EXPECT_TRUE(reports(doc, "/executor/nice: expected an integer in [0, 19], got \"low\""));
+  doc["executor"] = {{"backend", "slurm"}, {"nice", 5}};
+  EXPECT_TRUE(reports(doc, "/executor/nice: only for \"backend\": \"local\" (Slurm schedules its own jobs)"));
+}
+
 TEST(Campaign, SlurmExecutorFieldsAreChecked) {
   auto doc = reference_campaign();
   doc["executor"] = {{"backend", "pbs"}};
