@@ -209,7 +209,7 @@ int run(const RunOptions& options) {
     store::Store store(options.db);
     const fs::path runs = fs::absolute(options.db).parent_path() / "runs";
     fs::create_directories(runs / campaign.name);
-    scheduler::RunLock lock(runs / campaign.name / ".lock");
+    scheduler::RunLock lock(runs / campaign.name / ".lock", 3.0);
     if (!lock.held()) {
       std::cerr << "error: campaign \"" << campaign.name << "\" is being run by another fsidoe on "
                 << options.db << "\n";

@@ -8,7 +8,9 @@ namespace fsidoe::scheduler {
 
 class RunLock {
  public:
-  explicit RunLock(const std::filesystem::path& path);
+  // Tries for up to `wait_s`: a runner killed while it was starting a supervisor leaves its lock with the
+  // half-started child (which shares the lock's file until its exec) for a moment.
+  explicit RunLock(const std::filesystem::path& path, double wait_s = 0);
   ~RunLock();
   RunLock(const RunLock&) = delete;
   RunLock& operator=(const RunLock&) = delete;
