@@ -47,6 +47,10 @@ int main(int argc, char** argv) {
   // and a burst of CPU per solver start, against 0.02 s isolated. fsi-solve never spawns processes, so
   // it needs no daemon; a user's own setting wins, and under mpirun or srun the setting is not used.
   ::setenv("OMPI_MCA_ess_singleton_isolated", "1", /*overwrite=*/0);
+  // hwloc's x86 backend reads each core's CPUID by binding the process to one core after the other:
+  // 0.03-0.17 s per start here, mostly waiting for each core in turn (the solvers run niced). Linux's
+  // sysfs gives hwloc the same topology.
+  ::setenv("HWLOC_COMPONENTS", "-x86", /*overwrite=*/0);
   MPI_Init(&argc, &argv);
   std::signal(SIGTERM, on_sigterm);
   fsidoe::cases::RunRequest request;
