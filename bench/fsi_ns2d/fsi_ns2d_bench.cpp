@@ -14,6 +14,7 @@
 #include <petscsys.h>
 
 #include <CLI/CLI.hpp>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -141,6 +142,7 @@ struct ReferenceRun {
 struct GridResult {
   int cells = 0, nx = 0, ny = 0, substeps = 0, steps = 0, reuse = 0;
   double wall = 0, n_fsi = 0, fluid_steps = 0, poisson = 0, courant = 0, thrust = 0;
+  double thrust_second_half = 0;  // mean C_T over the second half of what ran: further from the start
 };
 
 // The reference point with the given fluid block, over `cycles` periods.
@@ -188,23 +190,26 @@ void write_history(const std::string& path, const std::vector<StepRecord>& recor
 }
 
 // panel2d on the same point and coupling steps over four periods: the mean C_T of the first `steps`
-// steps (what the ns2d run covered, from the same impulsive start), of the first period and of the last
+// steps (what the ns2d run covered, from the same impulsive start) and of their second half, of the first
+// period and of the last
 // two periods (the periodic state).
 void panel2d_thrust(const ReferenceRun& r, int steps) {
   const io::PointSpec spec = reference_point({{"model", "panel2d"}, {"panels", 40}}, r, 8, 4);
   cases::PlungingAirfoil airfoil(spec,
                                  std::make_unique<cases::Panel2dFluid>(spec.fluid.panel2d, MPI_COMM_SELF));
   const int period = r.steps_per_cycle;
-  double covered = 0, first = 0, periodic = 0;
+  double covered = 0, second_half = 0, first = 0, periodic = 0;
   for (int n = 0; n < 4 * period; ++n) {
     const double c_t = airfoil.advance().C_T;
     if (n < steps) covered += c_t / steps;
+    if (n >= steps / 2 && n < steps) second_half += c_t / (steps - steps / 2);
     if (n < period) first += c_t / period;
     if (n >= 2 * period) periodic += c_t / (2 * period);
   }
   std::printf(
-      "panel2d (40 panels, same steps): mean C_T over the steps run %.4f, period 1 %.4f, periods 3-4 %.4f\n",
-      covered, first, periodic);
+      "panel2d (40 panels, same steps): mean C_T over the steps run %.4f (their second half %.4f), period 1 "
+      "%.4f, periods 3-4 %.4f\n",
+      covered, second_half, first, periodic);
 }
 
 // The reference point on `cells` per chord; nothing when the run diverged (reported on stdout).
@@ -302,15 +307,17 @@ std::optional<GridResult> reference_grid(const ReferenceRun& r, int cells, int r
   g.poisson = static_cast<double>(fluid.poisson_iterations()) / fluid.fluid_steps();
   g.courant = largest_courant;
   g.thrust = thrust / steps;
+  const int half = steps / 2;
+  for (int n = half; n < steps; ++n) g.thrust_second_half += records[n].row.C_T / (steps - half);
   return g;
 }
 
 // Observed order p of three grids h1 > h2 > h3 from C1, C2, C3 (any ratios): the root of
 // (h1^p − h2^p) / (h2^p − h3^p) = (C1 − C2) / (C2 − C3); none when the changes alternate in sign or
 // their ratio lies outside what p in [0.05, 8] gives.
-std::optional<double> observed_order(const GridResult& a, const GridResult& b, const GridResult& c) {
-  const double h1 = 1.0 / a.cells, h2 = 1.0 / b.cells, h3 = 1.0 / c.cells;
-  const double target = (a.thrust - b.thrust) / (b.thrust - c.thrust);
+std::optional<double> observed_order(const std::array<int, 3>& cells, const std::array<double, 3>& c) {
+  const double h1 = 1.0 / cells[0], h2 = 1.0 / cells[1], h3 = 1.0 / cells[2];
+  const double target = (c[0] - c[1]) / (c[1] - c[2]);
   const auto ratio = [&](double p) {
     return (std::pow(h1, p) - std::pow(h2, p)) / (std::pow(h2, p) - std::pow(h3, p));
   };
@@ -323,6 +330,17 @@ std::optional<double> observed_order(const GridResult& a, const GridResult& b, c
   return 0.5 * (low + high);
 }
 
+void print_order(const char* what, const std::array<int, 3>& cells, const std::array<double, 3>& c) {
+  if (const auto p = observed_order(cells, c)) {
+    const double refinement = static_cast<double>(cells[2]) / cells[1];
+    std::printf("%s: observed order %.2f, Richardson C_T %.4f\n", what, *p,
+                c[2] + (c[2] - c[1]) / (std::pow(refinement, *p) - 1));
+  } else {
+    std::printf("%s: no observed order (the changes alternate in sign or are outside p in [0.05, 8])\n",
+                what);
+  }
+}
+
 int reference(const ReferenceRun& r) {
   std::vector<GridResult> grids;
   for (std::size_t i = 0; i < r.cells.size(); ++i) {
@@ -333,24 +351,27 @@ int reference(const ReferenceRun& r) {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   if (rank != 0) return 0;
-  std::printf("\n%6s %10s %5s %7s %9s %7s %10s %9s %8s %8s %9s\n", "cells", "grid", "steps", "wall_s",
-              "<N_FSI>", "reuse", "fluid/step", "Poisson", "max CFL", "mean C_T", "change");
+  std::printf("\n%6s %10s %5s %7s %9s %7s %10s %9s %8s %8s %9s %9s %9s\n", "cells", "grid", "steps", "wall_s",
+              "<N_FSI>", "reuse", "fluid/step", "Poisson", "max CFL", "mean C_T", "change", "2nd half",
+              "change");
   for (std::size_t i = 0; i < grids.size(); ++i) {
     const GridResult& g = grids[i];
     const std::string grid = std::to_string(g.nx) + "x" + std::to_string(g.ny);
     std::printf("%6d %10s %5d %7.1f %9.2f %7d %10.1f %9.2f %8.3f %8.4f", g.cells, grid.c_str(), g.steps,
                 g.wall, g.n_fsi, g.reuse, g.fluid_steps, g.poisson, g.courant, g.thrust);
-    if (i > 0) std::printf(" %+8.2f%%", 100 * (g.thrust / grids[i - 1].thrust - 1));
+    if (i > 0)
+      std::printf(" %+8.2f%%", 100 * (g.thrust / grids[i - 1].thrust - 1));
+    else
+      std::printf(" %9s", "");
+    std::printf(" %9.4f", g.thrust_second_half);
+    if (i > 0) std::printf(" %+8.2f%%", 100 * (g.thrust_second_half / grids[i - 1].thrust_second_half - 1));
     std::printf("\n");
   }
   if (grids.size() == 3) {
-    if (const auto p = observed_order(grids[0], grids[1], grids[2])) {
-      const double refinement = static_cast<double>(grids[2].cells) / grids[1].cells;
-      std::printf("observed order %.2f; Richardson C_T %.4f\n", *p,
-                  grids[2].thrust + (grids[2].thrust - grids[1].thrust) / (std::pow(refinement, *p) - 1));
-    } else {
-      std::printf("no observed order: the changes alternate in sign or are out of the asymptotic range\n");
-    }
+    const std::array<int, 3> cells = {grids[0].cells, grids[1].cells, grids[2].cells};
+    print_order("mean C_T", cells, {grids[0].thrust, grids[1].thrust, grids[2].thrust});
+    print_order("second half", cells,
+                {grids[0].thrust_second_half, grids[1].thrust_second_half, grids[2].thrust_second_half});
   }
   panel2d_thrust(r, grids.back().steps);
   return 0;
