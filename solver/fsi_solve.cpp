@@ -1,12 +1,21 @@
-// fsi-solve: runs one point of a campaign (DESIGN.md, "The process boundary").
+// fsi-solve: runs one point of a campaign (DESIGN.md, "The process boundary"). Built twice: fsi-solve
+// runs panel2d points and hands ns2d points to fsi-solve-ns2d (FSIDOE_WITH_NS2D), which links PETSc.
 #include <mpi.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "cases/runner.hpp"
+#ifdef FSIDOE_WITH_NS2D
+#include "cases/ns2d_fluid.hpp"
+#endif
 
 namespace {
 
@@ -14,6 +23,18 @@ namespace {
 volatile std::sig_atomic_t stop_signal = 0;
 
 extern "C" void on_sigterm(int) { stop_signal = 1; }
+
+#ifndef FSIDOE_WITH_NS2D
+// Replaces this process by fsi-solve-ns2d with the same arguments (before MPI_Init: under mpirun every
+// rank does so). Returns only if it cannot.
+int run_as_ns2d_solver(char** argv) {
+  const auto solver = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "fsi-solve-ns2d";
+  ::execv(solver.c_str(), argv);
+  std::cerr << "fsi-solve: cannot execute " << solver.string()
+            << " for this ns2d point: " << std::strerror(errno) << "\n";
+  return 1;
+}
+#endif
 
 }  // namespace
 
@@ -40,6 +61,9 @@ int main(int argc, char** argv) {
     std::cerr << "fsi-solve: --out is required\n";
     return fsidoe::cases::kInvalidInput;
   }
+#ifndef FSIDOE_WITH_NS2D
+  if (fsidoe::cases::wants_ns2d(point_file)) return run_as_ns2d_solver(argv);
+#endif
 
   // Before MPI_Init (which takes a while) and again after it, in case the MPI library replaced it.
   std::signal(SIGTERM, on_sigterm);
@@ -59,11 +83,21 @@ int main(int argc, char** argv) {
   request.version = FSIDOE_GIT_DESCRIBE;
   request.stop_requested = [] { return stop_signal != 0; };
   int code = fsidoe::cases::kInvalidInput;
-  try {
-    code = fsidoe::cases::run_point(request, std::cout, std::cerr);
-  } catch (const std::exception& e) {
-    std::cerr << "fsi-solve: " << e.what() << "\n";
-    code = 1;
+  {
+#ifdef FSIDOE_WITH_NS2D
+    std::optional<fsidoe::cases::PetscSession> petsc;  // up with the first fluid, down after the run
+    request.make_ns2d_fluid = [&petsc](const fsidoe::io::PointSpec& spec, MPI_Comm comm) {
+      if (!petsc) petsc.emplace();
+      return fsidoe::cases::make_ns2d_fluid(spec, comm);
+    };
+#endif
+    try {
+      code = fsidoe::cases::run_point(request, std::cout, std::cerr);
+    } catch (const std::exception& e) {
+      std::cerr << "fsi-solve: " << e.what() << "\n";
+      code = 1;
+    }
+    request.make_ns2d_fluid = nullptr;
   }
   MPI_Finalize();
   return code;

@@ -113,6 +113,10 @@ Ns2dFluidOptions ns2d_fluid_options(const io::PointSpec& spec) {
   return options;
 }
 
+std::unique_ptr<FluidModel> make_ns2d_fluid(const io::PointSpec& spec, MPI_Comm comm) {
+  return std::make_unique<Ns2dFluid>(ns2d_fluid_options(spec), comm);
+}
+
 Ns2dFluid::Ns2dFluid(const Ns2dFluidOptions& options, MPI_Comm comm) : options_(options) {
   const io::Ns2dConfig& c = options.config;
   if (!(options.Re > 0) || !(options.coupling_dt > 0) || !(options.velocity_scale > 0))

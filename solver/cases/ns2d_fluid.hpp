@@ -38,6 +38,9 @@ struct Ns2dFluidOptions {
 // The options of the plunging airfoil's point: its coupling step, and U + ω h_a (ω h_a alone in still fluid).
 Ns2dFluidOptions ns2d_fluid_options(const io::PointSpec& spec);
 
+// The point's ns2d fluid (RunRequest::make_ns2d_fluid); collective over `comm`, with PETSc up.
+std::unique_ptr<FluidModel> make_ns2d_fluid(const io::PointSpec& spec, MPI_Comm comm);
+
 class Ns2dFluid final : public FluidModel {
  public:
   // Collective over `comm`, which must hold PETSc (a PetscSession or the caller's PetscInitialize). The

@@ -2,10 +2,8 @@
 
 #include <chrono>
 #include <filesystem>
-#include <optional>
 #include <sstream>
 
-#include "cases/ns2d_fluid.hpp"
 #include "cases/panel2d_fluid.hpp"
 #include "cases/plunging_airfoil.hpp"
 #include "coupling/config/coupling_config.hpp"
@@ -44,12 +42,20 @@ void write_outputs(const RunContext& c, const PlungingAirfoil& airfoil, const nl
   io::write_atomically(c.dir + "/result.json", result.dump(2) + "\n");
 }
 
-std::unique_ptr<FluidModel> make_fluid(const io::PointSpec& spec, MPI_Comm comm) {
-  if (spec.fluid.model == "ns2d") return std::make_unique<Ns2dFluid>(ns2d_fluid_options(spec), comm);
+std::unique_ptr<FluidModel> make_fluid(const RunRequest& request, const io::PointSpec& spec, MPI_Comm comm) {
+  if (spec.fluid.model == "ns2d") return request.make_ns2d_fluid(spec, comm);
   return std::make_unique<Panel2dFluid>(spec.fluid.panel2d, comm);
 }
 
 }  // namespace
+
+bool wants_ns2d(const std::string& point_file) {
+  try {
+    return io::parse_point_text(io::read_file(point_file)).fluid.model == "ns2d";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
 
 int check_point(const std::string& point_file, std::ostream& errors) {
   try {
@@ -82,14 +88,17 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     if (rank == 0) errors << e.what() << "\n";
     return kInvalidInput;
   }
+  if (spec.fluid.model == "ns2d" && !request.make_ns2d_fluid) {
+    if (rank == 0) errors << "/fluid/model: \"ns2d\" is run by fsi-solve-ns2d, not by this program\n";
+    return kInvalidInput;
+  }
   const RunContext context{request, spec, rank, ranks, request.out_dir};
-  // Before any fluid object, so that it ends after them.
-  std::optional<PetscSession> petsc;
-  if (spec.fluid.model == "ns2d") petsc.emplace();
   if (rank == 0) std::filesystem::create_directories(request.out_dir);
   MPI_Barrier(request.comm);
 
-  auto fresh_case = [&] { return std::make_unique<PlungingAirfoil>(spec, make_fluid(spec, request.comm)); };
+  auto fresh_case = [&] {
+    return std::make_unique<PlungingAirfoil>(spec, make_fluid(request, spec, request.comm));
+  };
   std::unique_ptr<PlungingAirfoil> owned = fresh_case();
   const std::uint64_t hash = io::fnv1a_hash(point_bytes);
   const std::string checkpoint_path = request.out_dir + "/checkpoint.bin";

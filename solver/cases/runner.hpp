@@ -6,8 +6,12 @@
 #include <mpi.h>
 
 #include <functional>
+#include <memory>
 #include <ostream>
 #include <string>
+
+#include "cases/fluid_model.hpp"
+#include "io/point_file.hpp"
 
 namespace fsidoe::cases {
 
@@ -21,7 +25,15 @@ struct RunRequest {
   // Polled after every step on every rank; the run stops (checkpoint, exit code 4) as soon as any
   // rank has seen it true.
   std::function<bool()> stop_requested;
+  // The Navier–Stokes fluid for the points that ask for it (make_ns2d_fluid in cases/ns2d_fluid.hpp).
+  // Only fsi-solve-ns2d links it: PETSc and its ~100 libraries cost a panel2d point's start 0.05 s of
+  // dynamic linking, several times its whole run.
+  std::function<std::unique_ptr<FluidModel>(const io::PointSpec&, MPI_Comm)> make_ns2d_fluid;
 };
+
+// Whether the point file asks for the ns2d fluid (false if it cannot be read or parsed: run_point then
+// says what is wrong with it).
+bool wants_ns2d(const std::string& point_file);
 
 // Validates a point file without running it (`fsi-solve --check`): kDone, or kInvalidInput after writing
 // "JSON-PATH: what is wrong" to `errors`. No MPI needed.

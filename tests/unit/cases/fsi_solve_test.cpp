@@ -353,6 +353,25 @@ TEST_F(FsiSolve, Ns2dSettingsAreCheckedWithTheirPath) {
   EXPECT_EQ(run({write_point(ns2d_point()).string(), "--check"}).exit_code, 0);
 }
 
+// fsi-solve runs panel2d points without PETSc's libraries (their dynamic linking dominated a short point's
+// start) and hands ns2d points to fsi-solve-ns2d, which loads them.
+TEST_F(FsiSolve, OnlyNs2dPointsLoadPetsc) {
+  ::setenv("LD_DEBUG", "files", 1);  // the dynamic linker lists every library it loads on stderr
+  nlohmann::json short_panel2d = point();
+  short_panel2d["time"]["steps_per_cycle"] = 10;
+  const Finished panel2d = run({write_point(short_panel2d).string(), "--out", (dir_ / "panel2d").string()});
+  nlohmann::json short_ns2d = ns2d_point();
+  short_ns2d["time"] = {{"cycles", 1}, {"steps_per_cycle", 4}, {"average_last_cycles", 1}};
+  const Finished ns2d = run({write_point(short_ns2d).string(), "--out", (dir_ / "ns2d").string()});
+  ::unsetenv("LD_DEBUG");
+  EXPECT_EQ(panel2d.exit_code, 0);
+  EXPECT_NE(panel2d.err.find("libmpi"), std::string::npos);  // LD_DEBUG took effect
+  EXPECT_EQ(panel2d.err.find("libpetsc"), std::string::npos);
+  EXPECT_EQ(ns2d.exit_code, 0);
+  EXPECT_NE(ns2d.err.find("libpetsc"), std::string::npos);
+  EXPECT_EQ(result(dir_ / "ns2d")["solver"]["fluid"], "ns2d");
+}
+
 // A fluid step too long for the flow round the plate's edges ends the run as diverged (exit 3), with
 // the reason.
 TEST_F(FsiSolve, Ns2dUnstableStepDivergesWithExitThree) {
