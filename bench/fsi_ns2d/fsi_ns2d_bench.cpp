@@ -351,14 +351,14 @@ int reference(const ReferenceRun& r) {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   if (rank != 0) return 0;
-  std::printf("\n%6s %10s %5s %7s %9s %7s %10s %9s %8s %8s %9s %9s %9s\n", "cells", "grid", "steps", "wall_s",
-              "<N_FSI>", "reuse", "fluid/step", "Poisson", "max CFL", "mean C_T", "change", "2nd half",
-              "change");
+  std::printf("\n%6s %10s %5s %4s %7s %9s %7s %10s %9s %8s %8s %9s %9s %9s\n", "cells", "grid", "steps",
+              "sub", "wall_s", "<N_FSI>", "reuse", "fluid/step", "Poisson", "max CFL", "mean C_T", "change",
+              "2nd half", "change");
   for (std::size_t i = 0; i < grids.size(); ++i) {
     const GridResult& g = grids[i];
     const std::string grid = std::to_string(g.nx) + "x" + std::to_string(g.ny);
-    std::printf("%6d %10s %5d %7.1f %9.2f %7d %10.1f %9.2f %8.3f %8.4f", g.cells, grid.c_str(), g.steps,
-                g.wall, g.n_fsi, g.reuse, g.fluid_steps, g.poisson, g.courant, g.thrust);
+    std::printf("%6d %10s %5d %4d %7.1f %9.2f %7d %10.1f %9.2f %8.3f %8.4f", g.cells, grid.c_str(), g.steps,
+                g.substeps, g.wall, g.n_fsi, g.reuse, g.fluid_steps, g.poisson, g.courant, g.thrust);
     if (i > 0)
       std::printf(" %+8.2f%%", 100 * (g.thrust / grids[i - 1].thrust - 1));
     else
