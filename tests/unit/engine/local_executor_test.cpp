@@ -45,11 +45,8 @@ TEST(LocalExecutor, TheSolverRunsAtTheCampaignsNiceness) {
   const std::string script = "nice; cat /proc/self/autogroup 2>/dev/null || echo none";
   const auto niced = run_supervised(12, {"/bin/sh", "-c", script});
   EXPECT_EQ(niced.substr(0, 3), "12\n") << niced;
-  // The session's autogroup is niced too. Its exact value may follow another supervisor's started at the
-  // same time (seen on Linux 6.18 while other tests ran: 19 where 12 was written), not 0.
   if (niced.find("none") == std::string::npos) {
-    EXPECT_EQ(niced.find(" nice 0\n"), std::string::npos) << niced;
-    EXPECT_NE(niced.find(" nice 1"), std::string::npos) << niced;  // 10-19
+    EXPECT_NE(niced.find(" nice 12"), std::string::npos) << niced;
   }
   const auto plain = run_supervised(0, {"/bin/sh", "-c", script});
   EXPECT_EQ(plain.substr(0, 2), "0\n") << plain;
