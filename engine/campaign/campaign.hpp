@@ -50,8 +50,9 @@ struct Executor {
   int retries = 1;
   double kill_grace_s = 10;  // between SIGTERM (checkpoint and stop) and SIGKILL
   // Local only: the solvers' niceness (0-19). Background work at the lowest priority by default, so that
-  // they give way to the dashboard, the REST API and whatever else the user runs (bench/rest: p99 of the
-  // predictions 17 ms at 19, 23 ms at 10, 32 ms at 0); on an otherwise idle machine they run at full speed.
+  // they give way to the dashboard, the REST API and whatever else the user runs (bench/rest's p99 with a
+  // writing campaign: 7.5-9.2 ms at 19, 9.3-10.1 ms at 0); on an otherwise idle machine they run at full
+  // speed.
   int nice = 19;
   // Slurm only: where the jobs go (empty: the cluster's defaults) and how many may wait in the queue.
   std::string partition, account;
