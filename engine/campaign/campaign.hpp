@@ -51,8 +51,8 @@ struct Executor {
   double kill_grace_s = 10;  // between SIGTERM (checkpoint and stop) and SIGKILL
   // Local only: the solvers' niceness (0-19). Background work at the lowest priority by default, so that
   // they give way to the dashboard, the REST API and whatever else the user runs (bench/rest's p99 with a
-  // writing campaign: 7.5-9.2 ms at 19, 9.3-10.1 ms at 0); on an otherwise idle machine they run at full
-  // speed.
+  // writing campaign on the quiet 2-core box: 6.5-7.6 ms at 19, 7.5-7.7 ms at 0, while the solvers finish
+  // 15-23 points in its 10 s instead of 33-34); on an otherwise idle machine they run at full speed.
   int nice = 19;
   // Slurm only: where the jobs go (empty: the cluster's defaults) and how many may wait in the queue.
   std::string partition, account;
