@@ -37,8 +37,6 @@ struct MultiplexingServer::Worker {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
 // Every worker answering one request for this long means handlers block (slow clients, very large
 // batches): one more worker, up to most_threads.
 constexpr auto kStuckAfter = std::chrono::milliseconds(200);
@@ -67,6 +65,15 @@ auto retry_interrupted(Call call) {
 bool wait_until_ready(socket_t sock, short events, int timeout_ms) {
   pollfd fd{sock, events, 0};
   return retry_interrupted([&] { return ::poll(&fd, 1, timeout_ms); }) > 0;
+}
+
+// Hands `connection` to the epoll set (`operation`: EPOLL_CTL_ADD or _MOD) until it is next readable, for
+// one worker only (EPOLLONESHOT).
+bool arm(int epoll, int operation, MultiplexingServer::Connection& connection) {
+  epoll_event event{};
+  event.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
+  event.data.ptr = &connection;
+  return ::epoll_ctl(epoll, operation, connection.sock, &event) == 0;
 }
 
 int milliseconds(time_t seconds, time_t microseconds) {
@@ -171,10 +178,7 @@ bool MultiplexingServer::process_and_close_socket(socket_t sock) {
   connection->sock = sock;
   connection->idle_since = Clock::now();
   std::lock_guard<std::mutex> lock(mutex_);
-  epoll_event event{};
-  event.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
-  event.data.ptr = connection.get();
-  if (closed_ || ::epoll_ctl(epoll_, EPOLL_CTL_ADD, sock, &event) != 0) {
+  if (closed_ || !arm(epoll_, EPOLL_CTL_ADD, *connection)) {
     ::close(sock);
     return false;
   }
@@ -276,10 +280,7 @@ void MultiplexingServer::wait_for_next_request(Connection& connection) {
     connection.busy = false;
     connection.idle_since = Clock::now();
   }
-  epoll_event event{};
-  event.events = EPOLLIN | EPOLLRDHUP | EPOLLONESHOT;
-  event.data.ptr = &connection;
-  if (::epoll_ctl(epoll_, EPOLL_CTL_MOD, connection.sock, &event) != 0) drop(connection);
+  if (!arm(epoll_, EPOLL_CTL_MOD, connection)) drop(connection);
 }
 
 void MultiplexingServer::drop(Connection& connection) {
