@@ -77,15 +77,18 @@ int main(int argc, char** argv) {
   ::setenv("HWLOC_COMPONENTS", "-x86", /*overwrite=*/0);
   MPI_Init(&argc, &argv);
   std::signal(SIGTERM, on_sigterm);
-  fsidoe::cases::RunRequest request;
-  request.point_file = point_file;
-  request.out_dir = out_dir;
-  request.version = FSIDOE_GIT_DESCRIBE;
-  request.stop_requested = [] { return stop_signal != 0; };
   int code = fsidoe::cases::kInvalidInput;
   {
 #ifdef FSIDOE_WITH_NS2D
-    std::optional<fsidoe::cases::PetscSession> petsc;  // up with the first fluid, down after the run
+    // Up with the first fluid; down (before MPI_Finalize) after the request that refers to it.
+    std::optional<fsidoe::cases::PetscSession> petsc;
+#endif
+    fsidoe::cases::RunRequest request;
+    request.point_file = point_file;
+    request.out_dir = out_dir;
+    request.version = FSIDOE_GIT_DESCRIBE;
+    request.stop_requested = [] { return stop_signal != 0; };
+#ifdef FSIDOE_WITH_NS2D
     request.make_ns2d_fluid = [&petsc](const fsidoe::io::PointSpec& spec, MPI_Comm comm) {
       if (!petsc) petsc.emplace();
       return fsidoe::cases::make_ns2d_fluid(spec, comm);
@@ -97,7 +100,6 @@ int main(int argc, char** argv) {
       std::cerr << "fsi-solve: " << e.what() << "\n";
       code = 1;
     }
-    request.make_ns2d_fluid = nullptr;
   }
   MPI_Finalize();
   return code;
