@@ -198,14 +198,18 @@ void MultiplexingServer::work(Worker& self) {
   current_server = this;
   current_worker = &self;
   auto idle_since = Clock::now();
+  // Unlocked only while waiting and answering: the worker leaves the pool under the lock, or
+  // close_connections could miss the notification of the last one.
+  std::unique_lock<std::mutex> lock(mutex_, std::defer_lock);
   for (;;) {
     // One connection at a time (EPOLLONESHOT: no other worker gets it until it is armed again).
     epoll_event event{};
     const int n = ::epoll_wait(epoll_, &event, 1, 1000);
-    std::unique_lock<std::mutex> lock(mutex_);
+    lock.lock();
     if (stopping_) break;
     if (n <= 0 || event.data.ptr == nullptr) {
       if (pool_ > base_workers_ && Clock::now() - idle_since > kIdleExit) break;
+      lock.unlock();
       continue;
     }
     auto& connection = *static_cast<Connection*>(event.data.ptr);
@@ -217,6 +221,7 @@ void MultiplexingServer::work(Worker& self) {
     self.answering_since.reset();
     if (!self.in_pool) break;  // released: pool_ no longer counts it
     idle_since = Clock::now();
+    lock.unlock();
   }
   if (self.in_pool) --pool_;
   const auto it = threads_.find(&self);

@@ -6,11 +6,13 @@
 #include <httplib.h>
 #include <signal.h>
 
+#include <cerrno>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <thread>
+#include <vector>
 
 #include "../engine/campaign_fixture.hpp"
 #include "scheduler/run_lock.hpp"
@@ -49,6 +51,12 @@ class RunnerTest : public ::testing::Test {
                    "application/json");
     wait_for(
         "no runner holds \"slow\"", [&] { return lock_free("slow"); }, 20);
+    // A runner started just before the cancel may not hold the lock yet: it finds nothing to run and
+    // exits, but it writes under the directory until then.
+    for (const pid_t pid : runners)
+      wait_for(
+          "runner " + std::to_string(pid) + "'s exit", [&] { return ::kill(pid, 0) != 0 && errno == ESRCH; },
+          20);
     server.reset();
     fs::remove_all(directory);
   }
@@ -74,7 +82,10 @@ class RunnerTest : public ::testing::Test {
     EXPECT_TRUE(response) << path;
     if (!response) return {};
     EXPECT_EQ(response->status, expected_status) << path << ": " << response->body;
-    return json::parse(response->body);
+    auto answer = json::parse(response->body);
+    if (answer.contains("runner") && answer["runner"].contains("pid"))
+      runners.push_back(static_cast<pid_t>(answer["runner"]["pid"].get<long>()));
+    return answer;
   }
   json get(const std::string& path) {
     auto response = client->Get(path.c_str());
@@ -125,6 +136,7 @@ class RunnerTest : public ::testing::Test {
   std::optional<web::Server> server;
   std::optional<httplib::Client> client;
   httplib::Headers bearer;
+  std::vector<pid_t> runners;  // every runner a post started, to be waited for before the directory goes
 };
 
 TEST_F(RunnerTest, APostedCampaignIsRunToTheEndByTheRunnerItStarts) {

@@ -8,10 +8,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <future>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <regex>
@@ -316,6 +318,26 @@ TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnceByAFewWorkers) {
   EXPECT_LT(seconds, 0.9);
   EXPECT_LE(threads_of_this_process(), threads_before + 1);  // + a worker if one was slow to answer
   for (int fd : open) ::close(fd);
+}
+
+// Stopping waits for every worker to leave: the last one's leaving must wake it, however the two interleave.
+// (A worker once left the pool unlocked, and a stop now and then waited forever.)
+TEST_F(ServerTest, StoppingEndsEveryWorkerEveryTime) {
+  options.workers = 4;
+  for (int cycle = 0; cycle < 300; ++cycle) {
+    start();
+    get("/api/campaigns", 200);
+    auto stopped = std::make_shared<std::promise<void>>();
+    auto done = stopped->get_future();
+    std::thread([this, stopped] {
+      server.reset();
+      stopped->set_value();
+    }).detach();
+    if (done.wait_for(std::chrono::seconds(10)) != std::future_status::ready) {
+      ADD_FAILURE() << "cycle " << cycle << ": the server's stop never returned";
+      std::_Exit(1);  // the stopping thread still holds the server: no way to tear down
+    }
+  }
 }
 
 TEST_F(ServerTest, PipelinedRequestsAreAllAnswered) {
