@@ -62,9 +62,8 @@ PlungingAirfoil::PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<Flui
   // From rest relative to the clamp; before the start the fluid exerts nothing (impulsive start).
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(beam_->dofs());
   integrator_->initialize(0.0, zero, zero, -beam_->rigid_translation_inertia() * plunge_acceleration(0.0));
-  acceleration_ = coupling::make_acceleration(spec.coupling);
+  restart_acceleration();
   convergence_ = coupling::make_convergence(spec.coupling);
-  acceleration_->initialize(4 * map_->points());
   history_.reserve(steps_);
 }
 
@@ -125,23 +124,53 @@ std::string PlungingAirfoil::where(double t) const {
   return s.str();
 }
 
-const io::HistoryRow& PlungingAirfoil::advance() {
-  const double t = (step() + 1) * dt_;
+bool PlungingAirfoil::acceleration_reuses_earlier_steps() const {
+  return spec_.coupling.method == coupling::CouplingConfig::Method::iqn_ils && spec_.coupling.reuse > 0 &&
+         step() > 0;
+}
+
+void PlungingAirfoil::restart_acceleration() {
+  acceleration_ = coupling::make_acceleration(spec_.coupling);
+  acceleration_->initialize(4 * map_->points());
+}
+
+coupling::StepIterations PlungingAirfoil::iterate(double t, Eigen::VectorXd& x, fluid::Loads& loads) {
   // A predictor that obeys the time scheme's relation between displacement and velocity: relaxation
   // keeps the iterates on it, so no error component is left that only ω would damp.
-  Eigen::VectorXd x = interface_values(integrator_->predictor());
-  fluid::Loads loads;
+  x = interface_values(integrator_->predictor());
   coupling::StepIterations iterations;
   try {
-    iterations =
-        coupling::iterate_step(*acceleration_, *convergence_, spec_.coupling.max_iterations, x,
-                               [&](const Eigen::VectorXd& xi) { return coupled_operator(xi, t, loads); });
+    iterations = coupling::iterate_step(*acceleration_, *convergence_, spec_.coupling.max_iterations, x,
+                                        [&](const Eigen::VectorXd& xi) {
+                                          ++fsi_iterations_;
+                                          return coupled_operator(xi, t, loads);
+                                        });
   } catch (const structure::IntegrationError& e) {
     throw DivergenceError(std::string(e.what()) + " " + where(t));
   }
-  last_residual_ = iterations.residual;
   if (!std::isfinite(iterations.residual))
     throw DivergenceError("coupling residual is not finite " + where(t));
+  return iterations;
+}
+
+const io::HistoryRow& PlungingAirfoil::advance() {
+  const double t = (step() + 1) * dt_;
+  Eigen::VectorXd x;
+  fluid::Loads loads;
+  coupling::StepIterations iterations;
+  last_retry_reason_.clear();
+  try {
+    iterations = iterate(t, x, loads);
+  } catch (const DivergenceError& e) {
+    // Differences reused from earlier steps can aim a trial iterate far off when the flow changes fast
+    // (the start at fine grids): the fluid fails on it. Once more without them; a second failure stands.
+    if (!acceleration_reuses_earlier_steps()) throw;
+    last_retry_reason_ = e.what();
+    ++retried_steps_;
+    restart_acceleration();
+    iterations = iterate(t, x, loads);
+  }
+  last_residual_ = iterations.residual;
   if (!iterations.converged) {
     if (spec_.coupling.fail_on_max_iterations) {
       std::ostringstream s;
@@ -160,7 +189,6 @@ const io::HistoryRow& PlungingAirfoil::advance() {
   }
   fluid_->advance();
   integrator_->advance();
-  fsi_iterations_ += iterations.iterations;
 
   const structure::BeamSection& s = beam_->section();
   const Eigen::Vector2d tip = beam_->point_displacement(s.x_root + s.length, integrator_->state().q);
@@ -199,6 +227,7 @@ void PlungingAirfoil::save(std::ostream& out) const {
   acceleration_->save(out);
   io::binary::write(out, fsi_iterations_);
   io::binary::write(out, unconverged_steps_);
+  io::binary::write(out, retried_steps_);
   io::binary::write(out, static_cast<std::int64_t>(history_.size()));
   for (const auto& row : history_) io::binary::write(out, row);
 }
@@ -209,6 +238,7 @@ void PlungingAirfoil::load(std::istream& in) {
   acceleration_->load(in);
   io::binary::read(in, fsi_iterations_);
   io::binary::read(in, unconverged_steps_);
+  io::binary::read(in, retried_steps_);
   std::int64_t rows;
   io::binary::read(in, rows);
   if (rows < 0 || rows > steps_) throw std::runtime_error("checkpoint does not match this point");

@@ -9,11 +9,13 @@
 
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "cases/fluid_model.hpp"
 #include "coupling/acceleration.hpp"
 #include "coupling/convergence.hpp"
+#include "coupling/fixed_point.hpp"
 #include "io/output.hpp"
 #include "io/point_file.hpp"
 #include "structure/interface_map.hpp"
@@ -46,6 +48,11 @@ class PlungingAirfoil {
   long fsi_iterations() const { return fsi_iterations_; }
   // Steps whose coupling stopped at max_iterations with "on_max_iterations": "continue".
   int unconverged_steps() const { return unconverged_steps_; }
+  // Steps whose iterations broke down (the fluid or the beam failed on a trial iterate, or the residual
+  // overflowed) with IQN-ILS reusing earlier steps, and were iterated again without them.
+  int retried_steps() const { return retried_steps_; }
+  // Why the latest advance() was retried; empty if it was not.
+  const std::string& last_retry_reason() const { return last_retry_reason_; }
 
   const std::vector<io::HistoryRow>& history() const { return history_; }
   // Over the last `average_last_cycles` cycles; only once finished().
@@ -62,6 +69,10 @@ class PlungingAirfoil {
   fluid::CamberLine body(const Eigen::VectorXd& x, double t) const;
   Eigen::VectorXd interface_values(const structure::StructuralState& state) const;
   Eigen::VectorXd coupled_operator(const Eigen::VectorXd& x, double t, fluid::Loads& loads);
+  // The step's coupling iterations from the predictor; throws DivergenceError when they break down.
+  coupling::StepIterations iterate(double t, Eigen::VectorXd& x, fluid::Loads& loads);
+  bool acceleration_reuses_earlier_steps() const;
+  void restart_acceleration();
   std::string where(double t) const;
 
   io::PointSpec spec_;
@@ -77,6 +88,8 @@ class PlungingAirfoil {
   std::vector<io::HistoryRow> history_;
   long fsi_iterations_ = 0;
   int unconverged_steps_ = 0;
+  int retried_steps_ = 0;
+  std::string last_retry_reason_;
   double last_residual_ = 0;
 };
 

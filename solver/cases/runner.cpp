@@ -126,6 +126,10 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
   while (!airfoil.finished()) {
     try {
       const io::HistoryRow& row = airfoil.advance();
+      if (rank == 0 && !airfoil.last_retry_reason().empty())
+        errors << "step " << airfoil.step()
+               << " iterated again without the IQN-ILS differences of earlier steps ("
+               << airfoil.last_retry_reason() << ")\n";
       if (rank == 0) reporter.report(row.t, airfoil.step(), row.n_fsi, airfoil.last_residual());
     } catch (const DivergenceError& e) {
       if (rank == 0) {
@@ -160,9 +164,14 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     result["status"] = "converged";
     result["objectives"] = {
         {"thrust", o.thrust}, {"bending_deg", o.bending_deg}, {"twist_deg", o.twist_deg}, {"n_fsi", o.n_fsi}};
+    nlohmann::json warnings = nlohmann::json::array();
     if (airfoil.unconverged_steps() > 0)
-      result["warnings"] = {std::to_string(airfoil.unconverged_steps()) +
-                            " steps stopped at max_iterations unconverged (on_max_iterations: continue)"};
+      warnings.push_back(std::to_string(airfoil.unconverged_steps()) +
+                         " steps stopped at max_iterations unconverged (on_max_iterations: continue)");
+    if (airfoil.retried_steps() > 0)
+      warnings.push_back(std::to_string(airfoil.retried_steps()) +
+                         " steps broke down and were iterated again without IQN-ILS's reused differences");
+    if (!warnings.empty()) result["warnings"] = warnings;
     write_outputs(context, airfoil, result);
     std::filesystem::remove(checkpoint_path);
   }

@@ -13,7 +13,7 @@ namespace fsidoe::io {
 namespace {
 
 constexpr char kMagic[8] = {'F', 'S', 'I', 'D', 'O', 'E', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the count of retried coupling steps
 
 }  // namespace
 

@@ -110,6 +110,91 @@ TEST(PlungingAirfoil, AitkenAndIqnIlsConvergeToTheSameMotion) {
             << difference << "\n";
 }
 
+// The panel fluid, but the second solve of step `failing_step` fails once, as a fluid does on a trial
+// iterate far from the answer.
+class FluidFailingOnce final : public FluidModel {
+ public:
+  FluidFailingOnce(const io::PointSpec& spec, int failing_step)
+      : fluid_(spec.fluid.panel2d, MPI_COMM_SELF), failing_step_(failing_step) {}
+
+  fluid::Loads solve(const fluid::CamberLine& body, double dt) override {
+    if (step_ == failing_step_ && ++solves_ == 2)
+      throw DivergenceError("the fluid failed on a trial iterate");
+    return fluid_.solve(body, dt);
+  }
+  void advance() override {
+    fluid_.advance();
+    ++step_;
+  }
+  std::string name() const override { return fluid_.name(); }
+  void save(std::ostream& out) const override { fluid_.save(out); }
+  void load(std::istream& in) override { fluid_.load(in); }
+
+ private:
+  Panel2dFluid fluid_;
+  int failing_step_, step_ = 1, solves_ = 0;
+};
+
+PlungingAirfoil make_case_failing_at(const nlohmann::json& document, int step) {
+  const io::PointSpec spec = io::parse_point(document);
+  return PlungingAirfoil(spec, std::make_unique<FluidFailingOnce>(spec, step));
+}
+
+TEST(PlungingAirfoil, AStepThatBreaksDownIsIteratedAgainWithoutIqnIlsReusedDifferences) {
+  const nlohmann::json document = point(1.41e-3, 2.1e10, 1, 40);
+  PlungingAirfoil intact = make_case(document);
+  PlungingAirfoil failing = make_case_failing_at(document, 5);
+  run(intact);
+  for (int n = 1; n <= failing.steps(); ++n) {
+    failing.advance();
+    EXPECT_EQ(failing.last_retry_reason(), n == 5 ? "the fluid failed on a trial iterate" : "") << n;
+  }
+  EXPECT_EQ(failing.retried_steps(), 1);
+  EXPECT_EQ(intact.retried_steps(), 0);
+  // Both converged to the tolerance (1e-9): the same motion. The broken attempt's evaluations are a cost.
+  for (int n = 0; n < intact.steps(); ++n)
+    EXPECT_NEAR(failing.history()[n].tip_deflection, intact.history()[n].tip_deflection, 1e-8) << n;
+  const auto evaluations_kept = [](const PlungingAirfoil& airfoil) {
+    long sum = 0;
+    for (const auto& row : airfoil.history()) sum += row.n_fsi;
+    return sum;
+  };
+  EXPECT_EQ(intact.fsi_iterations(), evaluations_kept(intact));
+  EXPECT_EQ(failing.fsi_iterations(), evaluations_kept(failing) + 2);  // + the broken attempt's two
+  // The count survives a checkpoint.
+  std::stringstream buffer;
+  failing.save(buffer);
+  PlungingAirfoil loaded = make_case(document);
+  loaded.load(buffer);
+  EXPECT_EQ(loaded.retried_steps(), 1);
+}
+
+// Without reused differences (Aitken, IQN-ILS reuse 0, the first step) the same iterates would come again:
+// the breakdown ends the run.
+TEST(PlungingAirfoil, ABreakdownWithoutReusedDifferencesIsADivergence) {
+  nlohmann::json document = point(1.41e-3, 2.1e10, 1, 40);
+  for (const nlohmann::json& coupling :
+       {nlohmann::json{{"method", "aitken"}}, nlohmann::json{{"method", "iqn-ils"}, {"reuse", 0}}}) {
+    document["coupling"] = coupling;
+    PlungingAirfoil airfoil = make_case_failing_at(document, 5);
+    for (int n = 1; n < 5; ++n) airfoil.advance();
+    EXPECT_THROW(
+        {
+          try {
+            airfoil.advance();
+          } catch (const DivergenceError& e) {
+            EXPECT_STREQ(e.what(), "the fluid failed on a trial iterate");
+            throw;
+          }
+        },
+        DivergenceError)
+        << coupling.dump();
+  }
+  document["coupling"] = {{"method", "iqn-ils"}};
+  PlungingAirfoil first = make_case_failing_at(document, 1);
+  EXPECT_THROW(first.advance(), DivergenceError);
+}
+
 TEST(PlungingAirfoil, SaveAndLoadContinueBitIdentically) {
   nlohmann::json document = point(0.56e-3, 2.1e10, 1, 40);
   document["structure"] = {{"model", "corotational"}, {"elements", 10}, {"integrator", "generalized_alpha"}};
