@@ -256,6 +256,9 @@ std::optional<GridResult> reference_grid(const ReferenceRun& r, int cells, int r
       }
       return std::nullopt;
     }
+    if (rank == 0 && !airfoil.last_retry_reason().empty())
+      std::printf("  step %d iterated again without IQN-ILS's reused differences (%s)\n", n + 1,
+                  airfoil.last_retry_reason().c_str());
     PetscReal fastest = 0;
     NS2D_CHECK(VecNorm(fluid.flow().velocity(), NORM_INFINITY, &fastest));
     record.courant = fastest * fluid_dt / fluid.grid_spacing();
