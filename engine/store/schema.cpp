@@ -78,6 +78,10 @@ CREATE TABLE surrogates (
   created_at REAL NOT NULL,
   UNIQUE (campaign_id, objective, version));
 )sql",
+      // 3: pause: an active campaign launches no new point while paused (cancel clears it).
+      R"sql(
+ALTER TABLE campaigns ADD COLUMN paused INTEGER NOT NULL DEFAULT 0 CHECK (paused IN (0, 1));
+)sql",
   };
   return steps;
 }

@@ -21,6 +21,9 @@ constexpr const char* kTrainingFrom =
     " FROM points p JOIN results r ON r.point_id = p.id "
     "WHERE p.campaign_id = ? AND p.state = 'done' AND p.role != 'test' ORDER BY p.id";
 
+// A campaign's state as the store's readers see it: "paused" is an active campaign's flag.
+const std::string kCampaignState = "CASE WHEN state = 'active' AND paused = 1 THEN 'paused' ELSE state END";
+
 Outcome outcome_from(const std::string& text) {
   for (auto o : {Outcome::running, Outcome::done, Outcome::crashed, Outcome::diverged, Outcome::invalid,
                  Outcome::timeout, Outcome::cancelled, Outcome::lost})
@@ -182,7 +185,8 @@ CampaignRow Store::register_campaign(const campaign::Campaign& campaign,
 }
 
 std::optional<CampaignRow> Store::find_campaign(const std::string& name) {
-  auto s = db_.prepare("SELECT id, name, spec, state, created_at FROM campaigns WHERE name = ?");
+  auto s =
+      db_.prepare("SELECT id, name, spec, " + kCampaignState + ", created_at FROM campaigns WHERE name = ?");
   s.bind(1, name);
   if (!s.step()) return std::nullopt;
   return CampaignRow{s.integer(0), s.text(1), json::parse(s.text(2)), s.text(3), s.real(4)};
@@ -190,7 +194,8 @@ std::optional<CampaignRow> Store::find_campaign(const std::string& name) {
 
 std::vector<CampaignRow> Store::campaigns() {
   std::vector<CampaignRow> rows;
-  auto s = db_.prepare("SELECT id, name, spec, state, created_at FROM campaigns ORDER BY id");
+  auto s =
+      db_.prepare("SELECT id, name, spec, " + kCampaignState + ", created_at FROM campaigns ORDER BY id");
   while (s.step()) rows.push_back({s.integer(0), s.text(1), json::parse(s.text(2)), s.text(3), s.real(4)});
   return rows;
 }
@@ -487,7 +492,7 @@ std::optional<ResultRow> Store::result(Id point_id) {
 int Store::cancel(Id campaign_id) {
   Transaction t(db_);
   const double now = now_seconds();
-  db_.prepare("UPDATE campaigns SET state = 'cancelled', updated_at = ? WHERE id = ?")
+  db_.prepare("UPDATE campaigns SET state = 'cancelled', paused = 0, updated_at = ? WHERE id = ?")
       .bind(1, now)
       .bind(2, campaign_id)
       .run();
@@ -536,13 +541,42 @@ int Store::retry(Id campaign_id, const std::vector<std::string>& labels) {
       .bind(1, now)
       .bind(2, campaign_id)
       .run();
-  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "active"}, {"retried", changed}});
+  insert_event(campaign_id, std::nullopt, "campaign_state",
+               {{"state", campaign_state(campaign_id)}, {"retried", changed}});
   t.commit();
   return changed;
 }
 
+bool Store::pause(Id campaign_id) {
+  Transaction t(db_);
+  const std::string state = campaign_state(campaign_id);
+  if (state == "paused") return false;
+  if (state != "active") throw CampaignStateError("the campaign is " + state + ": only an active one pauses");
+  db_.prepare("UPDATE campaigns SET paused = 1, updated_at = ? WHERE id = ?")
+      .bind(1, now_seconds())
+      .bind(2, campaign_id)
+      .run();
+  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "paused"}});
+  t.commit();
+  return true;
+}
+
+bool Store::resume(Id campaign_id) {
+  Transaction t(db_);
+  const std::string state = campaign_state(campaign_id);
+  if (state == "active") return false;
+  if (state != "paused") throw CampaignStateError("the campaign is " + state + ": only a paused one resumes");
+  db_.prepare("UPDATE campaigns SET paused = 0, updated_at = ? WHERE id = ?")
+      .bind(1, now_seconds())
+      .bind(2, campaign_id)
+      .run();
+  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "active"}});
+  t.commit();
+  return true;
+}
+
 std::string Store::campaign_state(Id campaign_id) {
-  auto s = db_.prepare("SELECT state FROM campaigns WHERE id = ?");
+  auto s = db_.prepare("SELECT " + kCampaignState + " FROM campaigns WHERE id = ?");
   s.bind(1, campaign_id);
   if (!s.step()) throw SqliteError("no campaign with id " + std::to_string(campaign_id));
   return s.text(0);

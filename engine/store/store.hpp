@@ -29,7 +29,7 @@ struct CampaignRow {
   Id id = 0;
   std::string name;
   nlohmann::json spec;  // the normalized campaign
-  std::string state;    // "active" | "cancelled"
+  std::string state;    // "active" | "paused" | "cancelled"
   double created_at = 0;
 };
 
@@ -114,7 +114,7 @@ struct WallTotals {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 2;
+  static constexpr int kSchemaVersion = 3;
 
   // Opens (and for read_write creates and migrates) the store at `path`.
   Store(const std::string& path, Database::Mode mode = Database::Mode::read_write);
@@ -157,8 +157,14 @@ class Store {
   // Cancel: the campaign is marked cancelled and its pending points cancelled; running ones are stopped
   // by whoever runs them. Returns the number of points cancelled now.
   int cancel(Id campaign_id);
-  // Failed, timed-out and cancelled points (or the listed ones) back to pending; the campaign active again.
+  // Failed, timed-out and cancelled points (or the listed ones) back to pending; a cancelled campaign
+  // active again (a paused one stays paused).
   int retry(Id campaign_id, const std::vector<std::string>& labels);
+  // Pause: no new point is launched until resume; running ones run to their end. Only an active campaign
+  // pauses and only a paused one resumes (else CampaignStateError); returns false when it already was so.
+  bool pause(Id campaign_id);
+  bool resume(Id campaign_id);
+  // "active", "paused" or "cancelled".
   std::string campaign_state(Id campaign_id);
 
   // Surrogate versions per campaign and objective. Adding one takes the next version number and records a
@@ -186,6 +192,12 @@ class Store {
   const bool read_only_;
   // By campaign: the data_version the labels were read at, and the labels.
   std::map<Id, std::pair<std::int64_t, std::vector<std::string>>> training_labels_;
+};
+
+// A change the campaign's state does not allow (pausing a cancelled campaign).
+class CampaignStateError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Re-using a name with a different campaign: what changed, as JSON paths.

@@ -58,8 +58,9 @@ TEST_F(StoreTest, VersionOneStoreIsMigratedKeepingItsData) {
     db.execute("INSERT INTO campaigns (name, spec, created_at, updated_at) VALUES ('old', '{}', 1, 1)");
   }
   store::Store s(path);
-  EXPECT_EQ(s.schema_version(), 2);
+  EXPECT_EQ(s.schema_version(), 3);
   ASSERT_TRUE(s.find_campaign("old").has_value());
+  EXPECT_EQ(s.find_campaign("old")->state, "active");       // the column migration 3 adds, not paused
   s.database().execute("SELECT COUNT(*) FROM surrogates");  // the table migration 2 adds
 }
 
@@ -73,7 +74,7 @@ TEST_F(StoreTest, NewerSchemaIsRefused) {
     FAIL();
   } catch (const store::SqliteError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "store " + path + " has schema version 99, newer than this fsidoe understands (2)");
+              "store " + path + " has schema version 99, newer than this fsidoe understands (3)");
   }
 }
 
@@ -187,6 +188,48 @@ TEST_F(StoreTest, CancelAndRetry) {
   EXPECT_EQ(s.campaign_state(c.id), "active");
   EXPECT_EQ(s.retry(c.id, {}), 11);
   EXPECT_EQ(s.counts(c.id).pending, 12);
+}
+
+TEST_F(StoreTest, PauseAndResumeOnlyActiveAndPausedCampaignsEachWithItsEvent) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  const auto last_state_event = [&] {
+    json state;
+    for (const auto& e : s.events_after(0, 1000))
+      if (e.kind == "campaign_state") state = e.payload["state"];
+    return state;
+  };
+  EXPECT_FALSE(s.resume(c.id));  // active: nothing to resume
+  EXPECT_TRUE(s.pause(c.id));
+  EXPECT_EQ(s.campaign_state(c.id), "paused");
+  EXPECT_EQ(s.find_campaign(c.name)->state, "paused");
+  EXPECT_EQ(s.campaigns().front().state, "paused");
+  EXPECT_EQ(last_state_event(), "paused");
+  EXPECT_FALSE(s.pause(c.id));
+  // Retrying points of a paused campaign leaves it paused.
+  s.retry(c.id, {});
+  EXPECT_EQ(s.campaign_state(c.id), "paused");
+  EXPECT_EQ(last_state_event(), "paused");
+  EXPECT_TRUE(s.resume(c.id));
+  EXPECT_EQ(s.campaign_state(c.id), "active");
+  EXPECT_EQ(last_state_event(), "active");
+  // Cancel ends a pause: a later retry makes the campaign active, not paused again.
+  s.pause(c.id);
+  s.cancel(c.id);
+  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  for (const auto& [change, expected] :
+       {std::pair{&store::Store::pause, "the campaign is cancelled: only an active one pauses"},
+        std::pair{&store::Store::resume, "the campaign is cancelled: only a paused one resumes"}}) {
+    try {
+      (s.*change)(c.id);
+      ADD_FAILURE() << expected;
+    } catch (const store::CampaignStateError& e) {
+      EXPECT_STREQ(e.what(), expected);
+    }
+  }
+  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  s.retry(c.id, {});
+  EXPECT_EQ(s.campaign_state(c.id), "active");
 }
 
 TEST_F(StoreTest, EventsRecordEveryStateChangeInOrder) {
