@@ -425,6 +425,31 @@ int cancel(const std::string& db, const std::string& name) {
   }
 }
 
+int pause(const std::string& db, const std::string& name, bool pause) {
+  try {
+    auto store = open_existing_store(db);
+    if (!store) return 2;
+    auto row = find_campaign(*store, name);
+    if (!row) return 2;
+    const bool changed = pause ? store->pause(row->id) : store->resume(row->id);
+    if (!changed)
+      std::cout << row->name << " is " << (pause ? "paused" : "not paused") << " already\n";
+    else if (pause)
+      std::cout << "paused " << row->name << ": no new point starts; running ones run to their end; `fsidoe "
+                << "resume " << row->name << "` starts points again\n";
+    else
+      std::cout << "resumed " << row->name
+                << ": its running fsidoe starts points again (else `fsidoe run`)\n";
+    return 0;
+  } catch (const store::CampaignStateError& e) {
+    std::cerr << "error: " << name << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 int retry(const std::string& db, const std::string& name, const std::vector<std::string>& points) {
   try {
     auto store = open_existing_store(db);

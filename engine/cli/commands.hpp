@@ -25,6 +25,8 @@ int token(const std::string& db);
 int design(const std::string& campaign_file, const std::string& format);
 int status(const std::string& db, const std::string& campaign, bool json);
 int cancel(const std::string& db, const std::string& campaign);
+// `pause` true: fsidoe pause; false: fsidoe resume.
+int pause(const std::string& db, const std::string& campaign, bool pause);
 int retry(const std::string& db, const std::string& campaign, const std::vector<std::string>& points);
 int export_results(const std::string& db, const std::string& campaign, const std::string& format);
 

@@ -67,6 +67,17 @@ int main(int argc, char** argv) {
   cancel_cmd->callback([&] { exit_code = fsidoe::cli::cancel(db, campaign); });
 
   std::vector<std::string> points;
+  auto* pause_cmd = app.add_subcommand(
+      "pause", "pause a campaign: no new point starts (running ones run to their end) until resume");
+  pause_cmd->add_option("campaign", campaign, "campaign name")->required();
+  pause_cmd->add_option("--db", db, db_help)->capture_default_str();
+  pause_cmd->callback([&] { exit_code = fsidoe::cli::pause(db, campaign, true); });
+
+  auto* resume_cmd = app.add_subcommand("resume", "resume a paused campaign: its runner starts points again");
+  resume_cmd->add_option("campaign", campaign, "campaign name")->required();
+  resume_cmd->add_option("--db", db, db_help)->capture_default_str();
+  resume_cmd->callback([&] { exit_code = fsidoe::cli::pause(db, campaign, false); });
+
   auto* retry_cmd = app.add_subcommand("retry", "make failed, timed-out and cancelled points pending again");
   retry_cmd->add_option("campaign", campaign, "campaign name")->required();
   retry_cmd->add_option("--point", points, "only these points (e.g. --point p0003 --point p0007)");

@@ -38,7 +38,7 @@ void Progress::draw(const store::Counts& c) {
 scheduler::Observer Progress::observer() {
   scheduler::Observer o;
   o.on_start = [this](const store::PointRow& point, const store::AttemptRow& attempt) {
-    if (!terminal_) std::cout << point.label << " started (attempt " << attempt.number << ")\n";
+    if (!terminal_) std::cout << point.label << " started (attempt " << attempt.number << ")\n" << std::flush;
   };
   o.on_end = [this](const store::PointRow& point, const store::AttemptRow& attempt,
                     const store::AttemptEnd& end) {
@@ -58,10 +58,19 @@ scheduler::Observer Progress::observer() {
       std::cout << ") " << end.message
                 << (end.point_state == store::PointState::pending ? "; will retry" : "");
     }
-    std::cout << "\n";
+    std::cout << "\n" << std::flush;  // a log followed as it grows (tail -f) sees each line at once
   };
   o.on_tick = [this](const store::Counts& counts) {
     if (terminal_) draw(counts);
+  };
+  o.on_pause = [this](bool paused) {
+    if (terminal_) std::cout << "\r\033[K";
+    if (paused)
+      std::cout << campaign_.name << " paused: no new point starts until `fsidoe resume " << campaign_.name
+                << "`\n";
+    else
+      std::cout << campaign_.name << " resumed\n";
+    std::cout << std::flush;
   };
   return o;
 }

@@ -141,19 +141,24 @@ int Scheduler::slots_in_use() const { return static_cast<int>(running_.size()) *
 
 store::Counts Scheduler::run() {
   recover();
-  bool cancelling = false;
+  bool cancelling = false, paused = false;
   double next_state_check = 0, next_tick = 0;
   while (true) {
     double now = store::now_seconds();
     if (now >= next_state_check) {
-      if (!cancelling && store_.campaign_state(row_.id) == "cancelled") {
+      const std::string state = store_.campaign_state(row_.id);
+      if (!cancelling && state == "cancelled") {
         cancelling = true;
         for (auto& [id, r] : running_) stop(r, true, now);
+      }
+      if ((state == "paused") != paused) {
+        paused = !paused;
+        if (observer_.on_pause) observer_.on_pause(paused);
       }
       next_state_check = now + 0.5;
     }
     const int free_slots = campaign_.executor.slots - slots_in_use();
-    if (!cancelling && free_slots >= campaign_.solver.ranks && now >= launch_paused_until_) {
+    if (!cancelling && !paused && free_slots >= campaign_.solver.ranks && now >= launch_paused_until_) {
       for (const auto& point :
            store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks)) {
         if (!executor_.can_launch() || store::now_seconds() < launch_paused_until_) break;

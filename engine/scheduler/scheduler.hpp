@@ -1,6 +1,6 @@
 // Drives a campaign to completion: launches pending points on the executor as slots allow, follows their
-// progress, enforces timeouts, classifies how each attempt ended, retries per class, honours cancel, and
-// after a restart adopts or ingests what a killed predecessor left running.
+// progress, enforces timeouts, classifies how each attempt ended, retries per class, honours cancel and
+// pause, and after a restart adopts or ingests what a killed predecessor left running.
 #pragma once
 
 #include <filesystem>
@@ -28,6 +28,7 @@ struct Observer {
   std::function<void(const store::PointRow&, const store::AttemptRow&, const store::AttemptEnd&)> on_end;
   std::function<void(const store::PointRow&, const store::AttemptRow&)> on_start;
   std::function<void(const store::Counts&)> on_tick;
+  std::function<void(bool paused)> on_pause;  // the campaign was paused or resumed (or found paused)
 };
 
 // How an attempt ended, from the solver's exit and the files it left (DESIGN.md exit codes).
@@ -54,7 +55,8 @@ class Scheduler {
   Scheduler(store::Store& store, const campaign::Campaign& campaign, store::CampaignRow row,
             executors::Executor& executor, Options options, Observer observer = {});
 
-  // Runs until no point is pending or running. Returns the final counts.
+  // Runs until no point is pending or running (while the campaign is paused it launches none and waits for
+  // its resume). Returns the final counts.
   store::Counts run();
 
  private:

@@ -1,6 +1,9 @@
 // Whole campaigns through `fsidoe run` with injected solver faults: how each attempt is classified,
-// retried and recorded; cancel of a running campaign; retry of failed points.
+// retried and recorded; cancel and pause of a running campaign; retry of failed points.
 #include "harness.hpp"
+
+#include <chrono>
+#include <thread>
 
 namespace fsidoe::it {
 namespace {
@@ -123,6 +126,54 @@ TEST_F(Faults, CancelStopsRunningSolversAndCancelsPendingPoints) {
   EXPECT_EQ(launch_count("p0001"), 2);
   EXPECT_EQ(launch_count("p0003"), 1);
   expect_results_match_parameters();
+}
+
+// Pause holds back new points, not running ones; resume lets the same runner go on.
+TEST_F(Faults, APausedCampaignStartsNoPointUntilItIsResumed) {
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run();
+  ASSERT_TRUE(eventually([&] { return launch_count("p0001") == 1 && launch_count("p0002") == 1; }, 20))
+      << runner->err();
+  const auto p = fsidoe({"pause", "t", "--db", db_.string()});
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_EQ(p.out,
+            "paused t: no new point starts; running ones run to their end; `fsidoe resume t` starts points "
+            "again\n");
+  ASSERT_TRUE(eventually(
+      [&] {
+        return runner->out().find("\nt paused: no new point starts until `fsidoe resume t`\n") !=
+               std::string::npos;
+      },
+      10))
+      << runner->out();
+  EXPECT_EQ(scalar("SELECT state FROM campaigns WHERE name = 't'"), "active");  // a flag beside the state
+  EXPECT_EQ(scalar("SELECT paused FROM campaigns WHERE name = 't'"), "1");
+  release();  // the two running points finish; their slots stay free
+  ASSERT_TRUE(
+      eventually([&] { return scalar("SELECT COUNT(*) FROM points WHERE state = 'done'") == "2"; }, 20))
+      << runner->err();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // three looks at the campaign's state
+  EXPECT_FALSE(runner->wait(0).has_value()) << "a paused campaign's runner waits for its resume";
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM attempts"), "2");
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'pending'"), "10");
+  EXPECT_EQ(fsidoe({"pause", "t", "--db", db_.string()}).out, "t is paused already\n");
+
+  const auto r = fsidoe({"resume", "t", "--db", db_.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "resumed t: its running fsidoe starts points again (else `fsidoe run`)\n");
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value()) << "fsidoe run did not finish after resume";
+  EXPECT_EQ(*code, 0) << runner->err();
+  EXPECT_NE(runner->out().find("\nt resumed\n"), std::string::npos) << runner->out();
+  expect_complete_with_single_launches();
+  EXPECT_EQ(fsidoe({"resume", "t", "--db", db_.string()}).out, "t is not paused already\n");
+
+  // Only an active campaign pauses.
+  EXPECT_EQ(fsidoe({"cancel", "t", "--db", db_.string()}).code, 0);
+  const auto refused = fsidoe({"pause", "t", "--db", db_.string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_EQ(refused.err, "error: t: the campaign is cancelled: only an active one pauses\n");
+  EXPECT_EQ(scalar("SELECT state FROM campaigns WHERE name = 't'"), "cancelled");
 }
 
 TEST_F(Faults, CancelWithoutARunningFsidoeStopsTheOrphanedSolvers) {
