@@ -266,6 +266,20 @@ json cancel(store::Store& store, const std::string& name, const std::filesystem:
           {"counts", counts_json(store.counts(c.id))}};
 }
 
+json pause(store::Store& store, const std::string& name, bool pause) {
+  const auto c = require_campaign(store, name);
+  bool changed = false;
+  try {
+    changed = pause ? store.pause(c.id) : store.resume(c.id);
+  } catch (const store::CampaignStateError& e) {
+    throw ApiError(409, e.what(), "/api/campaigns/" + c.name + (pause ? "/pause" : "/resume"));
+  }
+  return {{"campaign", c.name},
+          {"state", store.campaign_state(c.id)},
+          {"changed", changed},
+          {"counts", counts_json(store.counts(c.id))}};
+}
+
 json retry(store::Store& store, const std::string& name, const std::string& label) {
   const auto c = require_campaign(store, name);
   const auto p = require_point(store, c, label);

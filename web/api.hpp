@@ -78,6 +78,9 @@ Created create_campaign(store::Store& store, const std::string& body, const Solv
 // get SIGTERM through `executor` here. The answer says which (runner_alive, terminated).
 nlohmann::json cancel(store::Store& store, const std::string& name,
                       const std::filesystem::path& campaign_runs, executors::Executor& executor);
+// Pause (`pause` true) or resume: only an active campaign pauses and only a paused one resumes (a cancelled
+// one is a 409); pausing a paused campaign changes nothing ("changed": false).
+nlohmann::json pause(store::Store& store, const std::string& name, bool pause);
 // Only failed, timed-out and cancelled points can be retried: others are a 409.
 nlohmann::json retry(store::Store& store, const std::string& name, const std::string& label);
 

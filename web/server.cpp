@@ -268,6 +268,21 @@ void Server::Impl::routes() {
                   executors::make_executor(campaign::parse(campaign->spec).executor, "/proc/self/exe");
               reply(response, 200, api::cancel(store, name, campaign_runs(options.db, name), *executor));
             }));
+  http.Post(R"(/api/campaigns/([^/]+)/pause)",
+            handle([this](const httplib::Request& request, httplib::Response& response) {
+              authorize(request, response);
+              store::Store store(options.db);
+              reply(response, 200, api::pause(store, request.matches[1], true));
+            }));
+  http.Post(R"(/api/campaigns/([^/]+)/resume)",
+            handle([this](const httplib::Request& request, httplib::Response& response) {
+              authorize(request, response);
+              store::Store store(options.db);
+              auto body = api::pause(store, request.matches[1], false);
+              // A runner waiting in the pause goes on by itself; without one, one is started.
+              body["runner"] = start_runner(store, request.matches[1]);
+              reply(response, 200, body);
+            }));
   http.Post(R"(/api/campaigns/([^/]+)/points/([^/]+)/retry)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);

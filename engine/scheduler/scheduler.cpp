@@ -162,7 +162,10 @@ store::Counts Scheduler::run() {
       for (const auto& point :
            store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks)) {
         if (!executor_.can_launch() || store::now_seconds() < launch_paused_until_) break;
-        launch(point);
+        if (!launch(point)) {
+          next_state_check = 0;  // paused or cancelled since the last look: see which at once
+          break;
+        }
       }
     }
     for (auto it = running_.begin(); it != running_.end();) {
@@ -244,14 +247,18 @@ bool Scheduler::ingest_existing(const store::PointRow& point) {
   return true;
 }
 
-void Scheduler::launch(const store::PointRow& point) {
-  if (ingest_existing(point)) return;
+bool Scheduler::launch(const store::PointRow& point) {
+  store::AttemptRow attempt;
   const auto directory = point_directory(point);
-  std::filesystem::create_directories(directory);
+  try {
+    if (ingest_existing(point)) return true;
+    std::filesystem::create_directories(directory);
+    write_file_atomically(directory / "point.json", point_file(campaign_, point).dump(2) + "\n");
+    attempt = store_.begin_attempt(point, executor_.name(), executor_.host());
+  } catch (const store::NotLaunchable&) {
+    return false;
+  }
   const auto point_path = directory / "point.json";
-  write_file_atomically(point_path, point_file(campaign_, point).dump(2) + "\n");
-
-  auto attempt = store_.begin_attempt(point, executor_.name(), executor_.host());
   executors::LaunchSpec spec;
   spec.files = {directory, attempt.number};
   spec.job_name = campaign_.name + "-" + point.key;
@@ -278,7 +285,7 @@ void Scheduler::launch(const store::PointRow& point) {
     end.message = std::string("could not launch, will try again: ") + e.what();
     store_.end_attempt(attempt, end);
     launch_paused_until_ = store::now_seconds() + kLaunchBackoff_s;
-    return;
+    return true;
   } catch (const std::exception& e) {
     store::AttemptEnd end;
     end.outcome = Outcome::crashed;
@@ -286,12 +293,13 @@ void Scheduler::launch(const store::PointRow& point) {
     end.message = std::string("could not launch: ") + e.what();
     store_.end_attempt(attempt, end);
     if (observer_.on_end) observer_.on_end(point, attempt, end);
-    return;
+    return true;
   }
   store_.set_attempt_process(attempt.id, r.job.process,
                              r.job.job_id.empty() ? std::nullopt : std::optional<std::string>(r.job.job_id));
   if (observer_.on_start) observer_.on_start(point, attempt);
   running_.emplace(attempt.id, std::move(r));
+  return true;
 }
 
 void Scheduler::stop(Running& r, bool cancelled, double now) {

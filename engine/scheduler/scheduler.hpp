@@ -73,7 +73,8 @@ class Scheduler {
   };
 
   void recover();
-  void launch(const store::PointRow& point);
+  // False when the point may not be launched now (paused or cancelled, or not pending any more).
+  bool launch(const store::PointRow& point);
   bool ingest_existing(const store::PointRow& point);
   void follow(Running& r);
   void finish(Running& r, const executors::ExitStatus& status, bool gone);

@@ -342,7 +342,10 @@ AttemptRow Store::begin_attempt(const PointRow& point, const std::string& execut
       "WHERE p.id = ?");
   s.bind(1, point.id);
   if (!s.step() || point_state_from(s.text(1)) != PointState::pending)
-    throw SqliteError("point " + point.label + " is not pending");
+    throw NotLaunchable("point " + point.label + " is not pending");
+  // In this transaction: once a pause or cancel has committed, no attempt begins.
+  if (const std::string state = campaign_state(point.campaign_id); state != "active")
+    throw NotLaunchable("point " + point.label + ": the campaign is " + state);
   const int counted = static_cast<int>(s.integer(0)) + 1;
   const int number = static_cast<int>(s.integer(2)) + 1;
   db_.prepare(

@@ -143,7 +143,9 @@ class Store {
   int unfinished_training(Id campaign_id);
   WallTotals wall_totals(Id campaign_id);
 
-  // A new attempt for a pending point: the point becomes running (one transaction).
+  // A new attempt for a pending point of an active campaign: the point becomes running (one transaction).
+  // Throws NotLaunchable when the point is no longer pending or its campaign was paused or cancelled
+  // since the caller looked.
   AttemptRow begin_attempt(const PointRow& point, const std::string& executor, const std::string& host);
   void set_attempt_process(Id attempt_id, std::int64_t pid, const std::optional<std::string>& job_id);
   void record_progress(Id attempt_id, const nlohmann::json& progress);
@@ -192,6 +194,12 @@ class Store {
   const bool read_only_;
   // By campaign: the data_version the labels were read at, and the labels.
   std::map<Id, std::pair<std::int64_t, std::vector<std::string>>> training_labels_;
+};
+
+// begin_attempt on a point that is not to be launched now.
+class NotLaunchable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // A change the campaign's state does not allow (pausing a cancelled campaign).

@@ -5,12 +5,12 @@
 // to done without a reload, the design plot hold every point, the surrogate's contour map and the scaling
 // plots hold data, and a point's C_T(t). Two more campaigns are POSTed with the token `fsidoe token`
 // prints, each run by the runner the server starts: a 3-variable one whose slice plot must hold the
-// surrogate with its uncertainty band along each variable, and a slower one that the page cancels and
-// whose cancelled point it retries with its cancel and retry buttons (without the token, with a wrong one:
+// surrogate with its uncertainty band along each variable, and a slower one that the page pauses, resumes
+// and cancels, and whose cancelled point it retries, with its buttons (without the token, with a wrong one:
 // the page says so; with the right one the states change on the page, without a reload).
 // Screenshots land in the test's temporary directory, printed at the end.
 import {spawn, spawnSync} from 'node:child_process';
-import {existsSync, mkdtempSync, rmSync, statSync, writeFileSync} from 'node:fs';
+import {existsSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync} from 'node:fs';
 import {tmpdir} from 'node:os';
 import {join, resolve} from 'node:path';
 import {chromium} from 'playwright-core';
@@ -68,14 +68,15 @@ const THREE = {
   objectives: ['thrust', 'n_fsi'],
   executor: {backend: 'local', slots: 2, retries: 3},
 };
-// Nine points of about a second each, one at a time: still pending when the page cancels them.
+// Nine points of 0.2-1.3 s each, one at a time: some still pending when the page cancels them, after it
+// has paused and resumed the campaign.
 const CANCEL = {
   name: 'browser-cancel',
   case: 'plunging_airfoil',
   fixed: {Re: 9000, rho_star: 7.8, h_a_star: 0.194, nu: 0.3, E_star: 2.1e10},
   variables: twoVariables,
   design: {method: 'fccd', training_points: 9, test_points: 0, seed: 1},
-  solver: quickSolver(4, 100),
+  solver: quickSolver(20, 100),
   objectives: ['thrust', 'n_fsi'],
   executor: {backend: 'local', slots: 1, retries: 3},
 };
@@ -261,6 +262,33 @@ try {
   if (!wrong.includes('wrong bearer token')) throw new Error(`a wrong token says: ${wrong}`);
   await page.fill('#token', token);
   await page.click('#token-form button[type="submit"]');
+  // Pause: the running point finishes and no other starts; resume: the same runner goes on.
+  await page.click('#pause-campaign');
+  await page.waitForFunction(() => {
+    const e = document.getElementById('write-status');
+    return e.dataset.kind === 'ok' && e.textContent.includes('paused');
+  }, null, {timeout: 5000});
+  // (The counts and the table are read one after the other: wait until they agree.)
+  await page.waitForFunction(() => {
+    const progress = document.getElementById('progress-text');
+    return progress.textContent.endsWith('· paused') &&
+        document.getElementById('pause-campaign').textContent === 'resume' &&
+        !document.querySelector('#points tbody tr[data-state="running"]') &&
+        document.querySelectorAll('#points tbody tr[data-state="done"]').length ===
+        Number(progress.dataset.done);
+  }, null, {timeout: 15000});
+  const doneWhilePaused = await page.$eval('#progress-text', (e) => e.dataset.done);
+  await new Promise((done) => setTimeout(done, 1500));
+  if (await page.$('#points tbody tr[data-state="running"]'))
+    throw new Error('a point started while the campaign was paused');
+  if ((await page.$eval('#progress-text', (e) => e.dataset.done)) !== doneWhilePaused)
+    throw new Error('points finished while the campaign was paused');
+  await page.click('#pause-campaign');
+  await page.waitForFunction(() => {
+    const e = document.getElementById('write-status');
+    return e.dataset.kind === 'ok' && e.textContent.includes('resumed');
+  }, null, {timeout: 5000});
+  await page.waitForSelector('#points tbody tr[data-state="running"]', {timeout: 15000});
   await page.click('#cancel-campaign');
   await page.waitForFunction(() => {
     const e = document.getElementById('write-status');
@@ -341,6 +369,11 @@ try {
   console.error(`FAILED: ${error.message}`);
   for (const child of children)
     console.error(`--- fsidoe ${child.spawnargs.slice(1, 2)} output:\n${child.output}`);
+  // What the runners the server started wrote.
+  for (const campaign of [THREE, CANCEL]) {
+    const log = join(directory, 'runs', campaign.name, 'runner.log');
+    if (existsSync(log)) console.error(`--- ${log}:\n${readFileSync(log, 'utf8')}`);
+  }
 } finally {
   if (browser) await browser.close();
   for (const child of children)

@@ -22,6 +22,7 @@ const view = {
   spec: null,
   points: null,
   done: null,
+  state: null,  // the campaign's: active, paused or cancelled
   point: null,
   chosen: {},  // the sliders' point: physical value by variable
   refreshTimer: null
@@ -82,6 +83,17 @@ async function cancelCampaign() {
       `${name} cancelled: ${body.cancelled} pending points cancelled; ` +
           (body.runner_alive ? 'its runner stops the running ones' :
                                `${body.terminated} running solvers sent SIGTERM`));
+}
+
+// Pause holds back new points (running ones finish); resume lets the runner go on, or starts one.
+async function togglePause() {
+  const name = view.campaign;
+  const verb = view.state === 'paused' ? 'resume' : 'pause';
+  const body = await write(`/api/campaigns/${encodeURIComponent(name)}/${verb}`, `${verb} ${name}`);
+  if (!body) return;
+  say('ok',
+      verb === 'pause' ? `${name} paused: no new point starts; running ones run to their end` :
+                         `${name} resumed; ${runnerText(body.runner)}`);
 }
 
 async function retryPoint(id) {
@@ -156,12 +168,18 @@ function showProgress(campaign) {
   const c = campaign.counts;
   document.getElementById('cancel-campaign').disabled =
       campaign.state === 'cancelled' || c.pending + c.running === 0;
+  view.state = campaign.state;
+  const pause = document.getElementById('pause-campaign');
+  pause.textContent = campaign.state === 'paused' ? 'resume' : 'pause';
+  pause.disabled = campaign.state === 'cancelled' || (campaign.state === 'active' && c.pending === 0);
   const finished = c.done + c.failed + c.timeout + c.cancelled;
   const bar = document.getElementById('progress-bar');
   bar.style.width = `${c.total ? (100 * finished) / c.total : 0}%`;
   const text = document.getElementById('progress-text');
   text.textContent = `${c.done} of ${c.total} points done` +
-      (c.pending + c.running > 0 ? ` · ETA ${duration(campaign.eta_s)}` : ' · complete');
+      (c.pending + c.running === 0     ? ' · complete' :
+           campaign.state === 'paused' ? ' · paused' :
+                                         ` · ETA ${duration(campaign.eta_s)}`);
   text.dataset.done = c.done;
   view.done = c.done;
   text.dataset.total = c.total;
@@ -567,6 +585,9 @@ async function refreshAnalysis() {
 document.getElementById('objective').addEventListener('change', () => showSurrogate().catch(console.error));
 document.getElementById('cancel-campaign').addEventListener('click', () => {
   cancelCampaign().catch((error) => say('error', String(error)));
+});
+document.getElementById('pause-campaign').addEventListener('click', () => {
+  togglePause().catch((error) => say('error', String(error)));
 });
 document.getElementById('token-form').addEventListener('submit', (event) => {
   event.preventDefault();

@@ -109,7 +109,7 @@ TEST_F(StoreTest, AttemptLifecycleIsTransactional) {
   auto attempt = s.begin_attempt(p, "local", "host");
   EXPECT_EQ(attempt.number, 1);
   EXPECT_EQ(s.counts(c.id).running, 1);
-  EXPECT_THROW(s.begin_attempt(p, "local", "host"), store::SqliteError);  // not pending any more
+  EXPECT_THROW(s.begin_attempt(p, "local", "host"), store::NotLaunchable);  // not pending any more
 
   store::AttemptEnd end;
   end.outcome = store::Outcome::done;
@@ -206,6 +206,14 @@ TEST_F(StoreTest, PauseAndResumeOnlyActiveAndPausedCampaignsEachWithItsEvent) {
   EXPECT_EQ(s.campaigns().front().state, "paused");
   EXPECT_EQ(last_state_event(), "paused");
   EXPECT_FALSE(s.pause(c.id));
+  // No attempt begins in a paused campaign: the check is in begin_attempt's own transaction.
+  try {
+    s.begin_attempt(s.points(c.id).front(), "local", "h");
+    ADD_FAILURE() << "an attempt began in a paused campaign";
+  } catch (const store::NotLaunchable& e) {
+    EXPECT_STREQ(e.what(), "point p0001: the campaign is paused");
+  }
+  EXPECT_EQ(s.counts(c.id).running, 0);
   // Retrying points of a paused campaign leaves it paused.
   s.retry(c.id, {});
   EXPECT_EQ(s.campaign_state(c.id), "paused");

@@ -573,7 +573,8 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
   EXPECT_EQ(documented,
             std::set<std::string>(
                 {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
-                 "POST /api/campaigns/{name}/cancel", "GET /api/campaigns/{name}/points",
+                 "POST /api/campaigns/{name}/cancel", "POST /api/campaigns/{name}/pause",
+                 "POST /api/campaigns/{name}/resume", "GET /api/campaigns/{name}/points",
                  "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
                  "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events",
                  "GET /api/campaigns/{name}/surrogates",
@@ -691,8 +692,9 @@ TEST_F(WritingTest, EveryWritingEndpointNeedsTheToken) {
   const httplib::Headers wrong = {{"Authorization", "Bearer " + std::string(64, '0')}};
   const httplib::Headers basic = {{"Authorization", "Basic dXNlcjpwYXNz"}};
   for (const std::string path :
-       {"/api/campaigns", "/api/campaigns/plunging-airfoil/cancel",
-        "/api/campaigns/plunging-airfoil/points/p0001/retry", "/api/campaigns/nope/cancel"}) {
+       {"/api/campaigns", "/api/campaigns/plunging-airfoil/cancel", "/api/campaigns/plunging-airfoil/pause",
+        "/api/campaigns/plunging-airfoil/resume", "/api/campaigns/plunging-airfoil/points/p0001/retry",
+        "/api/campaigns/nope/cancel"}) {
     const auto missing = post(path, other_campaign(), {}, 401);
     EXPECT_EQ(missing["path"], "Authorization") << path;
     EXPECT_EQ(post(path, other_campaign(), wrong, 401)["error"], "wrong bearer token") << path;
@@ -749,6 +751,30 @@ TEST_F(WritingTest, TheSolverSettingsCheckRunsBeforeAnythingIsStored) {
                   {"path", "/solver/fluid/panels"},
                   {"issues", {{{"error", "must be an integer >= 4"}, {"path", "/solver/fluid/panels"}}}}}));
   EXPECT_FALSE(writer->find_campaign("second"));
+}
+
+TEST_F(WritingTest, PauseAndResumeACampaign) {
+  const auto paused = post("/api/campaigns/plunging-airfoil/pause", "", bearer(), 200);
+  EXPECT_EQ(paused["state"], "paused");
+  EXPECT_EQ(paused["changed"], true);
+  EXPECT_EQ(paused["counts"]["pending"], 12);
+  EXPECT_EQ(writer->campaign_state(id), "paused");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil", 200)["state"], "paused");
+  EXPECT_EQ(get("/api/campaigns", 200)["campaigns"][0]["state"], "paused");
+  EXPECT_EQ(post("/api/campaigns/plunging-airfoil/pause", "", bearer(), 200)["changed"], false);
+  const auto resumed = post("/api/campaigns/plunging-airfoil/resume", "", bearer(), 200);
+  EXPECT_EQ(resumed["state"], "active");
+  EXPECT_EQ(resumed["changed"], true);
+  EXPECT_EQ(resumed["runner"], json({{"started", false}, {"reason", "this server starts no runners"}}));
+  EXPECT_EQ(post("/api/campaigns/plunging-airfoil/resume", "", bearer(), 200)["changed"], false);
+  post("/api/campaigns/plunging-airfoil/cancel", "", bearer(), 200);
+  const auto refused = post("/api/campaigns/plunging-airfoil/pause", "", bearer(), 409);
+  EXPECT_EQ(refused["error"], "the campaign is cancelled: only an active one pauses");
+  EXPECT_EQ(refused["path"], "/api/campaigns/plunging-airfoil/pause");
+  EXPECT_EQ(post("/api/campaigns/plunging-airfoil/resume", "", bearer(), 409)["error"],
+            "the campaign is cancelled: only a paused one resumes");
+  EXPECT_EQ(writer->campaign_state(id), "cancelled");
+  EXPECT_EQ(post("/api/campaigns/nope/pause", "", bearer(), 404)["path"], "/api/campaigns/nope");
 }
 
 TEST_F(WritingTest, CancelThenRetryAPoint) {
