@@ -550,30 +550,23 @@ int Store::retry(Id campaign_id, const std::vector<std::string>& labels) {
   return changed;
 }
 
-bool Store::pause(Id campaign_id) {
-  Transaction t(db_);
-  const std::string state = campaign_state(campaign_id);
-  if (state == "paused") return false;
-  if (state != "active") throw CampaignStateError("the campaign is " + state + ": only an active one pauses");
-  db_.prepare("UPDATE campaigns SET paused = 1, updated_at = ? WHERE id = ?")
-      .bind(1, now_seconds())
-      .bind(2, campaign_id)
-      .run();
-  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "paused"}});
-  t.commit();
-  return true;
-}
+bool Store::pause(Id campaign_id) { return set_paused(campaign_id, true); }
+bool Store::resume(Id campaign_id) { return set_paused(campaign_id, false); }
 
-bool Store::resume(Id campaign_id) {
+bool Store::set_paused(Id campaign_id, bool paused) {
   Transaction t(db_);
   const std::string state = campaign_state(campaign_id);
-  if (state == "active") return false;
-  if (state != "paused") throw CampaignStateError("the campaign is " + state + ": only a paused one resumes");
-  db_.prepare("UPDATE campaigns SET paused = 0, updated_at = ? WHERE id = ?")
-      .bind(1, now_seconds())
-      .bind(2, campaign_id)
+  const std::string from = paused ? "active" : "paused", to = paused ? "paused" : "active";
+  if (state == to) return false;
+  if (state != from)
+    throw CampaignStateError("the campaign is " + state + ": only " +
+                             (paused ? "an active one pauses" : "a paused one resumes"));
+  db_.prepare("UPDATE campaigns SET paused = ?, updated_at = ? WHERE id = ?")
+      .bind(1, paused ? 1 : 0)
+      .bind(2, now_seconds())
+      .bind(3, campaign_id)
       .run();
-  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "active"}});
+  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", to}});
   t.commit();
   return true;
 }

@@ -185,6 +185,7 @@ class Store {
 
  private:
   void migrate();
+  bool set_paused(Id campaign_id, bool paused);
   void insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
                     const nlohmann::json& payload);
   PointRow read_point(Statement& s);
