@@ -37,9 +37,13 @@ Classification classify(const executors::ExitStatus& status, bool gone, bool tim
     return {Outcome::timeout, true, "the batch system stopped it at its time limit (" + status.cause + ")"};
   if (status.cause == "OUT_OF_MEMORY")
     return {Outcome::crashed, true, "the job ran out of memory (OUT_OF_MEMORY)"};
-  if (gone && status.cause == "CANCELLED")
+  if (status.cause == "CANCELLED")
+    // The script may record the solver's exit (4 after its checkpoint) before the cancel stops it too.
     return {Outcome::crashed, true,
-            "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status"};
+            "the job was cancelled outside fsidoe (CANCELLED) " +
+                (gone || !status.exit_code
+                     ? std::string("before it recorded an exit status")
+                     : "after its solver exited with code " + std::to_string(*status.exit_code))};
   if (gone && !status.cause.empty())
     return {Outcome::crashed, true, "the job ended as " + status.cause + " without recording an exit status"};
   if (gone) return {Outcome::crashed, true, "the solver vanished without recording an exit status"};

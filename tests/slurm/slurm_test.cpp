@@ -186,10 +186,23 @@ TEST_F(Slurm, AJobCancelledFromOutsideIsDetectedAndRetried) {
   ASSERT_TRUE(eventually([&] { return launch_count("p0001") == 1; }, 30)) << runner->err();
   ASSERT_EQ(std::system(("scancel " + job_id("p0001")).c_str()), 0);
   ASSERT_EQ(runner->wait(90), 0) << runner->err();
-  expect_attempts("p0001",
-                  {{"crashed", "NULL",
-                    "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status"},
-                   {"done", "0", ""}});
+  // The cancel's SIGTERM reaches the solver (it checkpoints and exits 4) and the script: which ends first
+  // decides whether the 4 is recorded.
+  const auto first = query(
+      "SELECT a.outcome, COALESCE(a.exit_code, 'NULL'), a.message FROM attempts a JOIN points p ON "
+      "p.id = a.point_id WHERE p.label = 'p0001' AND a.number = 1");
+  ASSERT_EQ(first.size(), 1u);
+  EXPECT_EQ(first[0][0], "crashed");
+  if (first[0][1] == "NULL")
+    EXPECT_EQ(first[0][2],
+              "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status");
+  else
+    EXPECT_EQ(
+        first[0][2],
+        "the job was cancelled outside fsidoe (CANCELLED) after its solver exited with code " + first[0][1]);
+  EXPECT_EQ(query("SELECT a.outcome FROM attempts a JOIN points p ON p.id = a.point_id WHERE p.label = "
+                  "'p0001' AND a.number = 2"),
+            Rows({{"done"}}));
   EXPECT_EQ(launch_count("p0001"), 2);
   EXPECT_EQ(submissions(), kPoints + 1);
   EXPECT_EQ(job_state(job_id("p0001", 1)), "CANCELLED");
@@ -203,8 +216,10 @@ TEST_F(Slurm, ARequeuedJobIsFollowedToItsEndNotSubmittedAgain) {
   // As a preemption with PreemptMode=REQUEUE does: the job is killed and queued again under its id.
   ASSERT_EQ(std::system(("scontrol requeue " + id).c_str()), 0);
   ASSERT_TRUE(eventually([&] { return job_state(id) == "PENDING"; }, 30));
-  // A requeued job waits (BeginTime) before it may start again; here it may at once.
-  ASSERT_EQ(std::system(("scontrol update JobId=" + id + " StartTime=now").c_str()), 0);
+  // A requeued job waits (BeginTime) before it may start again; here it may in 5 s. Started at once, its
+  // second run failed now and then on this one-node cluster (FAILED, no output: the stopped run's steps were
+  // still ending, srun waits up to KillWait for them), a failed job that fsidoe rightly retries.
+  ASSERT_EQ(std::system(("scontrol update JobId=" + id + " StartTime=now+5").c_str()), 0);
   ASSERT_EQ(runner->wait(90), 0) << runner->err();
   expect_attempts("p0001", {{"done", "0", ""}});
   EXPECT_EQ(launch_count("p0001"), 2) << "the batch script ran again";

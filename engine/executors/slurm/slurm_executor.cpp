@@ -21,6 +21,9 @@ const char* const kNameLine = "# job name: ";
 constexpr double kUnansweredLook_s = 300;
 // How long a failed exit record waits for its job's final state in the queue.
 constexpr double kFinalStateWait_s = 10;
+// A job in these states waits to run (again, when requeued).
+const std::set<std::string> kWaitingStates = {"PENDING",     "CONFIGURING",  "REQUEUED",
+                                              "REQUEUE_FED", "REQUEUE_HOLD", "SPECIAL_EXIT"};
 
 double now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -261,7 +264,7 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
   retry_cancels();
   const auto id = job_id(job);
   if (auto status = read_exit_file(job.files.exit())) {
-    if (status->exit_code != 0 && !final_state(id, *status)) return std::nullopt;
+    if (status->exit_code != 0 && !final_state(job, id, *status)) return std::nullopt;
     forget(job, id);
     return status;
   }
@@ -281,34 +284,45 @@ std::optional<ExitStatus> SlurmExecutor::poll(const Job& job, bool& gone) {
     forget(job, id);
     return late;
   }
-  // A job being requeued passes through an ended state (FAILED) on its way back to PENDING: an ending
-  // without an exit record counts once a later look still shows it.
-  if (ended_seen_at_.emplace(id, queue_taken_at_).first->second == queue_taken_at_) return std::nullopt;
+  if (!settled_ending(id)) return std::nullopt;
   gone = true;
   forget(job, id);
   return ending;
 }
 
-bool SlurmExecutor::final_state(const std::string& id, ExitStatus& status) {
+bool SlurmExecutor::final_state(const Job& job, const std::string& id, ExitStatus& status) {
   // The script records srun's exit code also when Slurm stopped the job at its time limit (the solver
   // exits 4 after its checkpoint, or 137 once killed): the job's final state says why it failed.
   const double first_seen = failed_seen_at_.emplace(id, now_s()).first->second;
   if (id.empty() || !refresh()) return true;
   const auto it = queue_.find(id);
   if (it == queue_.end()) return true;
+  if (kWaitingStates.count(it->second.state)) {
+    // Requeued (preempted, or scontrol requeue): the record is the stopped run's, and the job runs again.
+    std::filesystem::remove(job.files.exit());
+    failed_seen_at_.erase(id);
+    ended_seen_at_.erase(id);
+    return false;
+  }
   const auto ending = job_ending(it->second.state);
-  if (!ending) return now_s() - first_seen > kFinalStateWait_s;  // still completing
+  if (!ending) {
+    ended_seen_at_.erase(id);
+    return now_s() - first_seen > kFinalStateWait_s;  // still completing
+  }
+  if (!settled_ending(id)) return false;  // the stopped run's record may be written already
   status.cause = ending->cause;
   status.time_limit = ending->time_limit;
   return true;
 }
 
+bool SlurmExecutor::settled_ending(const std::string& id) {
+  return ended_seen_at_.emplace(id, queue_taken_at_).first->second != queue_taken_at_;
+}
+
 bool SlurmExecutor::is_queued(const Job& job) {
-  static const std::set<std::string> waiting = {"PENDING",     "CONFIGURING",  "REQUEUED",
-                                                "REQUEUE_FED", "REQUEUE_HOLD", "SPECIAL_EXIT"};
   if (!refresh()) return false;
   const auto it = queue_.find(job_id(job));
-  return it != queue_.end() && waiting.count(it->second.state);
+  return it != queue_.end() && kWaitingStates.count(it->second.state);
 }
 
 void SlurmExecutor::terminate(const Job& job) {

@@ -71,8 +71,13 @@ class SlurmExecutor : public Executor {
   std::optional<std::string> find_job(const AttemptFiles& files) const;
   void cancel_unanswered() const;
   // For a failed exit record: whether the job's final state is known (or not to be had), copied into
-  // `status` as its cause. False while the job is still completing.
-  bool final_state(const std::string& id, ExitStatus& status);
+  // `status` as its cause. False while the job is still completing, and once it is seen requeued (the
+  // record, its stopped run's, is removed: the job runs again and records anew).
+  bool final_state(const Job& job, const std::string& id, ExitStatus& status);
+  // Whether the ended state of job `id` in the latest look was shown by an earlier look too (a requeued
+  // job passes through FAILED on its way back to PENDING); the first such look is kept until the state
+  // changes.
+  bool settled_ending(const std::string& id);
   std::string job_id(const Job& job) const;
   void retry_cancels();
   void forget(const Job& job, const std::string& id);  // an ended job
@@ -89,7 +94,8 @@ class SlurmExecutor : public Executor {
   std::map<std::string, double> cancels_;  // job id -> when to retry a scancel that failed
   ExitWatch exit_watch_;
   std::map<std::string, double> failed_seen_at_;  // job id -> when its failed exit record was first read
-  std::map<std::string, double> ended_seen_at_;   // job id -> the first look that showed it ended, unrecorded
+  std::map<std::string, double>
+      ended_seen_at_;  // job id -> when the first look that showed it ended was taken
 };
 
 }  // namespace fsidoe::executors

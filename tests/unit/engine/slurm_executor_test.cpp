@@ -81,6 +81,14 @@ TEST(SlurmClassify, BatchEndingsMapToTheLocalOutcomes) {
   EXPECT_TRUE(c("CANCELLED").retryable);
   EXPECT_EQ(c("CANCELLED").message,
             "the job was cancelled outside fsidoe (CANCELLED) before it recorded an exit status");
+  // The solver had checkpointed and the script recorded its 4 before the cancel reached the script.
+  auto recorded = *job_ending("CANCELLED");
+  recorded.exit_code = 4;
+  const auto after_exit = scheduler::classify(recorded, false, false, false);
+  EXPECT_EQ(after_exit.outcome, Outcome::crashed);
+  EXPECT_TRUE(after_exit.retryable);
+  EXPECT_EQ(after_exit.message,
+            "the job was cancelled outside fsidoe (CANCELLED) after its solver exited with code 4");
   EXPECT_EQ(c("OUT_OF_MEMORY").message, "the job ran out of memory (OUT_OF_MEMORY)");
   EXPECT_EQ(c("NODE_FAIL").message, "the job ended as NODE_FAIL without recording an exit status");
   EXPECT_EQ(c("PREEMPTED").outcome, Outcome::crashed);
@@ -232,6 +240,7 @@ TEST_F(FakeSlurm, AnExitRecordWinsOverTheQueueAndAForgottenJobIsGone) {
   queue("COMPLETED");
   write_text(job.files.exit(), "exit 3\n");
   bool gone = true;
+  EXPECT_FALSE(executor.poll(job, gone));  // a failed record's ending counts at the second look
   auto status = executor.poll(job, gone);
   ASSERT_TRUE(status);
   EXPECT_EQ(status->exit_code, 3);
@@ -257,6 +266,7 @@ TEST_F(FakeSlurm, AFailedExitRecordWaitsForTheJobsFinalState) {
   queue("COMPLETING");
   EXPECT_FALSE(executor.poll(job, gone));
   queue("TIMEOUT");
+  EXPECT_FALSE(executor.poll(job, gone));  // an ending counts once a later look still shows it
   const auto status = executor.poll(job, gone);
   ASSERT_TRUE(status);
   EXPECT_FALSE(gone);
@@ -282,6 +292,29 @@ TEST_F(FakeSlurm, ARequeuedJobPassingThroughFailedIsNotEnded) {
   EXPECT_TRUE(gone);
   EXPECT_EQ(scheduler::classify(*status, gone, false, false).message,
             "the job ran out of memory (OUT_OF_MEMORY)");
+}
+
+// Requeued after the solver checkpointed and the script recorded its 4 (preemption, scontrol requeue): the
+// record is the stopped run's; the job is followed through its next run, whose record counts.
+TEST_F(FakeSlurm, AnExitRecordBeforeARequeueIsTheStoppedRunsNotTheJobs) {
+  SlurmExecutor executor(settings_);
+  const auto job = executor.launch(spec_in(dir_ / "point"));
+  write_text(job.files.exit(), "exit 4\n");
+  bool gone = false;
+  for (const char* state : {"FAILED", "PENDING"}) {
+    queue(state);
+    EXPECT_FALSE(executor.poll(job, gone)) << state;
+  }
+  EXPECT_FALSE(fs::exists(job.files.exit())) << "the stopped run's record is dropped";
+  for (const char* state : {"PENDING", "RUNNING"}) {
+    queue(state);
+    EXPECT_FALSE(executor.poll(job, gone)) << state;
+  }
+  write_text(job.files.exit(), "exit 0\n");
+  const auto status = executor.poll(job, gone);
+  ASSERT_TRUE(status);
+  EXPECT_FALSE(gone);
+  EXPECT_EQ(status->exit_code, 0);
 }
 
 TEST_F(FakeSlurm, AJobWhoseSubmissionGotNoAnswerIsCancelledWhenItShowsUp) {
