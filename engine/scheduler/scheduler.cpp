@@ -254,15 +254,15 @@ bool Scheduler::ingest_existing(const store::PointRow& point) {
 bool Scheduler::launch(const store::PointRow& point) {
   store::AttemptRow attempt;
   const auto directory = point_directory(point);
+  const auto point_path = directory / "point.json";
   try {
     if (ingest_existing(point)) return true;
     std::filesystem::create_directories(directory);
-    write_file_atomically(directory / "point.json", point_file(campaign_, point).dump(2) + "\n");
+    write_file_atomically(point_path, point_file(campaign_, point).dump(2) + "\n");
     attempt = store_.begin_attempt(point, executor_.name(), executor_.host());
   } catch (const store::NotLaunchable&) {
     return false;
   }
-  const auto point_path = directory / "point.json";
   executors::LaunchSpec spec;
   spec.files = {directory, attempt.number};
   spec.job_name = campaign_.name + "-" + point.key;
