@@ -369,10 +369,12 @@ try {
   console.error(`FAILED: ${error.message}`);
   for (const child of children)
     console.error(`--- fsidoe ${child.spawnargs.slice(1, 2)} output:\n${child.output}`);
-  // What the runners the server started wrote.
+  // What the runners the server started wrote; they outlive the server (a paused one waits for ever): a
+  // cancel ends them.
   for (const campaign of [THREE, CANCEL]) {
     const log = join(directory, 'runs', campaign.name, 'runner.log');
     if (existsSync(log)) console.error(`--- ${log}:\n${readFileSync(log, 'utf8')}`);
+    if (existsSync(db)) spawnSync(fsidoe, ['cancel', campaign.name, '--db', db], {stdio: 'ignore'});
   }
 } finally {
   if (browser) await browser.close();
