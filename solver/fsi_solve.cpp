@@ -1,5 +1,6 @@
-// fsi-solve: runs one point of a campaign (DESIGN.md, "The process boundary"). Built twice: fsi-solve
-// runs panel2d points and hands ns2d points to fsi-solve-ns2d (FSIDOE_WITH_NS2D), which links PETSc.
+// fsi-solve: runs one point of a campaign (docs/architecture.md, "The process boundary"). Built twice:
+// fsi-solve runs panel2d points and hands ns2d points to fsi-solve-ns2d (FSIDOE_WITH_NS2D), which links
+// PETSc.
 #include <mpi.h>
 #include <unistd.h>
 
@@ -12,9 +13,9 @@
 #include <iostream>
 #include <optional>
 
-#include "cases/runner.hpp"
+#include "solver/cases/runner.hpp"
 #ifdef FSIDOE_WITH_NS2D
-#include "cases/ns2d_fluid.hpp"
+#include "solver/cases/ns2d_fluid.hpp"
 #endif
 
 namespace {

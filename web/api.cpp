@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "scheduler/stop.hpp"
+#include "engine/scheduler/stop.hpp"
 
 namespace fsidoe::web::api {
 namespace {

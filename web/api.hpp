@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "executors/executor.hpp"
-#include "store/store.hpp"
+#include "engine/executors/executor.hpp"
+#include "engine/store/store.hpp"
 
 namespace fsidoe::web {
 

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
-#include "campaign/campaign.hpp"
+#include "engine/campaign/campaign.hpp"
 
 namespace fsidoe::web {
 

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "scheduler/run_lock.hpp"
+#include "engine/scheduler/run_lock.hpp"
 
 extern char** environ;
 

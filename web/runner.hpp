@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
 
 namespace fsidoe::web {
 

@@ -15,8 +15,8 @@
 #include <stdexcept>
 #include <thread>
 
-#include "executors/make_executor.hpp"
-#include "store/store.hpp"
+#include "engine/executors/make_executor.hpp"
+#include "engine/store/store.hpp"
 #include "web/api.hpp"
 #include "web/multiplexing_server.hpp"
 #include "web/runner.hpp"
@@ -349,7 +349,7 @@ void Server::Impl::routes() {
 Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
   impl_->surrogates = std::make_unique<SurrogateService>(impl_->options.db);
   // Without TCP_NODELAY every response waits on Nagle + delayed ACK (~40 ms); the default keep-alive
-  // limit of 5 requests makes clients reconnect constantly under load (DESIGN.md).
+  // limit of 5 requests makes clients reconnect constantly under load (docs/architecture.md).
   impl_->http.set_tcp_nodelay(true);
   impl_->http.set_keep_alive_max_count(100000);
   impl_->http.set_payload_max_length(impl_->options.max_body_bytes);

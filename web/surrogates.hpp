@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
 #include "web/api.hpp"
 
 namespace fsidoe::web {

@@ -120,7 +120,7 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-// One `mpirun -np 1 PROGRAM` start, with the environment the local executor gives (DESIGN.md).
+// One `mpirun -np 1 PROGRAM` start, with the environment the local executor gives (docs/architecture.md).
 double mpirun_start_s(const fs::path& dir, const std::string& program) {
   const Measured m =
       run_measured({"/usr/bin/mpirun", "-np", "1", program}, dir, dir / "mpirun.out", dir / "mpirun.err");
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
     }
   }
   if (sizes.empty()) sizes = {10000};
-  // The settings the local executor and the tests use for OpenMPI (DESIGN.md), unless already set.
+  // The settings the local executor and the tests use for OpenMPI (docs/architecture.md), unless already set.
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 0);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 0);
   ::setenv("OMPI_MCA_pml", "ob1", 0);

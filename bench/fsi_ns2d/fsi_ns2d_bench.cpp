@@ -1,7 +1,7 @@
 // The Navier–Stokes fluid in the plunging-airfoil case (issue 6): longer comparisons than the unit tests.
 //   fsi_ns2d_bench plunge [--cells 24,32,48] [--k 1,2,3,4,5] [--re 500] [--cycles 3] [--stretched]
 //       rigid plate in pure plunge, h_a/c = 0.194: mean C_T over the last cycle against the panel method
-//       (laminar friction on) and Garrick (../shared/reference/garrick_plunge.csv)
+//       (laminar friction on) and Garrick (tests/data/garrick_plunge.csv)
 //   fsi_ns2d_bench reference [--cells 64,96,128] [--reuse 8 | --reuse 8,8,0] [--cfl 0.1] [--fraction 1]
 //                            [--steps 100] [--coupling iqn-ils] [--history PREFIX]
 //       the reference point (Re 9000, ρ* 7.8, h_s* 1.41e-3, St 0.25, h_a/c 0.194) with the flexible plate
@@ -25,9 +25,9 @@
 #include <string>
 #include <vector>
 
-#include "cases/ns2d_fluid.hpp"
-#include "cases/panel2d_fluid.hpp"
-#include "cases/plunging_airfoil.hpp"
+#include "solver/cases/ns2d_fluid.hpp"
+#include "solver/cases/panel2d_fluid.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
 
 namespace {
 
@@ -41,7 +41,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 // Garrick's mean C_T at h_a/c = 0.194, by k.
 std::map<double, double> garrick() {
-  std::ifstream in(std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv");
+  std::ifstream in(std::string(FSIDOE_TEST_DATA_DIR) + "/garrick_plunge.csv");
   std::map<double, double> by_k;
   for (std::string line; std::getline(in, line);) {
     if (line.empty() || line[0] == '#' || line[0] == 'h') continue;

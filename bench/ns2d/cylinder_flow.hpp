@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
 
 namespace fsidoe::ns2d::bench {
 

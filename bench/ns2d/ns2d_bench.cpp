@@ -12,8 +12,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "fluid/ns2d/fractional_step.hpp"
-#include "petsc_bench_main.hpp"
+#include "bench/ns2d/petsc_bench_main.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
 
 namespace {
 

@@ -13,8 +13,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "cylinder_flow.hpp"
-#include "petsc_bench_main.hpp"
+#include "bench/ns2d/cylinder_flow.hpp"
+#include "bench/ns2d/petsc_bench_main.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <ctime>
 #include <optional>
 
-#include "cases/panel2d_fluid.hpp"
-#include "cases/plunging_airfoil.hpp"
+#include "solver/cases/panel2d_fluid.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
 
 namespace {
 

@@ -22,7 +22,7 @@
 
 #include "surrogates/batch_kernels.hpp"
 #include "surrogates/ensemble.hpp"
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 namespace fs = fsidoe::surrogates;
 namespace ft = fsidoe::surrogates::testing;

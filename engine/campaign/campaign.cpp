@@ -1,4 +1,4 @@
-#include "campaign/campaign.hpp"
+#include "engine/campaign/campaign.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "nondim/nondim.hpp"
+#include "solver/nondim/nondim.hpp"
 
 namespace fsidoe::campaign {
 namespace {

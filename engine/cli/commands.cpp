@@ -1,4 +1,4 @@
-#include "cli/commands.hpp"
+#include "engine/cli/commands.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -17,15 +17,15 @@
 #include <set>
 #include <sstream>
 
-#include "campaign/campaign.hpp"
-#include "cli/progress.hpp"
-#include "doe/design.hpp"
-#include "executors/make_executor.hpp"
-#include "nondim/nondim.hpp"
-#include "scheduler/run_lock.hpp"
-#include "scheduler/scheduler.hpp"
-#include "scheduler/stop.hpp"
-#include "store/store.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/cli/progress.hpp"
+#include "engine/doe/design.hpp"
+#include "engine/executors/make_executor.hpp"
+#include "engine/scheduler/run_lock.hpp"
+#include "engine/scheduler/scheduler.hpp"
+#include "engine/scheduler/stop.hpp"
+#include "engine/store/store.hpp"
+#include "solver/nondim/nondim.hpp"
 #include "web/server.hpp"
 #include "web/token.hpp"
 

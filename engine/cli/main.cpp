@@ -2,9 +2,9 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "cli/commands.hpp"
-#include "cli/surrogate_command.hpp"
-#include "executors/local/supervisor.hpp"
+#include "engine/cli/commands.hpp"
+#include "engine/cli/surrogate_command.hpp"
+#include "engine/executors/local/supervisor.hpp"
 
 int main(int argc, char** argv) {
   // The supervisor of a solver run, started by the local executor: before anything else, to start fast.

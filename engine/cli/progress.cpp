@@ -1,4 +1,4 @@
-#include "cli/progress.hpp"
+#include "engine/cli/progress.hpp"
 
 #include <cstdio>
 #include <iostream>

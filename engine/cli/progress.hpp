@@ -3,8 +3,8 @@
 
 #include <chrono>
 
-#include "campaign/campaign.hpp"
-#include "scheduler/scheduler.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/scheduler/scheduler.hpp"
 
 namespace fsidoe::cli {
 

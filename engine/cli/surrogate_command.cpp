@@ -1,4 +1,4 @@
-#include "cli/surrogate_command.hpp"
+#include "engine/cli/surrogate_command.hpp"
 
 #include <CLI/CLI.hpp>
 #include <algorithm>

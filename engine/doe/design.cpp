@@ -1,4 +1,4 @@
-#include "doe/design.hpp"
+#include "engine/doe/design.hpp"
 
 #include <algorithm>
 #include <cmath>

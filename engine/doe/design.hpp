@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "campaign/campaign.hpp"
-#include "nondim/nondim.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "solver/nondim/nondim.hpp"
 
 namespace fsidoe::doe {
 

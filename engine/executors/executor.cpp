@@ -1,4 +1,4 @@
-#include "executors/executor.hpp"
+#include "engine/executors/executor.hpp"
 
 #include <fstream>
 

@@ -1,7 +1,7 @@
-#include "executors/make_executor.hpp"
+#include "engine/executors/make_executor.hpp"
 
-#include "executors/local/local_executor.hpp"
-#include "executors/slurm/slurm_executor.hpp"
+#include "engine/executors/local/local_executor.hpp"
+#include "engine/executors/slurm/slurm_executor.hpp"
 
 namespace fsidoe::executors {
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <memory>
 
-#include "campaign/campaign.hpp"
-#include "executors/executor.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/executors/executor.hpp"
 
 namespace fsidoe::executors {
 

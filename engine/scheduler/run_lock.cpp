@@ -1,4 +1,4 @@
-#include "scheduler/run_lock.hpp"
+#include "engine/scheduler/run_lock.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>

@@ -1,4 +1,4 @@
-#include "scheduler/scheduler.hpp"
+#include "engine/scheduler/scheduler.hpp"
 
 #include <cmath>
 #include <fstream>

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "campaign/campaign.hpp"
-#include "executors/executor.hpp"
-#include "store/store.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/executors/executor.hpp"
+#include "engine/store/store.hpp"
 
 namespace fsidoe::scheduler {
 
@@ -31,7 +31,8 @@ struct Observer {
   std::function<void(bool paused)> on_pause;  // the campaign was paused or resumed (or found paused)
 };
 
-// How an attempt ended, from the solver's exit and the files it left (DESIGN.md exit codes).
+// How an attempt ended, from the solver's exit and the files it left (docs/architecture.md, "The process
+// boundary").
 struct Classification {
   store::Outcome outcome;
   bool retryable;

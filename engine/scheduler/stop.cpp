@@ -1,6 +1,6 @@
-#include "scheduler/stop.hpp"
+#include "engine/scheduler/stop.hpp"
 
-#include "scheduler/run_lock.hpp"
+#include "engine/scheduler/run_lock.hpp"
 
 namespace fsidoe::scheduler {
 

@@ -5,8 +5,8 @@
 
 #include <filesystem>
 
-#include "executors/executor.hpp"
-#include "store/store.hpp"
+#include "engine/executors/executor.hpp"
+#include "engine/store/store.hpp"
 
 namespace fsidoe::scheduler {
 

@@ -1,4 +1,4 @@
-#include "store/schema.hpp"
+#include "engine/store/schema.hpp"
 
 namespace fsidoe::store {
 

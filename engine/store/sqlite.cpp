@@ -1,4 +1,4 @@
-#include "store/sqlite.hpp"
+#include "engine/store/sqlite.hpp"
 
 namespace fsidoe::store {
 namespace {

@@ -1,8 +1,8 @@
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
 
 #include <chrono>
 
-#include "store/schema.hpp"
+#include "engine/store/schema.hpp"
 
 namespace fsidoe::store {
 namespace {

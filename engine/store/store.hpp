@@ -8,15 +8,15 @@
 #include <string>
 #include <vector>
 
-#include "campaign/campaign.hpp"
-#include "doe/design.hpp"
-#include "store/sqlite.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/doe/design.hpp"
+#include "engine/store/sqlite.hpp"
 
 namespace fsidoe::store {
 
 using Id = std::int64_t;
 
-// Point states (DESIGN.md): pending -> running -> done | failed | timeout | cancelled.
+// Point states (docs/architecture.md): pending -> running -> done | failed | timeout | cancelled.
 enum class PointState { pending, running, done, failed, timeout, cancelled };
 const char* to_string(PointState state);
 PointState point_state_from(const std::string& text);

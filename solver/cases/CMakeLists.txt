@@ -1,5 +1,5 @@
 add_library(fsidoe_cases plunging_airfoil.cpp runner.cpp)
-target_include_directories(fsidoe_cases PUBLIC ${CMAKE_SOURCE_DIR}/solver)
+target_include_directories(fsidoe_cases PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(fsidoe_cases PUBLIC fsidoe_solver_io fsidoe_structure fsidoe_coupling fsidoe_panel2d
                                           fsidoe_nondim MPI::MPI_CXX)
 # The Navier–Stokes fluid apart: only what runs it links PETSc (fsi-solve-ns2d, its tests and benches).

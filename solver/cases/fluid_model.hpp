@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "fluid/panel2d/panel2d.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
 
 namespace fsidoe::cases {
 

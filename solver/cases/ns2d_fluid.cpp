@@ -1,12 +1,12 @@
-#include "cases/ns2d_fluid.hpp"
+#include "solver/cases/ns2d_fluid.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-#include "cases/plunging_airfoil.hpp"
-#include "io/binary_io.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
+#include "solver/io/binary_io.hpp"
 
 namespace fsidoe::cases {
 namespace {

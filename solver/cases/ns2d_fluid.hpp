@@ -9,9 +9,9 @@
 #include <memory>
 #include <vector>
 
-#include "cases/fluid_model.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
-#include "io/point_file.hpp"
+#include "solver/cases/fluid_model.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "solver/io/point_file.hpp"
 
 namespace fsidoe::cases {
 

@@ -1,7 +1,7 @@
 // The unsteady vortex-panel fluid (fluid/panel2d) as the case's fluid model.
 #pragma once
 
-#include "cases/fluid_model.hpp"
+#include "solver/cases/fluid_model.hpp"
 
 namespace fsidoe::cases {
 

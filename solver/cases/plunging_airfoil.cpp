@@ -1,14 +1,14 @@
-#include "cases/plunging_airfoil.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 
-#include "coupling/config/coupling_config.hpp"
-#include "coupling/fixed_point.hpp"
-#include "io/binary_io.hpp"
-#include "structure/corotational_beam.hpp"
-#include "structure/linear_beam.hpp"
+#include "solver/coupling/config/coupling_config.hpp"
+#include "solver/coupling/fixed_point.hpp"
+#include "solver/io/binary_io.hpp"
+#include "solver/structure/corotational_beam.hpp"
+#include "solver/structure/linear_beam.hpp"
 
 namespace fsidoe::cases {
 namespace {

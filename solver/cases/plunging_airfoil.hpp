@@ -1,10 +1,9 @@
-// The 2D plunging flexible airfoil (DESIGN.md, "cases"): the camber line from the leading edge (x = 0)
-// to the trailing edge (x = 1) in a free stream U = 1 along +x, plunging as a whole with
-// h(t) = h_a* cos(2k t). Its first `rigid_fraction` (0.1, standing for the short rigid teardrop
-// leading edge) moves with the plunge only; the rest is a cantilever plate clamped there, with mass
-// ρ* h_s* and bending stiffness Π1 per length, solved relative to the plunging clamp (the plunge
-// enters as the inertial load −M r ḧ). Strong Dirichlet–Neumann coupling each step on the
-// displacements and velocities of the fluid nodes of the plate.
+// The 2D plunging flexible airfoil (docs/architecture.md, "cases"): the camber line from the leading edge (x
+// = 0) to the trailing edge (x = 1) in a free stream U = 1 along +x, plunging as a whole with h(t) = h_a*
+// cos(2k t). Its first `rigid_fraction` (0.1, standing for the short rigid teardrop leading edge) moves with
+// the plunge only; the rest is a cantilever plate clamped there, with mass ρ* h_s* and bending stiffness Π1
+// per length, solved relative to the plunging clamp (the plunge enters as the inertial load −M r ḧ). Strong
+// Dirichlet–Neumann coupling each step on the displacements and velocities of the fluid nodes of the plate.
 #pragma once
 
 #include <memory>
@@ -12,14 +11,14 @@
 #include <string>
 #include <vector>
 
-#include "cases/fluid_model.hpp"
-#include "coupling/acceleration.hpp"
-#include "coupling/convergence.hpp"
-#include "coupling/fixed_point.hpp"
-#include "io/output.hpp"
-#include "io/point_file.hpp"
-#include "structure/interface_map.hpp"
-#include "structure/time_integrator.hpp"
+#include "solver/cases/fluid_model.hpp"
+#include "solver/coupling/acceleration.hpp"
+#include "solver/coupling/convergence.hpp"
+#include "solver/coupling/fixed_point.hpp"
+#include "solver/io/output.hpp"
+#include "solver/io/point_file.hpp"
+#include "solver/structure/interface_map.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 namespace fsidoe::cases {
 

@@ -1,16 +1,16 @@
-#include "cases/runner.hpp"
+#include "solver/cases/runner.hpp"
 
 #include <chrono>
 #include <filesystem>
 #include <sstream>
 
-#include "cases/panel2d_fluid.hpp"
-#include "cases/plunging_airfoil.hpp"
-#include "coupling/config/coupling_config.hpp"
-#include "io/binary_io.hpp"
-#include "io/checkpoint.hpp"
-#include "io/output.hpp"
-#include "io/point_file.hpp"
+#include "solver/cases/panel2d_fluid.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
+#include "solver/coupling/config/coupling_config.hpp"
+#include "solver/io/binary_io.hpp"
+#include "solver/io/checkpoint.hpp"
+#include "solver/io/output.hpp"
+#include "solver/io/point_file.hpp"
 
 namespace fsidoe::cases {
 namespace {

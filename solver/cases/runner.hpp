@@ -1,5 +1,5 @@
 // One point from its file to its outputs: what `fsi-solve POINT.json --out DIR` does (the process
-// contract of DESIGN.md, "The process boundary"). Every rank of `comm` runs the case (the fluid
+// contract of docs/architecture.md, "The process boundary"). Every rank of `comm` runs the case (the fluid
 // shares its wake work over them); rank 0 writes the files and the progress lines.
 #pragma once
 
@@ -10,8 +10,8 @@
 #include <ostream>
 #include <string>
 
-#include "cases/fluid_model.hpp"
-#include "io/point_file.hpp"
+#include "solver/cases/fluid_model.hpp"
+#include "solver/io/point_file.hpp"
 
 namespace fsidoe::cases {
 

@@ -1,10 +1,10 @@
-#include "coupling/aitken.hpp"
+#include "solver/coupling/aitken.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "io/binary_io.hpp"
+#include "solver/io/binary_io.hpp"
 
 namespace fsidoe::coupling {
 

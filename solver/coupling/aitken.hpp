@@ -3,7 +3,7 @@
 // previous step's last one, capped by ω0 in magnitude (ω0 itself on the first step).
 #pragma once
 
-#include "coupling/acceleration.hpp"
+#include "solver/coupling/acceleration.hpp"
 
 namespace fsidoe::coupling {
 

@@ -1,4 +1,4 @@
-#include "coupling/constant_relaxation.hpp"
+#include "solver/coupling/constant_relaxation.hpp"
 
 #include <stdexcept>
 

@@ -1,7 +1,7 @@
 // Constant under-relaxation: x ← x + ω r.
 #pragma once
 
-#include "coupling/acceleration.hpp"
+#include "solver/coupling/acceleration.hpp"
 
 namespace fsidoe::coupling {
 

@@ -1,4 +1,4 @@
-#include "coupling/fixed_point.hpp"
+#include "solver/coupling/fixed_point.hpp"
 
 #include <cmath>
 

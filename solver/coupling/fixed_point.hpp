@@ -3,8 +3,8 @@
 
 #include <functional>
 
-#include "coupling/acceleration.hpp"
-#include "coupling/convergence.hpp"
+#include "solver/coupling/acceleration.hpp"
+#include "solver/coupling/convergence.hpp"
 
 namespace fsidoe::coupling {
 

@@ -1,9 +1,9 @@
-#include "coupling/iqn_ils.hpp"
+#include "solver/coupling/iqn_ils.hpp"
 
 #include <stdexcept>
 
-#include "coupling/impl/filtered_qr.hpp"
-#include "io/binary_io.hpp"
+#include "solver/coupling/impl/filtered_qr.hpp"
+#include "solver/io/binary_io.hpp"
 
 namespace fsidoe::coupling {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <deque>
 
-#include "coupling/acceleration.hpp"
+#include "solver/coupling/acceleration.hpp"
 
 namespace fsidoe::coupling {
 

@@ -1,4 +1,4 @@
-#include "io/checkpoint.hpp"
+#include "solver/io/checkpoint.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "io/binary_io.hpp"
-#include "io/output.hpp"
+#include "solver/io/binary_io.hpp"
+#include "solver/io/output.hpp"
 
 namespace fsidoe::io {
 namespace {

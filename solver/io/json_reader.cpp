@@ -1,4 +1,4 @@
-#include "io/json_reader.hpp"
+#include "solver/io/json_reader.hpp"
 
 #include <cmath>
 

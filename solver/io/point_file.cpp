@@ -1,4 +1,4 @@
-#include "io/point_file.hpp"
+#include "solver/io/point_file.hpp"
 
 #include <cmath>
 #include <fstream>

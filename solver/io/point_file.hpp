@@ -1,15 +1,15 @@
-// The point file of DESIGN.md ("The process boundary"): parsed and validated; every error names the
-// JSON path of the offending value. Defaults of every optional key are the member initializers here
-// and in CouplingConfig.
+// The point file of docs/architecture.md ("The process boundary"): parsed and validated; every error names
+// the JSON path of the offending value. Defaults of every optional key are the member initializers here and
+// in CouplingConfig.
 #pragma once
 
 #include <string>
 
-#include "coupling/config/coupling_config.hpp"
-#include "fluid/panel2d/panel2d.hpp"
-#include "io/json_reader.hpp"
-#include "nondim/nondim.hpp"
-#include "structure/time_integrator.hpp"
+#include "solver/coupling/config/coupling_config.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
+#include "solver/io/json_reader.hpp"
+#include "solver/nondim/nondim.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 namespace fsidoe::io {
 

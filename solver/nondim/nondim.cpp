@@ -1,4 +1,4 @@
-#include "nondim/nondim.hpp"
+#include "solver/nondim/nondim.hpp"
 
 #include <algorithm>
 #include <cmath>

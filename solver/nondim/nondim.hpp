@@ -1,4 +1,4 @@
-// Non-dimensional parameters of the flapping/plunging-wing FSI problem (DESIGN.md, "Physics").
+// Non-dimensional parameters of the flapping/plunging-wing FSI problem (docs/architecture.md, "Physics").
 // The one implementation shared by the engine (design, a-priori estimates) and the solver (result files).
 #pragma once
 
@@ -43,7 +43,7 @@ struct PlungingAirfoilGeometry {
   double elastic_length() const { return 1.0 - rigid_fraction; }
 };
 
-// Every scaling parameter of DESIGN.md, with ρ_f, U_ref, c_m as basis.
+// Every scaling parameter of docs/architecture.md, with ρ_f, U_ref, c_m as basis.
 struct Scaling {
   double Re = 0, St = 0, k = 0, rho_star = 0, h_s_star = 0, h_a_star = 0, nu = 0, E_star = 0;
   double Pi0 = 0;           // effective inertia ρ* h_s* (k/π)²

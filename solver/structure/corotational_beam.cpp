@@ -1,8 +1,8 @@
-#include "structure/corotational_beam.hpp"
+#include "solver/structure/corotational_beam.hpp"
 
 #include <cmath>
 
-#include "structure/hermite.hpp"
+#include "solver/structure/hermite.hpp"
 
 namespace fsidoe::structure {
 

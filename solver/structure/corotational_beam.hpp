@@ -7,7 +7,7 @@
 
 #include <array>
 
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,4 +1,4 @@
-#include "structure/hermite.hpp"
+#include "solver/structure/hermite.hpp"
 
 namespace fsidoe::structure::hermite {
 

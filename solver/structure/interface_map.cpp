@@ -1,4 +1,4 @@
-#include "structure/interface_map.hpp"
+#include "solver/structure/interface_map.hpp"
 
 #include <stdexcept>
 

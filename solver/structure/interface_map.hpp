@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,6 +1,6 @@
-#include "structure/linear_beam.hpp"
+#include "solver/structure/linear_beam.hpp"
 
-#include "structure/hermite.hpp"
+#include "solver/structure/hermite.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,4 +1,4 @@
-#include "structure/modal.hpp"
+#include "solver/structure/modal.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <stdexcept>

@@ -3,7 +3,7 @@
 
 #include <Eigen/Dense>
 
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 namespace fsidoe::structure {
 

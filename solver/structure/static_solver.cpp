@@ -1,8 +1,8 @@
-#include "structure/static_solver.hpp"
+#include "solver/structure/static_solver.hpp"
 
 #include <Eigen/SparseLU>
 
-#include "structure/time_integrator.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,7 +1,7 @@
 // Static equilibrium f_int(q) = f by Newton's method with load increments (for the nonlinear model).
 #pragma once
 
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,4 +1,4 @@
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include <Eigen/Sparse>
 #include <vector>
 
-#include "structure/beam_section.hpp"
+#include "solver/structure/beam_section.hpp"
 
 namespace fsidoe::structure {
 

@@ -1,10 +1,10 @@
-#include "structure/time_integrator.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 #include <cmath>
 #include <istream>
 #include <ostream>
 
-#include "io/binary_io.hpp"
+#include "solver/io/binary_io.hpp"
 
 namespace fsidoe::structure {
 

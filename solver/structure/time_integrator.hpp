@@ -7,7 +7,7 @@
 #include <iosfwd>
 #include <stdexcept>
 
-#include "structure/structural_model.hpp"
+#include "solver/structure/structural_model.hpp"
 
 namespace fsidoe::structure {
 

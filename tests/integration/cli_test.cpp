@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "harness.hpp"
+#include "tests/integration/harness.hpp"
 
 namespace fsidoe::it {
 namespace {

@@ -3,7 +3,7 @@
 // ingested, and the store stays intact. Also: one runner per campaign.
 #include <signal.h>
 
-#include "harness.hpp"
+#include "tests/integration/harness.hpp"
 
 namespace fsidoe::it {
 namespace {

@@ -1,9 +1,9 @@
 // Whole campaigns through `fsidoe run` with injected solver faults: how each attempt is classified,
 // retried and recorded; cancel and pause of a running campaign; retry of failed points.
-#include "harness.hpp"
-
 #include <chrono>
 #include <thread>
+
+#include "tests/integration/harness.hpp"
 
 namespace fsidoe::it {
 namespace {

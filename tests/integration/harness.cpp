@@ -1,4 +1,4 @@
-#include "harness.hpp"
+#include "tests/integration/harness.hpp"
 
 #include <fcntl.h>
 #include <signal.h>

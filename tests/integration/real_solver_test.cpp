@@ -3,7 +3,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "harness.hpp"
+#include "tests/integration/harness.hpp"
 
 namespace fsidoe::it {
 namespace {

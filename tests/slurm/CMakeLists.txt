@@ -21,7 +21,6 @@ set_tests_properties(slurm_smoke PROPERTIES FIXTURES_REQUIRED slurm_cluster RESO
 # The campaigns run the real fsidoe through the integration tests' harness.
 add_executable(slurm_test slurm_test.cpp ${CMAKE_SOURCE_DIR}/tests/integration/harness.cpp
                           ${CMAKE_SOURCE_DIR}/tests/tools/gtest_main.cpp)
-target_include_directories(slurm_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/integration)
 target_link_libraries(slurm_test PRIVATE GTest::gtest nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_compile_definitions(slurm_test PRIVATE FSIDOE_BIN="$<TARGET_FILE:fsidoe>"
                                               FAULT_SOLVER="$<TARGET_FILE:fsidoe-fault-solver>"

@@ -12,7 +12,7 @@
 #include <sstream>
 #include <thread>
 
-#include "harness.hpp"
+#include "tests/integration/harness.hpp"
 
 namespace fsidoe::it {
 namespace {

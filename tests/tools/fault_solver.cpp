@@ -5,9 +5,9 @@
 // Usage: fsidoe-fault-solver POINT.json --out DIR
 //        fsidoe-fault-solver --check POINT.json   (the settings check; see check() below)
 //
-// It honours fsi-solve's contract (DESIGN.md, "The process boundary"): progress JSON lines on stdout,
-// DIR/result.json written atomically, DIR/history.csv, exit 0 done, 2 invalid input, 3 diverged,
-// 4 stopped by SIGTERM after a checkpoint, anything else a crash.
+// It honours fsi-solve's contract (docs/architecture.md, "The process boundary"): progress JSON lines on
+// stdout, DIR/result.json written atomically, DIR/history.csv, exit 0 done, 2 invalid input, 3 diverged, 4
+// stopped by SIGTERM after a checkpoint, anything else a crash.
 //
 // What it does is read from the plan file named by $FSIDOE_FAULT_PLAN (none: succeed at once):
 //   {"default": ACTION, "p0003": [ACTION for launch 1, ACTION for launch 2, ...], "p0004": ACTION}

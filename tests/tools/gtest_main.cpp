@@ -1,7 +1,7 @@
 // GoogleTest main for every unit test executable that does not need MPI.
 #include <gtest/gtest.h>
 
-#include "test_environment.hpp"
+#include "tests/tools/test_environment.hpp"
 
 int main(int argc, char** argv) {
   prepare_test_environment();

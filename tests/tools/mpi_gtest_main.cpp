@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
-#include "test_environment.hpp"
+#include "tests/tools/test_environment.hpp"
 
 int main(int argc, char** argv) {
   prepare_test_environment();

@@ -1,6 +1,6 @@
 // The environment every test process and its children get: OpenMPI as root, and the faster ob1
-// start-up (DESIGN.md). Set in the test's main rather than through ctest properties, which drop all but
-// the first element of a list-valued ENVIRONMENT under gtest_discover_tests.
+// start-up (docs/architecture.md). Set in the test's main rather than through ctest properties, which drop
+// all but the first element of a list-valued ENVIRONMENT under gtest_discover_tests.
 #pragma once
 
 #include <cstdlib>

@@ -1,4 +1,4 @@
-#include "executors/local/local_executor.hpp"
+#include "engine/executors/local/local_executor.hpp"
 
 #include <fcntl.h>
 #include <spawn.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "executors/local/supervisor.hpp"
+#include "engine/executors/local/supervisor.hpp"
 
 extern char** environ;
 
@@ -113,7 +113,7 @@ Job LocalExecutor::launch(const LaunchSpec& spec) {
   std::vector<char*> argv;
   for (auto& a : arguments) argv.push_back(a.data());
   argv.push_back(nullptr);
-  // OpenMPI refuses root without these; ob1 halves mpirun's start-up here (DESIGN.md).
+  // OpenMPI refuses root without these; ob1 halves mpirun's start-up here (docs/architecture.md).
   std::vector<std::string> environment;
   for (char** e = environ; *e; ++e) environment.emplace_back(*e);
   for (const std::string d :

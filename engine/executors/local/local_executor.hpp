@@ -5,7 +5,7 @@
 #include <csignal>
 #include <filesystem>
 
-#include "executors/executor.hpp"
+#include "engine/executors/executor.hpp"
 
 namespace fsidoe::executors {
 

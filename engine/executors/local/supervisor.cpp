@@ -1,4 +1,4 @@
-#include "executors/local/supervisor.hpp"
+#include "engine/executors/local/supervisor.hpp"
 
 #include <fcntl.h>
 #include <sys/resource.h>
@@ -15,7 +15,7 @@
 #include <optional>
 #include <sstream>
 
-#include "executors/local/local_executor.hpp"
+#include "engine/executors/local/local_executor.hpp"
 
 extern char** environ;
 

@@ -1,4 +1,4 @@
-#include "executors/slurm/command.hpp"
+#include "engine/executors/slurm/command.hpp"
 
 #include <fcntl.h>
 #include <poll.h>

@@ -1,4 +1,4 @@
-#include "executors/slurm/exit_watch.hpp"
+#include "engine/executors/slurm/exit_watch.hpp"
 
 #include <poll.h>
 #include <sys/inotify.h>

@@ -1,4 +1,4 @@
-#include "executors/slurm/slurm_executor.hpp"
+#include "engine/executors/slurm/slurm_executor.hpp"
 
 #include <unistd.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "executors/slurm/command.hpp"
+#include "engine/executors/slurm/command.hpp"
 
 namespace fsidoe::executors {
 namespace {

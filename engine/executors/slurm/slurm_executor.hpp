@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "executors/executor.hpp"
-#include "executors/slurm/exit_watch.hpp"
+#include "engine/executors/executor.hpp"
+#include "engine/executors/slurm/exit_watch.hpp"
 
 namespace fsidoe::executors {
 

@@ -1,9 +1,9 @@
-#include "coupling/config/coupling_config.hpp"
+#include "solver/coupling/config/coupling_config.hpp"
 
-#include "coupling/aitken.hpp"
-#include "coupling/constant_relaxation.hpp"
-#include "coupling/iqn_ils.hpp"
-#include "io/json_reader.hpp"
+#include "solver/coupling/aitken.hpp"
+#include "solver/coupling/constant_relaxation.hpp"
+#include "solver/coupling/iqn_ils.hpp"
+#include "solver/io/json_reader.hpp"
 
 namespace fsidoe::coupling {
 

@@ -5,8 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "coupling/acceleration.hpp"
-#include "coupling/convergence.hpp"
+#include "solver/coupling/acceleration.hpp"
+#include "solver/coupling/convergence.hpp"
 
 namespace fsidoe::coupling {
 

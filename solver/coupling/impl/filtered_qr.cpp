@@ -1,4 +1,4 @@
-#include "coupling/impl/filtered_qr.hpp"
+#include "solver/coupling/impl/filtered_qr.hpp"
 
 namespace fsidoe::coupling::impl {
 

@@ -1,4 +1,4 @@
-#include "fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-#include "fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

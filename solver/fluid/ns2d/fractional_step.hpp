@@ -16,7 +16,7 @@
 
 #include <string>
 
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

@@ -1,4 +1,4 @@
-#include "fluid/ns2d/grid.hpp"
+#include "solver/fluid/ns2d/grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -29,7 +29,7 @@
 
 #include <vector>
 
-#include "fluid/ns2d/petsc.hpp"
+#include "solver/fluid/ns2d/petsc.hpp"
 
 namespace fsidoe::ns2d {
 

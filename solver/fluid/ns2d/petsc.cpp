@@ -1,4 +1,4 @@
-#include "fluid/ns2d/petsc.hpp"
+#include "solver/fluid/ns2d/petsc.hpp"
 
 #include <stdexcept>
 #include <string>

@@ -1,6 +1,6 @@
 // Direct and expanded velocity of 2D vortices; the local expansions and their shift are a two-level
 // form of the fast multipole method (Greengard & Rokhlin, J. Comput. Phys. 73, 1987).
-#include "fluid/panel2d/frozen_wake.hpp"
+#include "solver/fluid/panel2d/frozen_wake.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Unsteady lumped-vortex method with a free wake: Katz & Plotkin, "Low-Speed Aerodynamics" (2nd ed.,
 // 2001), sec. 13.8–13.9; leading-edge suction of thin-airfoil theory as in Garrick (NACA Rep. 567).
-#include "fluid/panel2d/panel2d.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
 
 #include <cmath>
 #include <cstdint>
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "fluid/panel2d/frozen_wake.hpp"
+#include "solver/fluid/panel2d/frozen_wake.hpp"
 
 namespace fsidoe::fluid {
 namespace {

@@ -8,7 +8,7 @@
 #include <iosfwd>
 #include <optional>
 
-#include "fluid/panel2d/frozen_wake.hpp"
+#include "solver/fluid/panel2d/frozen_wake.hpp"
 
 namespace fsidoe::fluid {
 

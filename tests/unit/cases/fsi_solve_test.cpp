@@ -1,4 +1,4 @@
-// fsi-solve end to end, through the executable: the process contract of DESIGN.md.
+// fsi-solve end to end, through the executable: the process contract of docs/architecture.md.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "nondim/nondim.hpp"
+#include "solver/nondim/nondim.hpp"
 
 extern char** environ;
 

@@ -1,7 +1,7 @@
 // The Navier–Stokes fluid as the case's fluid model: loads on prescribed bodies against theory and the
 // panel method, the coupled case with it, checkpoints, and 1 against 2 ranks. PETSc main of
 // tests/unit/ns2d; run on one rank, except the TwoRanks tests (under mpirun -np 2).
-#include "cases/ns2d_fluid.hpp"
+#include "solver/cases/ns2d_fluid.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "cases/panel2d_fluid.hpp"
-#include "cases/plunging_airfoil.hpp"
+#include "solver/cases/panel2d_fluid.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
 
 namespace fsidoe::cases {
 namespace {
@@ -203,7 +203,7 @@ TEST(Ns2dFluid, APlateOutsideTheUniformCellsIsHeldAndNotAccepted) {
 
 // Garrick's mean thrust of the rigid plunging plate at h_a/c = 0.194 and reduced frequency k.
 double garrick(double k) {
-  std::ifstream in(std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv");
+  std::ifstream in(std::string(FSIDOE_TEST_DATA_DIR) + "/garrick_plunge.csv");
   std::string line;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#' || line[0] == 'h') continue;

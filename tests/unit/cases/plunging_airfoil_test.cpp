@@ -1,12 +1,12 @@
 // The plunging-airfoil case in process, with the panel fluid: consistency of the coupled chain.
-#include "cases/plunging_airfoil.hpp"
+#include "solver/cases/plunging_airfoil.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "cases/panel2d_fluid.hpp"
+#include "solver/cases/panel2d_fluid.hpp"
 
 namespace fsidoe::cases {
 namespace {

@@ -1,5 +1,5 @@
 // Point-file validation: defaults, and the exact error of every kind of mistake.
-#include "io/point_file.hpp"
+#include "solver/io/point_file.hpp"
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,11 @@
 
 #include <sstream>
 
-#include "coupling/aitken.hpp"
-#include "coupling/constant_relaxation.hpp"
-#include "coupling/impl/filtered_qr.hpp"
-#include "coupling/iqn_ils.hpp"
-#include "model_fsi.hpp"
+#include "solver/coupling/aitken.hpp"
+#include "solver/coupling/constant_relaxation.hpp"
+#include "solver/coupling/impl/filtered_qr.hpp"
+#include "solver/coupling/iqn_ils.hpp"
+#include "tests/unit/coupling/model_fsi.hpp"
 
 namespace fsidoe::coupling {
 namespace {

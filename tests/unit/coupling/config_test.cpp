@@ -1,8 +1,8 @@
 // The "coupling" block: defaults, and every error names its JSON path.
 #include <gtest/gtest.h>
 
-#include "coupling/config/coupling_config.hpp"
-#include "io/json_reader.hpp"
+#include "solver/coupling/config/coupling_config.hpp"
+#include "solver/io/json_reader.hpp"
 
 namespace fsidoe::coupling {
 namespace {

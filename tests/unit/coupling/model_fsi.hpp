@@ -7,12 +7,12 @@
 #include <cmath>
 #include <memory>
 
-#include "coupling/acceleration.hpp"
-#include "coupling/convergence.hpp"
-#include "coupling/fixed_point.hpp"
-#include "structure/interface_map.hpp"
-#include "structure/linear_beam.hpp"
-#include "structure/time_integrator.hpp"
+#include "solver/coupling/acceleration.hpp"
+#include "solver/coupling/convergence.hpp"
+#include "solver/coupling/fixed_point.hpp"
+#include "solver/structure/interface_map.hpp"
+#include "solver/structure/linear_beam.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 namespace fsidoe::coupling::testing {
 

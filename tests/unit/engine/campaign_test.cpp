@@ -1,11 +1,11 @@
-#include "campaign/campaign.hpp"
+#include "engine/campaign/campaign.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
 
-#include "campaign_fixture.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using fsidoe::campaign::parse;
 using fsidoe::campaign::ValidationError;

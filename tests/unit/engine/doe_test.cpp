@@ -3,8 +3,8 @@
 #include <cmath>
 #include <set>
 
-#include "campaign_fixture.hpp"
-#include "doe/design.hpp"
+#include "engine/doe/design.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;

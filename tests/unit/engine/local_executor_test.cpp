@@ -1,5 +1,5 @@
 // The local executor's supervisor, through the real fsidoe executable: what the solver it starts inherits.
-#include "executors/local/local_executor.hpp"
+#include "engine/executors/local/local_executor.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // One runner per campaign: the run lock, held by another open file (as another fsidoe holds it).
-#include "scheduler/run_lock.hpp"
+#include "engine/scheduler/run_lock.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
 // The scheduler's state machine against an in-process executor whose jobs end as each test scripts them.
-#include "scheduler/scheduler.hpp"
+#include "engine/scheduler/scheduler.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 #include <fstream>
 #include <map>
 
-#include "campaign_fixture.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;
@@ -189,7 +189,8 @@ TEST(Classify, ExitCodesFollowTheProcessContract) {
   EXPECT_TRUE(c(4).retryable);
   EXPECT_EQ(c(1).outcome, Outcome::crashed);
   EXPECT_EQ(c(std::nullopt, 9).message, "killed by signal 9");
-  EXPECT_EQ(scheduler::classify({4, std::nullopt, false, ""}, false, false, true).outcome, Outcome::cancelled);
+  EXPECT_EQ(scheduler::classify({4, std::nullopt, false, ""}, false, false, true).outcome,
+            Outcome::cancelled);
   EXPECT_EQ(scheduler::classify({}, true, false, false).message,
             "the solver vanished without recording an exit status");
 }

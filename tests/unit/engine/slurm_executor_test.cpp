@@ -2,7 +2,7 @@
 // handling of the controller's answers through stand-in sbatch/squeue/scancel scripts first on PATH, so
 // that states a one-node test cluster cannot produce on demand (TIMEOUT, OUT_OF_MEMORY, a silent
 // controller) are covered too. tests/slurm runs it against a real Slurm.
-#include "executors/slurm/slurm_executor.hpp"
+#include "engine/executors/slurm/slurm_executor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "campaign/campaign.hpp"
-#include "campaign_fixture.hpp"
-#include "executors/make_executor.hpp"
-#include "scheduler/scheduler.hpp"
+#include "engine/campaign/campaign.hpp"
+#include "engine/executors/make_executor.hpp"
+#include "engine/scheduler/scheduler.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using namespace fsidoe;
 using namespace fsidoe::executors;

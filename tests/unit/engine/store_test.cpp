@@ -1,11 +1,11 @@
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "campaign_fixture.hpp"
-#include "store/schema.hpp"
+#include "engine/store/schema.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;

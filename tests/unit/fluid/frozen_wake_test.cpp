@@ -1,4 +1,4 @@
-#include "fluid/panel2d/frozen_wake.hpp"
+#include "solver/fluid/panel2d/frozen_wake.hpp"
 
 #include <gtest/gtest.h>
 

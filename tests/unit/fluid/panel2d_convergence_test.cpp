@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "fluid/panel2d/panel2d.hpp"
-#include "plate_motion.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
+#include "tests/unit/fluid/plate_motion.hpp"
 
 using fsidoe::fluid::Panel2dOptions;
 using fsidoe::fluid::testing::garrick_rows;

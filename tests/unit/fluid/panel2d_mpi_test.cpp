@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "fluid/panel2d/panel2d.hpp"
-#include "plate_motion.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
+#include "tests/unit/fluid/plate_motion.hpp"
 
 using fsidoe::fluid::Loads;
 using fsidoe::fluid::Panel2d;

@@ -1,4 +1,4 @@
-#include "fluid/panel2d/panel2d.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "plate_motion.hpp"
+#include "tests/unit/fluid/plate_motion.hpp"
 
 using fsidoe::fluid::CamberLine;
 using fsidoe::fluid::Loads;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "fluid/panel2d/panel2d.hpp"
+#include "solver/fluid/panel2d/panel2d.hpp"
 
 namespace fsidoe::fluid::testing {
 
@@ -42,7 +42,7 @@ struct GarrickRow {
 
 // garrick_plunge.csv: comment lines (#), a header, then h_a_over_c,k,St,F,G,C_T.
 inline std::vector<GarrickRow> garrick_rows() {
-  const std::string path = std::string(FSIDOE_REFERENCE_DIR) + "/garrick_plunge.csv";
+  const std::string path = std::string(FSIDOE_TEST_DATA_DIR) + "/garrick_plunge.csv";
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot open " + path);
   std::vector<GarrickRow> rows;

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fields.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "tests/unit/ns2d/fields.hpp"
 
 #ifndef NS2D_CAVITY_CELLS
 #define NS2D_CAVITY_CELLS 32

@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <string>
 
-#include "fields.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "tests/unit/ns2d/fields.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

@@ -6,7 +6,7 @@
 // Long (3.5 min on 2 quiet cores): registered with -DFSIDOE_LONG_TESTS=ON only.
 #include <gtest/gtest.h>
 
-#include "cylinder_flow.hpp"
+#include "bench/ns2d/cylinder_flow.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

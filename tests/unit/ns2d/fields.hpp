@@ -7,7 +7,7 @@
 #include <cmath>
 #include <functional>
 
-#include "fluid/ns2d/grid.hpp"
+#include "solver/fluid/ns2d/grid.hpp"
 
 namespace fsidoe::ns2d::testing {
 

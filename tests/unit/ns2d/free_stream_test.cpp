@@ -8,9 +8,9 @@
 #include <cmath>
 #include <vector>
 
-#include "fields.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
-#include "orders.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "tests/unit/ns2d/fields.hpp"
+#include "tests/unit/ns2d/orders.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "fields.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "tests/unit/ns2d/fields.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

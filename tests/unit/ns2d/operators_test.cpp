@@ -1,6 +1,6 @@
 // The staggered-grid operators: exact where the stencil is, second order on smooth fields (periodic and
 // walled), D = -G^T and D G the 5-point pressure Laplacian, and the same numbers on one rank and two.
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <vector>
 
-#include "fields.hpp"
-#include "orders.hpp"
+#include "tests/unit/ns2d/fields.hpp"
+#include "tests/unit/ns2d/orders.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

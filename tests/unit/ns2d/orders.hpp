@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-#include "fluid/ns2d/petsc.hpp"
+#include "solver/fluid/ns2d/petsc.hpp"
 
 namespace fsidoe::ns2d::testing {
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <petscsys.h>
 
-#include "../../tools/test_environment.hpp"
+#include "tests/tools/test_environment.hpp"
 
 int main(int argc, char** argv) {
   prepare_test_environment();

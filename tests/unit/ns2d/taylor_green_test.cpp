@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "fields.hpp"
-#include "fluid/ns2d/fractional_step.hpp"
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/fractional_step.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
+#include "tests/unit/ns2d/fields.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "structure/corotational_beam.hpp"
-#include "structure/linear_beam.hpp"
-#include "structure/modal.hpp"
-#include "structure/static_solver.hpp"
+#include "solver/structure/corotational_beam.hpp"
+#include "solver/structure/linear_beam.hpp"
+#include "solver/structure/modal.hpp"
+#include "solver/structure/static_solver.hpp"
 
 namespace fsidoe::structure {
 namespace {

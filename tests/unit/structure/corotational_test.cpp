@@ -3,10 +3,10 @@
 
 #include <cmath>
 
-#include "structure/corotational_beam.hpp"
-#include "structure/interface_map.hpp"
-#include "structure/linear_beam.hpp"
-#include "structure/static_solver.hpp"
+#include "solver/structure/corotational_beam.hpp"
+#include "solver/structure/interface_map.hpp"
+#include "solver/structure/linear_beam.hpp"
+#include "solver/structure/static_solver.hpp"
 
 namespace fsidoe::structure {
 namespace {

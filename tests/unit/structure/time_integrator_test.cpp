@@ -1,16 +1,16 @@
 // Time integration: energy conservation (average acceleration), dissipation (generalized-α) and
 // second-order convergence against the exact semi-discrete modal solution.
-#include "structure/time_integrator.hpp"
+#include "solver/structure/time_integrator.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <sstream>
 
-#include "structure/corotational_beam.hpp"
-#include "structure/linear_beam.hpp"
-#include "structure/modal.hpp"
-#include "structure/static_solver.hpp"
+#include "solver/structure/corotational_beam.hpp"
+#include "solver/structure/linear_beam.hpp"
+#include "solver/structure/modal.hpp"
+#include "solver/structure/static_solver.hpp"
 
 namespace fsidoe::structure {
 namespace {

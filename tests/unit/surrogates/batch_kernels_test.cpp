@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "surrogates/ensemble.hpp"
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
 

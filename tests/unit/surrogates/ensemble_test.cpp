@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
 

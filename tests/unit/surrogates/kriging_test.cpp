@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 namespace fs = fsidoe::surrogates;
 using fs::testing::uniform_points;

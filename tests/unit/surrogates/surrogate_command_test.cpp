@@ -1,5 +1,5 @@
 // Drives `fsidoe surrogate fit` through CLI11 with argv, as the fsidoe main does.
-#include "cli/surrogate_command.hpp"
+#include "engine/cli/surrogate_command.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "surrogates/ensemble.hpp"
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 namespace fs = fsidoe::surrogates;
 namespace ft = fsidoe::surrogates::testing;

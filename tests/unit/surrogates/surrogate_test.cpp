@@ -7,7 +7,7 @@
 #include "surrogates/kriging.hpp"
 #include "surrogates/prs.hpp"
 #include "surrogates/svr.hpp"
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
 

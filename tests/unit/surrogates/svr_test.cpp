@@ -4,7 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "test_data.hpp"
+#include "tests/unit/surrogates/test_data.hpp"
 
 using fsidoe::surrogates::testing::error_of;
 

@@ -14,9 +14,9 @@
 #include <thread>
 #include <vector>
 
-#include "../engine/campaign_fixture.hpp"
-#include "scheduler/run_lock.hpp"
-#include "store/store.hpp"
+#include "engine/scheduler/run_lock.hpp"
+#include "engine/store/store.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 #include "web/server.hpp"
 #include "web/token.hpp"
 

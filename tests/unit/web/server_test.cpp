@@ -19,8 +19,8 @@
 #include <regex>
 #include <thread>
 
-#include "../engine/campaign_fixture.hpp"
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 #include "web/api.hpp"
 #include "web/static_files.hpp"
 #include "web/surrogates.hpp"

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "../engine/campaign_fixture.hpp"
-#include "store/store.hpp"
+#include "engine/store/store.hpp"
+#include "tests/unit/engine/campaign_fixture.hpp"
 
 using namespace fsidoe;
 using nlohmann::json;

@@ -1,4 +1,4 @@
-#include "fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
 
 namespace fsidoe::ns2d::detail {
 

@@ -3,7 +3,7 @@
 // periodic boundary is written as in the serial case.
 #pragma once
 
-#include "fluid/ns2d/petsc.hpp"
+#include "solver/fluid/ns2d/petsc.hpp"
 
 namespace fsidoe::ns2d::detail {
 

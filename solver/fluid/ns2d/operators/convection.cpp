@@ -9,7 +9,7 @@
 #include <exception>
 #include <memory>
 
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 namespace {

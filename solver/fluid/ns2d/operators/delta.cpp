@@ -2,7 +2,7 @@
 // the kernel of direct-forcing immersed boundaries on staggered grids (Uhlmann 2005).
 #include <cmath>
 
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

@@ -2,8 +2,8 @@
 // four faces over the cell's area. Wall faces carry no flux (zero normal velocity), so they have no column;
 // a free stream's outlet faces carry the outflow (a column on their boundary value), its inlet the
 // uniform inflow (a constant, in `inflow_terms`). On a stretched grid the widths are the cell's own.
-#include "fluid/ns2d/operators/assembly.hpp"
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

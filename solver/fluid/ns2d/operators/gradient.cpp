@@ -1,8 +1,8 @@
 // Pressure gradient on the staggered grid (Harlow & Welch 1965): the difference of the two cell-centre
 // pressures on either side of a face over their distance, so that it is minus the transpose of the
 // divergence (up to the cells' and the faces' volumes on a stretched grid).
-#include "fluid/ns2d/operators/assembly.hpp"
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

@@ -9,8 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "fluid/ns2d/operators/assembly.hpp"
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

@@ -6,8 +6,8 @@
 // normal velocity goes to the wall terms, the outlet's is a column (a boundary value in the vector, not
 // an unknown). On a stretched grid the three-point second derivative of each direction: V L is
 // symmetric on the unknowns, V the product of the two mean distances of each face.
-#include "fluid/ns2d/operators/assembly.hpp"
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/assembly.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 

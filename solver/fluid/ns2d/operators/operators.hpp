@@ -7,7 +7,7 @@
 #include <array>
 #include <vector>
 
-#include "fluid/ns2d/grid.hpp"
+#include "solver/fluid/ns2d/grid.hpp"
 
 namespace fsidoe::ns2d {
 

@@ -1,7 +1,7 @@
 // Spreading of marker forces onto the staggered grid, the adjoint of the delta interpolation (Peskin
 // 2002, Acta Numerica 11; Uhlmann 2005): H = E^T dV / (hx hy), so that sum(H F) hx hy = sum(F) dV and
 // the total force on the fluid equals the force on the markers.
-#include "fluid/ns2d/operators/operators.hpp"
+#include "solver/fluid/ns2d/operators/operators.hpp"
 
 namespace fsidoe::ns2d {
 
