@@ -148,6 +148,7 @@ json points(store::Store& store, const std::string& name, const std::string& sta
                     {"nondim", result ? result->nondim : p.nondim},
                     {"objectives", result ? result->objectives : json::object()},
                     {"wall_s", result ? json(result->wall_s) : json()},
+                    {"warnings", result ? result->warnings : json::array()},
                     {"progress", running != progress.end() ? running->second : json()}});
   }
   return {{"campaign", c.name}, {"points", list}};
@@ -166,7 +167,8 @@ json point(store::Store& store, const std::string& name, const std::string& labe
               {"cost", r->cost},
               {"solver", r->solver},
               {"wall_s", r->wall_s},
-              {"history", !r->history_path.empty()}};
+              {"history", !r->history_path.empty()},
+              {"warnings", r->warnings}};
   return {{"campaign", c.name}, {"id", p.label},          {"key", p.key},
           {"role", p.role},     {"origin", p.origin},     {"state", store::to_string(p.state)},
           {"scaled", p.scaled}, {"physical", p.physical}, {"nondim", p.nondim},

@@ -196,7 +196,7 @@ nlohmann::json openapi() {
         "properties": {"started": {"type": "boolean"}, "reason": {"type": "string", "description": "why none was started"},
           "pid": {"type": "integer", "description": "the runner's pid, when started"},
           "log": {"type": "string", "description": "the file its output is appended to, when started"}}},
-      "Point": {"type": "object", "required": ["id", "role", "origin", "state", "attempts", "scaled", "physical", "nondim", "objectives", "wall_s", "progress"],
+      "Point": {"type": "object", "required": ["id", "role", "origin", "state", "attempts", "scaled", "physical", "nondim", "objectives", "wall_s", "warnings", "progress"],
         "properties": {"id": {"type": "string"}, "role": {"type": "string", "enum": ["train", "test", "infill"]},
           "origin": {"type": "string"}, "state": {"$ref": "#/components/schemas/PointState"}, "attempts": {"type": "integer"},
           "scaled": {"type": "object", "additionalProperties": {"type": "number"}},
@@ -204,6 +204,7 @@ nlohmann::json openapi() {
           "nondim": {"type": "object", "additionalProperties": {"type": "number"}, "description": "the solver's once done, a priori before"},
           "objectives": {"type": "object", "additionalProperties": {"type": "number"}},
           "wall_s": {"type": "number", "nullable": true},
+          "warnings": {"type": "array", "items": {"type": "string"}, "description": "what the solver tolerated on the way to its result (result.json's warnings)"},
           "progress": {"type": "object", "nullable": true, "description": "the running attempt's last progress line"}}},
       "Attempt": {"type": "object", "required": ["number", "executor", "host", "pid", "job_id", "outcome", "started_at", "ended_at", "exit_code", "message", "stderr_tail", "progress"],
         "properties": {"number": {"type": "integer"}, "executor": {"type": "string"}, "host": {"type": "string"},
@@ -217,7 +218,8 @@ nlohmann::json openapi() {
           "role": {"type": "string"}, "origin": {"type": "string"}, "state": {"$ref": "#/components/schemas/PointState"},
           "scaled": {"type": "object"}, "physical": {"type": "object"}, "nondim": {"type": "object"},
           "result": {"type": "object", "nullable": true, "properties": {"attempt": {"type": "integer"}, "objectives": {"type": "object"},
-            "nondim": {"type": "object"}, "cost": {"type": "object"}, "solver": {"type": "object"}, "wall_s": {"type": "number"}, "history": {"type": "boolean"}}},
+            "nondim": {"type": "object"}, "cost": {"type": "object"}, "solver": {"type": "object"}, "wall_s": {"type": "number"}, "history": {"type": "boolean"},
+            "warnings": {"type": "array", "items": {"type": "string"}}}},
           "attempts": {"type": "array", "items": {"$ref": "#/components/schemas/Attempt"}}}}
     }
   }

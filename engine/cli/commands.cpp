@@ -486,7 +486,8 @@ int export_results(const std::string& db, const std::string& name, const std::st
                         {"physical", p.physical},
                         {"objectives", result ? result->objectives : json::object()},
                         {"nondim", result ? result->nondim : p.nondim},
-                        {"wall_s", result ? json(result->wall_s) : json()}});
+                        {"wall_s", result ? json(result->wall_s) : json()},
+                        {"warnings", result ? result->warnings : json::array()}});
     }
     if (format == "json") {
       std::cout << json{{"campaign", row->name}, {"points", points}}.dump(2) << "\n";
@@ -495,8 +496,11 @@ int export_results(const std::string& db, const std::string& name, const std::st
     std::vector<CsvRow> flat;
     for (const auto& p : points) {
       CsvRow row = {{"id", p["id"]}, {"role", p["role"]}, {"state", p["state"]}, {"attempts", p["attempts"]}};
-      const json wall = {{"wall_s", p["wall_s"]}};
-      for (auto& entry : flatten(p["physical"], {&p["objectives"], &p["nondim"], &wall}))
+      // The warnings in one field, "; " between them: a table has no room for a list.
+      std::string warnings;
+      for (const auto& w : p["warnings"]) warnings += (warnings.empty() ? "" : "; ") + w.get<std::string>();
+      const json last = {{"wall_s", p["wall_s"]}, {"warnings", warnings}};
+      for (auto& entry : flatten(p["physical"], {&p["objectives"], &p["nondim"], &last}))
         row.push_back(entry);
       flat.push_back(row);
     }

@@ -1,5 +1,6 @@
 #include "engine/scheduler/scheduler.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -94,7 +95,15 @@ std::optional<store::ResultRow> read_result(const std::filesystem::path& directo
       return std::nullopt;
     }
   }
+  const auto warnings = result.find("warnings");
+  if (warnings != result.end() &&
+      !(warnings->is_array() &&
+        std::all_of(warnings->begin(), warnings->end(), [](const json& w) { return w.is_string(); }))) {
+    problem = "result.json's \"warnings\" is not an array of strings";
+    return std::nullopt;
+  }
   store::ResultRow row;
+  if (warnings != result.end()) row.warnings = *warnings;
   row.objectives = result["objectives"];
   row.nondim = result["nondim"];
   row.cost = result["cost"];

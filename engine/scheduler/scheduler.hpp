@@ -40,7 +40,8 @@ struct Classification {
 };
 Classification classify(const executors::ExitStatus& status, bool gone, bool timed_out, bool cancelled);
 
-// Reads DIR/result.json and checks it carries every objective as a finite number.
+// Reads DIR/result.json and checks it carries every objective as a finite number (and its warnings, if any,
+// as an array of strings).
 // Returns nothing (and why in `problem`) when the file is missing, partial or not a converged result.
 std::optional<store::ResultRow> read_result(const std::filesystem::path& directory,
                                             const std::vector<std::string>& objectives, std::string& problem);

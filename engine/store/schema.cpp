@@ -82,6 +82,10 @@ CREATE TABLE surrogates (
       R"sql(
 ALTER TABLE campaigns ADD COLUMN paused INTEGER NOT NULL DEFAULT 0 CHECK (paused IN (0, 1));
 )sql",
+      // 4: the result's warnings (result.json's "warnings": what the solver tolerated on the way).
+      R"sql(
+ALTER TABLE results ADD COLUMN warnings TEXT NOT NULL DEFAULT '[]';
+)sql",
   };
   return steps;
 }

@@ -423,8 +423,7 @@ void Store::end_attempt(const AttemptRow& attempt, const AttemptEnd& end) {
     const auto& r = *end.result;
     db_.prepare(
            "INSERT INTO results (point_id, attempt_id, objectives, nondim, cost, solver, history_path, "
-           "wall_s, "
-           "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)")
+           "wall_s, created_at, warnings) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")
         .bind(1, attempt.point_id)
         .bind(2, attempt.id)
         .bind(3, r.objectives.dump())
@@ -434,6 +433,7 @@ void Store::end_attempt(const AttemptRow& attempt, const AttemptEnd& end) {
         .bind(7, r.history_path)
         .bind(8, r.wall_s)
         .bind(9, now)
+        .bind(10, r.warnings.dump())
         .run();
   }
   // A lost attempt never ran: it does not count against the point's retries.
@@ -478,8 +478,8 @@ std::vector<std::pair<PointRow, AttemptRow>> Store::running_attempts(Id campaign
 
 std::optional<ResultRow> Store::result(Id point_id) {
   auto s = db_.prepare(
-      "SELECT point_id, attempt_id, objectives, nondim, cost, solver, history_path, wall_s FROM results "
-      "WHERE point_id = ?");
+      "SELECT point_id, attempt_id, objectives, nondim, cost, solver, history_path, wall_s, warnings "
+      "FROM results WHERE point_id = ?");
   s.bind(1, point_id);
   if (!s.step()) return std::nullopt;
   return ResultRow{s.integer(0),
@@ -489,7 +489,8 @@ std::optional<ResultRow> Store::result(Id point_id) {
                    json::parse(s.text(4)),
                    json::parse(s.text(5)),
                    s.text(6),
-                   s.real(7)};
+                   s.real(7),
+                   json::parse(s.text(8))};
 }
 
 int Store::cancel(Id campaign_id) {

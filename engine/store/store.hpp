@@ -67,6 +67,7 @@ struct ResultRow {
   nlohmann::json objectives, nondim, cost, solver;
   std::string history_path;
   double wall_s = 0;
+  nlohmann::json warnings = nlohmann::json::array();  // strings: what the solver tolerated (result.json)
 };
 
 struct EventRow {
@@ -114,7 +115,7 @@ struct WallTotals {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
 
   // Opens (and for read_write creates and migrates) the store at `path`.
   Store(const std::string& path, Database::Mode mode = Database::Mode::read_write);

@@ -399,4 +399,32 @@ TEST_F(FsiSolve, ConstantRelaxationOnALightPlateDivergesWithExitThree) {
   EXPECT_EQ(r["cost"]["steps"], 0);  // the very first step fails
 }
 
+// A step that reaches max_iterations unconverged: with "on_max_iterations": "fail" (the default) the run
+// ends as diverged at that step; with "continue" it takes the last iterate, runs to its end, and says how
+// many steps it let through in result.json's warnings.
+TEST_F(FsiSolve, OnMaxIterationsContinueRunsOnAndWarnsOfEveryUnconvergedStep) {
+  nlohmann::json p = point();
+  p["time"] = {{"cycles", 1}, {"steps_per_cycle", 8}, {"average_last_cycles", 1}};
+  // No residual gets below 1e-300: every step stops at max_iterations (IQN-ILS keeps it stable meanwhile).
+  p["coupling"] = {{"method", "iqn-ils"}, {"tolerance", 1e-300}, {"max_iterations", 10}};
+  const Finished fail = run({write_point(p, "fail.json").string(), "--out", (dir_ / "fail").string()});
+  EXPECT_EQ(fail.exit_code, 3) << fail.err;
+  EXPECT_EQ(fail.err.rfind("diverged: coupling did not converge in 10 iterations at step 1 (t = ", 0), 0u)
+      << fail.err;
+  EXPECT_EQ(result(dir_ / "fail")["status"], "diverged");
+
+  p["coupling"]["on_max_iterations"] = "continue";
+  const Finished go_on =
+      run({write_point(p, "continue.json").string(), "--out", (dir_ / "continue").string()});
+  ASSERT_EQ(go_on.exit_code, 0) << go_on.err;
+  const nlohmann::json r = result(dir_ / "continue");
+  EXPECT_EQ(r["status"], "converged");
+  EXPECT_EQ(r["cost"]["steps"], 8);
+  EXPECT_EQ(r["cost"]["fsi_iterations"], 80);
+  EXPECT_EQ(r["objectives"]["n_fsi"], 10.0);
+  EXPECT_EQ(
+      r["warnings"],
+      nlohmann::json::array({"8 steps stopped at max_iterations unconverged (on_max_iterations: continue)"}));
+}
+
 }  // namespace

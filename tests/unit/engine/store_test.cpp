@@ -58,10 +58,11 @@ TEST_F(StoreTest, VersionOneStoreIsMigratedKeepingItsData) {
     db.execute("INSERT INTO campaigns (name, spec, created_at, updated_at) VALUES ('old', '{}', 1, 1)");
   }
   store::Store s(path);
-  EXPECT_EQ(s.schema_version(), 3);
+  EXPECT_EQ(s.schema_version(), 4);
   ASSERT_TRUE(s.find_campaign("old").has_value());
   EXPECT_EQ(s.find_campaign("old")->state, "active");       // the column migration 3 adds, not paused
   s.database().execute("SELECT COUNT(*) FROM surrogates");  // the table migration 2 adds
+  s.database().execute("SELECT warnings FROM results");     // the column migration 4 adds
 }
 
 TEST_F(StoreTest, NewerSchemaIsRefused) {
@@ -74,7 +75,7 @@ TEST_F(StoreTest, NewerSchemaIsRefused) {
     FAIL();
   } catch (const store::SqliteError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "store " + path + " has schema version 99, newer than this fsidoe understands (3)");
+              "store " + path + " has schema version 99, newer than this fsidoe understands (4)");
   }
 }
 
@@ -124,6 +125,23 @@ TEST_F(StoreTest, AttemptLifecycleIsTransactional) {
   EXPECT_EQ(s.counts(c.id).done, 1);
   EXPECT_EQ(s.attempts(p.id).size(), 1u);
   EXPECT_EQ(integrity(s.database()), "ok");
+}
+
+TEST_F(StoreTest, AResultKeepsItsWarnings) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  const auto points = s.points(c.id);
+  store::AttemptEnd end;
+  end.outcome = store::Outcome::done;
+  end.point_state = store::PointState::done;
+  end.result = store::ResultRow{};
+  end.result->warnings = json::array({"3 steps stopped at max_iterations unconverged"});
+  s.end_attempt(s.begin_attempt(points[0], "local", "host"), end);
+  EXPECT_EQ(s.result(points[0].id)->warnings, end.result->warnings);
+  // A result without warnings reads back an empty list.
+  end.result->warnings = json::array();
+  s.end_attempt(s.begin_attempt(points[1], "local", "host"), end);
+  EXPECT_EQ(s.result(points[1].id)->warnings, json::array());
 }
 
 TEST_F(StoreTest, FailedResultInsertLeavesTheAttemptRunning) {
