@@ -1,6 +1,8 @@
 // The fsidoe command line as a user meets it: validation before anything is written, a changed campaign
-// refused, and the machine-readable shapes of `design`, `export` and `status`.
+// refused, the machine-readable shapes of `design`, `export` and `status`, and `run` serving the store
+// while it runs (the default, without --no-serve).
 #include <cmath>
+#include <regex>
 #include <set>
 #include <sstream>
 
@@ -16,6 +18,19 @@ std::vector<std::string> lines(const std::string& text) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
+}
+
+// Where `fsidoe run` says it serves: "serving http://ADDRESS:PORT (...)" on its stdout.
+struct Served {
+  std::string address;
+  int port = 0;
+};
+std::optional<Served> served_at(const std::string& out) {
+  static const std::regex serving(R"(^serving http://([0-9.]+):([0-9]+)/? \(writing endpoints: )");
+  std::smatch m;
+  for (const auto& line : lines(out))
+    if (std::regex_search(line, m, serving)) return Served{m[1], std::stoi(m[2])};
+  return std::nullopt;
 }
 
 std::vector<std::string> split(const std::string& line) {
@@ -254,6 +269,173 @@ TEST_F(Cli, StatusDuringARunShowsTheRunningPointsWithTheirProgress) {
   const auto code = runner->wait(60);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << runner->err();
+}
+
+// The campaign's counts as the server reports them while the run goes (nothing while it does not answer).
+std::optional<json> served_campaign(const Served& at) {
+  const auto reply = http_get(at.address, at.port, "/api/campaigns/t");
+  if (!reply || reply->status != 200) return std::nullopt;
+  return json::parse(reply->body);
+}
+
+TEST_F(Cli, ARunServesTheStoreWhileItRunsAndStopsServingWithIt) {
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run({"--port", "0"});
+  std::optional<Served> at;
+  ASSERT_TRUE(eventually([&] { return (at = served_at(runner->out())).has_value(); }, 20)) << runner->out();
+  EXPECT_EQ(at->address, "127.0.0.1");
+  EXPECT_EQ(lines(runner->out()).front(),
+            "serving http://127.0.0.1:" + std::to_string(at->port) +
+                " (writing endpoints: Authorization: Bearer $(fsidoe token --db " + db_.string() + "))");
+  // While both slots hold a solver, the server shows them running from the store the run writes.
+  json campaign;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto c = served_campaign(*at);
+        if (c) campaign = *c;
+        return c && campaign.at("counts").at("running") == 2;
+      },
+      20))
+      << campaign.dump(2);
+  EXPECT_EQ(campaign.at("name"), "t");
+  EXPECT_EQ(campaign.at("counts").at("pending"), 10);
+  const auto page = http_get(at->address, at->port, "/");
+  ASSERT_TRUE(page.has_value());
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->body.find("<html"), std::string::npos);
+  const auto point = http_get(at->address, at->port, "/api/campaigns/t/points/p0001");
+  ASSERT_TRUE(point.has_value());
+  EXPECT_EQ(json::parse(point->body).at("state"), "running");
+
+  release();
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+  EXPECT_EQ(runner->err(), "");
+  expect_complete_with_single_launches();
+  // The server ended with the run.
+  EXPECT_FALSE(http_get(at->address, at->port, "/api/campaigns").has_value());
+}
+
+TEST_F(Cli, ARunWhosePortIsInUseSaysSoAndRunsWithoutTheServer) {
+  const HeldPort taken;
+  ASSERT_TRUE(taken.held());
+  const std::string port = std::to_string(taken.port());
+  auto runner = start_run({"--port", port});
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+  EXPECT_EQ(runner->err(),
+            "warning: cannot listen on 127.0.0.1:" + port + " (in use?); running without the HTTP server\n");
+  EXPECT_EQ(runner->out().find("serving"), std::string::npos) << runner->out();
+  expect_complete_with_single_launches();
+}
+
+TEST_F(Cli, ARunServesOnTheAddressGivenWithBindOnly) {
+  // Any 127.x.y.z is this machine's loopback: a second address to tell "bound there" from "bound to all".
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run({"--bind", "127.0.0.2", "--port", "0"});
+  std::optional<Served> at;
+  ASSERT_TRUE(eventually([&] { return (at = served_at(runner->out())).has_value(); }, 20)) << runner->out();
+  EXPECT_EQ(at->address, "127.0.0.2");
+  const auto reply = http_get("127.0.0.2", at->port, "/api/campaigns/t");
+  ASSERT_TRUE(reply.has_value());
+  EXPECT_EQ(reply->status, 200) << reply->body;
+  EXPECT_EQ(json::parse(reply->body).at("name"), "t");
+  EXPECT_FALSE(http_get("127.0.0.1", at->port, "/api/campaigns/t").has_value());
+  release();
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+  expect_complete_with_single_launches();
+}
+
+TEST_F(Cli, ARunWithoutServeOptionsServesOn8080OrSaysItCannot) {
+  // The true default: 127.0.0.1:8080. Whoever holds 8080 on this machine (another server, a CI service),
+  // the run goes on: it serves there when the port is free, and says it cannot when it is not.
+  write_plan({{"default", {{"do", "succeed"}, {"wait_for", "release"}}}});
+  auto runner = start_run({});
+  const std::string fallback =
+      "warning: cannot listen on 127.0.0.1:8080 (in use?); running without the HTTP server\n";
+  std::optional<Served> at;
+  ASSERT_TRUE(eventually([&] { return (at = served_at(runner->out())) || runner->err() == fallback; }, 20))
+      << runner->out() << runner->err();
+  if (at) {
+    EXPECT_EQ(at->address, "127.0.0.1");
+    EXPECT_EQ(at->port, 8080);
+    // It is this run's server: it shows this run's campaign with its two held solvers.
+    json campaign;
+    EXPECT_TRUE(eventually(
+        [&] {
+          const auto c = served_campaign(*at);
+          if (c) campaign = *c;
+          return c && campaign.at("counts").at("running") == 2;
+        },
+        20))
+        << campaign.dump(2);
+  } else {
+    std::cout << "8080 was in use: the run went on without its server, as it should\n";
+  }
+  release();
+  const auto code = runner->wait(60);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << runner->err();
+  expect_complete_with_single_launches();
+}
+
+// "on_max_iterations": "continue" through the real solver: every step stops at max_iterations, the run goes
+// on to its end, and result.json's warnings reach the store, `fsidoe export` and the REST API.
+TEST_F(Cli, WarningsOfAResultReachTheStoreTheExportAndTheRestApi) {
+  write_campaign(campaign({{"design", {{"training_points", 9}, {"test_points", 0}}},
+                           {"solver",
+                            {{"fluid", {{"model", "panel2d"}, {"panels", 10}}},
+                             {"structure", {{"model", "beam"}, {"elements", 4}}},
+                             {"coupling",
+                              {{"method", "iqn-ils"},
+                               {"tolerance", 1e-300},  // no residual gets below it
+                               {"max_iterations", 10},
+                               {"on_max_iterations", "continue"}}},
+                             {"time", {{"cycles", 1}, {"steps_per_cycle", 8}, {"average_last_cycles", 1}}}}},
+                           {"executor", {{"retries", 0}}}}));
+  const auto o = fsidoe(
+      {"run", campaign_file_.string(), "--db", db_.string(), "--solver", FSI_SOLVE, "--no-serve"}, 120);
+  ASSERT_EQ(o.code, 0) << o.out << o.err;
+  const json warnings =
+      json::array({"8 steps stopped at max_iterations unconverged (on_max_iterations: continue)"});
+  const auto result = json::parse(read_text(point_dir("p0001") / "result.json"));
+  EXPECT_EQ(result.at("warnings"), warnings);
+  EXPECT_EQ(result.at("cost").at("steps"), 8);
+  EXPECT_EQ(result.at("objectives").at("n_fsi"), 10.0);
+
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), "9");
+  for (const auto& row : query("SELECT warnings FROM results")) EXPECT_EQ(json::parse(row[0]), warnings);
+
+  const auto exported = fsidoe({"export", "--db", db_.string(), "--format", "json"});
+  ASSERT_EQ(exported.code, 0) << exported.err;
+  for (const auto& p : json::parse(exported.out).at("points"))
+    EXPECT_EQ(p.at("warnings"), warnings) << p.dump();
+  const auto csv = fsidoe({"export", "--db", db_.string(), "--format", "csv"});
+  ASSERT_EQ(csv.code, 0) << csv.err;
+  const auto rows = lines(csv.out);
+  const auto header = split(rows.at(0));
+  const auto column = std::find(header.begin(), header.end(), "warnings");
+  ASSERT_NE(column, header.end()) << rows[0];
+  EXPECT_EQ(split(rows.at(1)).at(static_cast<size_t>(column - header.begin())),
+            warnings[0].get<std::string>());
+
+  Process server({FSIDOE_BIN, "serve", "--db", db_.string(), "--port", "0"}, dir_, {}, dir_ / "serve.out",
+                 dir_ / "serve.err");
+  std::optional<Served> at;
+  ASSERT_TRUE(eventually([&] { return (at = served_at(server.out())).has_value(); }, 20)) << server.out();
+  const auto point = http_get(at->address, at->port, "/api/campaigns/t/points/p0001");
+  ASSERT_TRUE(point.has_value());
+  ASSERT_EQ(point->status, 200) << point->body;
+  EXPECT_EQ(json::parse(point->body).at("result").at("warnings"), warnings);
+  const auto points = http_get(at->address, at->port, "/api/campaigns/t/points");
+  ASSERT_TRUE(points.has_value());
+  ASSERT_EQ(points->status, 200) << points->body;
+  for (const auto& p : json::parse(points->body).at("points"))
+    EXPECT_EQ(p.at("warnings"), warnings) << p.dump();
 }
 
 }  // namespace

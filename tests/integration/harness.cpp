@@ -1,9 +1,13 @@
 #include "tests/integration/harness.hpp"
 
+#include <arpa/inet.h>
 #include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/resource.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -116,6 +120,86 @@ void Process::kill9() {
   exit_code_ = 128 + SIGKILL;
 }
 
+namespace {
+
+sockaddr_in ipv4_address(const std::string& address, int port) {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<uint16_t>(port));
+  if (::inet_pton(AF_INET, address.c_str(), &a.sin_addr) != 1)
+    throw std::invalid_argument("not an IPv4 address: " + address);
+  return a;
+}
+
+// The body once the head and Content-Length bytes (or, without one, the end of the stream) are in.
+std::optional<HttpReply> parse_reply(const std::string& received, bool ended) {
+  const auto head_end = received.find("\r\n\r\n");
+  if (head_end == std::string::npos) return std::nullopt;
+  std::istringstream head(received.substr(0, head_end));
+  std::string version, line;
+  HttpReply reply;
+  if (!(head >> version >> reply.status)) return std::nullopt;
+  std::optional<size_t> length;
+  std::getline(head, line);
+  while (std::getline(head, line)) {
+    const auto colon = line.find(':');
+    std::string name = line.substr(0, colon);
+    for (auto& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (colon != std::string::npos && name == "content-length") length = std::stoul(line.substr(colon + 1));
+  }
+  reply.body = received.substr(head_end + 4);
+  if (length ? reply.body.size() < *length : !ended) return std::nullopt;
+  if (length) reply.body.resize(*length);
+  return reply;
+}
+
+}  // namespace
+
+std::optional<HttpReply> http_get(const std::string& address, int port, const std::string& path,
+                                  double timeout_s) {
+  const sockaddr_in to = ipv4_address(address, port);
+  const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return std::nullopt;
+  std::optional<HttpReply> reply;
+  if (::connect(fd, reinterpret_cast<const sockaddr*>(&to), sizeof to) == 0) {
+    const std::string request = "GET " + path + " HTTP/1.1\r\nHost: " + address + ":" + std::to_string(port) +
+                                "\r\nConnection: close\r\n\r\n";
+    if (::send(fd, request.data(), request.size(), MSG_NOSIGNAL) == static_cast<ssize_t>(request.size())) {
+      const double deadline = seconds_now() + timeout_s;
+      std::string received;
+      char buffer[65536];
+      for (double now = seconds_now(); !reply && now < deadline; now = seconds_now()) {
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, static_cast<int>((deadline - now) * 1000) + 1) <= 0) continue;
+        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+        if (n > 0) received.append(buffer, static_cast<size_t>(n));
+        reply = parse_reply(received, n <= 0);
+        if (n <= 0) break;
+      }
+    }
+  }
+  ::close(fd);
+  return reply;
+}
+
+HeldPort::HeldPort(int port) {
+  fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  sockaddr_in a = ipv4_address("127.0.0.1", port);
+  socklen_t size = sizeof a;
+  if (fd_ < 0 || ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 || ::listen(fd_, 1) != 0 ||
+      ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &size) != 0) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    port_ = port;
+    return;
+  }
+  port_ = ntohs(a.sin_port);
+}
+
+HeldPort::~HeldPort() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
 std::string label(int index) {
   char text[16];
   std::snprintf(text, sizeof text, "p%04d", index);
@@ -166,14 +250,15 @@ void EngineTest::write_plan(const json& plan) {
   fs::rename(tmp, plan_);
 }
 
-std::unique_ptr<Process> EngineTest::start_run() {
+std::unique_ptr<Process> EngineTest::start_run(const std::vector<std::string>& serve_options) {
   static int runs = 0;
   const std::string n = std::to_string(++runs);
-  return std::make_unique<Process>(
-      std::vector<std::string>{fsidoe_binary(), "run", campaign_file_.string(), "--db", db_.string(),
-                               "--solver", FAULT_SOLVER, "--no-serve"},
-      dir_, std::vector<std::string>{"FSIDOE_FAULT_PLAN=" + plan_.string()}, dir_ / ("run-" + n + ".out"),
-      dir_ / ("run-" + n + ".err"));
+  std::vector<std::string> argv = {
+      fsidoe_binary(), "run", campaign_file_.string(), "--db", db_.string(), "--solver", FAULT_SOLVER};
+  argv.insert(argv.end(), serve_options.begin(), serve_options.end());
+  return std::make_unique<Process>(argv, dir_,
+                                   std::vector<std::string>{"FSIDOE_FAULT_PLAN=" + plan_.string()},
+                                   dir_ / ("run-" + n + ".out"), dir_ / ("run-" + n + ".err"));
 }
 
 Output EngineTest::fsidoe(const std::vector<std::string>& args, double timeout_s) {

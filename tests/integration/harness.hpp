@@ -56,6 +56,32 @@ struct Output {
   std::string out, err;
 };
 
+// One HTTP exchange with a server on this machine.
+struct HttpReply {
+  int status = 0;
+  std::string body;
+};
+// GET `path` from ADDRESS:PORT (sent as the Host too); nothing when no server accepts the connection or
+// the whole answer has not come within `timeout_s`.
+std::optional<HttpReply> http_get(const std::string& address, int port, const std::string& path,
+                                  double timeout_s = 5);
+
+// A TCP port in use: a socket listening on 127.0.0.1:PORT for as long as the object lives.
+class HeldPort {
+ public:
+  explicit HeldPort(int port = 0);  // 0: any free port
+  ~HeldPort();
+  HeldPort(const HeldPort&) = delete;
+  HeldPort& operator=(const HeldPort&) = delete;
+
+  bool held() const { return fd_ >= 0; }  // false when the port was taken already
+  int port() const { return port_; }
+
+ private:
+  int fd_ = -1;
+  int port_ = 0;
+};
+
 // One row per result row, columns as text (NULL as "NULL").
 using Rows = std::vector<std::vector<std::string>>;
 
@@ -85,8 +111,9 @@ class EngineTest : public ::testing::Test {
   void write_campaign(const json& campaign);
   void write_plan(const json& plan);  // the fault solver's plan (FSIDOE_FAULT_PLAN)
 
-  // `fsidoe run` on the campaign file, store and fault solver of this test, in the background.
-  std::unique_ptr<Process> start_run();
+  // `fsidoe run` on the campaign file, store and fault solver of this test, in the background, with
+  // `serve_options` (by default --no-serve; {} serves on the default port and address).
+  std::unique_ptr<Process> start_run(const std::vector<std::string>& serve_options = {"--no-serve"});
   // Any fsidoe command line run to its end (fails the test if it takes longer than `timeout_s`).
   Output fsidoe(const std::vector<std::string>& args, double timeout_s = 60);
   Output run(double timeout_s = 60);  // `fsidoe run` to its end
