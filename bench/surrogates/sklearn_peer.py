@@ -2,7 +2,11 @@
 quadratic least-squares fit, each with brute-force leave-one-out, on a CSV of unit-cube inputs x0..x{d-1}
 and output y. Prints one JSON object: seconds for the trio, standardized leave-one-out RMS errors ("press":
 every fold refits the hyperparameters too), and GPR's leave-one-out at the kernel fitted on all points
-("gpr_fixed_kernel_press", the like of fsidoe's closed form at the fitted theta) with that kernel's theta."""
+("gpr_fixed_kernel_press", the like of fsidoe's closed form at the fitted theta) with that kernel's theta.
+GPR alone is timed both ways too, so that fsidoe's KRG can be timed against it like with like:
+"gpr_refit_seconds" (the fit on all points and n refits with the hyperparameters, as in "press") and
+"gpr_fixed_seconds" (the n fits with the kernel held, as in "gpr_fixed_kernel_press"), each the best of the
+repeats."""
 import json
 import sys
 import time
@@ -42,23 +46,35 @@ def loo_rms(make, X, z):
     return float(np.sqrt(np.mean(e**2)))
 
 
+def best_seconds(repeats, f):
+    best = float("inf")
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def main():
     data = np.loadtxt(sys.argv[1], delimiter=",", skiprows=1)
     repeats = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     X, y = data[:, :-1], data[:, -1]
     z = (y - y.mean()) / y.std()  # standardized as in fsidoe: RMS PRESS / std(y)
     warnings.simplefilter("ignore", ConvergenceWarning)
-    best = float("inf")
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        press = {name: loo_rms(make, X, z) for name, make in (("GPR", gpr), ("SVR", svr), ("PRS", quadratic))}
-        best = min(best, time.perf_counter() - t0)
-    # Untimed: leave-one-out with the kernel of the fit on all points held fixed.
+    press = {}
+    trio = lambda: press.update(
+        {name: loo_rms(make, X, z) for name, make in (("GPR", gpr), ("SVR", svr), ("PRS", quadratic))})
+    seconds = best_seconds(repeats, trio)
+    gpr_refit_seconds = best_seconds(repeats, lambda: loo_rms(gpr, X, z))
+    # Leave-one-out with the kernel of the fit on all points held fixed (that fit is not timed).
     full = gpr(X.shape[1]).fit(X, z)
     fixed = lambda d: GaussianProcessRegressor(kernel=full.kernel_, optimizer=None, normalize_y=True)
+    fixed_press = []
+    gpr_fixed_seconds = best_seconds(repeats, lambda: fixed_press.append(loo_rms(fixed, X, z)))
     theta = 1.0 / (2.0 * np.atleast_1d(full.kernel_.k2.length_scale) ** 2)
-    print(json.dumps({"seconds": best, "press": press, "gpr_fixed_kernel_press": loo_rms(fixed, X, z),
-                      "gpr_theta": theta.tolist()}))
+    print(json.dumps({"seconds": seconds, "press": press, "gpr_fixed_kernel_press": fixed_press[-1],
+                      "gpr_theta": theta.tolist(), "gpr_refit_seconds": gpr_refit_seconds,
+                      "gpr_fixed_seconds": gpr_fixed_seconds}))
 
 
 if __name__ == "__main__":

@@ -3,7 +3,9 @@
 //     (GPR with restarts, SVR, quadratic least squares, each with brute-force leave-one-out);
 // (b) the same on 200 points in 4D: <= 3 s;  (c) WAS prediction >= 2e5 points/s on one core;
 // and KRG's leave-one-out error beside scikit-learn GPR's on the same data (ours should be no worse), at
-// the fitted hyperparameters and refitting them on every fold.
+// the fitted hyperparameters and refitting them on every fold; and its time beside GPR's three ways: our
+// closed form against GPR refitting in every fold, and like with like (both at fixed hyperparameters, both
+// refitting in every fold).
 // Every figure is printed as a ratio; >= 1 meets the target.
 #include <algorithm>
 #include <chrono>
@@ -187,6 +189,16 @@ int main() {
   const Eigen::VectorXd yb30 = ft::branin_values(ft::branin_inputs(Ub30));
   const std::optional<nlohmann::json> peer_b30 = sklearn_peer(Ub30, yb30, "branin30");
   std::cout << "  KRG leave-one-out (RMS / std y) beside scikit-learn GPR's, ratio GPR / ours:\n";
+  // What the timings below need of each data set.
+  struct Timing {
+    const char* label;
+    const Eigen::MatrixXd& U;
+    const Eigen::VectorXd& y;
+    const nlohmann::json& peer;
+    Eigen::VectorXd theta;
+    double nugget;
+  };
+  std::vector<Timing> timings;
   for (const auto& [label, U, y, peer] :
        {std::tuple<const char*, const Eigen::MatrixXd&, const Eigen::VectorXd&,
                    const std::optional<nlohmann::json>&>{"10 pts 2D", Ua, ya, peer_a},
@@ -210,6 +222,39 @@ int main() {
     std::cout << "      theta: ours (REML) " << krg.theta().transpose() << ", nugget " << krg.nugget()
               << "; GPR " << peer->at("gpr_theta").dump() << "; profile likelihood: theta "
               << profile.theta().transpose() << ", LOO " << fmt(profile.standardized_press(), "") << "\n";
+    timings.push_back({label, U, y, *peer, krg.theta(), krg.nugget()});
+  }
+  // The same leave-one-out timed three ways, KRG against GPR alone (not the trio): our closed form after
+  // the likelihood fit against GPR refitting its kernel in every fold (what (a) sets side by side), then
+  // like with like: both at hyperparameters held fixed (ours in closed form, GPR's n fits with its fitted
+  // kernel), and both refitting the hyperparameters in every fold (a fit on all points and n refits each).
+  std::cout << "  KRG leave-one-out timed beside scikit-learn GPR's, ratio GPR / ours (>= 1: ours faster):\n";
+  for (const auto& t : timings) {
+    const fs::UnitBox box = unit_box(t.U.cols());
+    fs::KrigingOptions held;
+    held.theta = t.theta;
+    held.nugget = t.nugget;
+    const double ours_fit = median_seconds(21, [&] { fs::Kriging().fit(t.U, t.y, box); });
+    const double ours_fixed = median_seconds(21, [&] { fs::Kriging(held).fit(t.U, t.y, box); });
+    const double ours_refit = median_seconds(3, [&] {
+      fs::Kriging().fit(t.U, t.y, box);
+      refit_loo(t.U, t.y, box);
+    });
+    const double gpr_refit = t.peer.at("gpr_refit_seconds").get<double>(),
+                 gpr_fixed = t.peer.at("gpr_fixed_seconds").get<double>();
+    ratio_line(std::string("  ") + t.label + ": GPR refit per fold / KRG closed form", gpr_refit / ours_fit,
+               "GPR " + fmt(gpr_refit * 1e3, "ms") + ", KRG fit + closed form " + fmt(ours_fit * 1e3, "ms"));
+    ratio_line(std::string("  ") + t.label + ": both at fixed hyperparameters", gpr_fixed / ours_fixed,
+               "GPR " + fmt(gpr_fixed * 1e3, "ms") + ", KRG closed form " + fmt(ours_fixed * 1e3, "ms"));
+    ratio_line(std::string("  ") + t.label + ": both refitting them in every fold", gpr_refit / ours_refit,
+               "GPR " + fmt(gpr_refit * 1e3, "ms") + ", KRG " + fmt(ours_refit * 1e3, "ms"));
+    // How much of the fixed-hyperparameter gap is the closed form: our own n refits at the held theta.
+    fs::KrigingOptions held_brute = held;
+    held_brute.loo = fs::LooMethod::brute_force;
+    const double ours_brute = median_seconds(21, [&] { fs::Kriging(held_brute).fit(t.U, t.y, box); });
+    std::cout << "      KRG at the same hyperparameters by n refits instead of the closed form: "
+              << fmt(ours_brute * 1e3, "ms") << " (GPR / that " << std::setprecision(3)
+              << gpr_fixed / ours_brute << ")\n";
   }
   if (peer_a)
     std::cout << "  scikit-learn LOO on (a): SVR " << peer_a->at("press").at("SVR") << ", quadratic "
