@@ -218,5 +218,24 @@ TEST(ReadResult, RejectsMissingPartialAndIncompleteFiles) {
   const auto row = scheduler::read_result(dir, objectives, problem);
   ASSERT_TRUE(row);
   EXPECT_EQ(row->wall_s, 2);
+  EXPECT_EQ(row->warnings, json::array());
+  fs::remove_all(dir);
+}
+
+TEST(ReadResult, KeepsTheWarningsAndRejectsWarningsThatAreNotStrings) {
+  const auto dir = fs::path(testing::TempDir()) / "read-result-warnings";
+  fs::create_directories(dir);
+  const std::string converged =
+      R"({"status": "converged", "objectives": {"thrust": 0.3}, "nondim": {}, "cost": {}, "solver": {}, )";
+  std::string problem;
+  std::ofstream(dir / "result.json") << converged << R"("warnings": ["2 steps stopped at max_iterations"]})";
+  const auto row = scheduler::read_result(dir, {"thrust"}, problem);
+  ASSERT_TRUE(row) << problem;
+  EXPECT_EQ(row->warnings, json::array({"2 steps stopped at max_iterations"}));
+  for (const char* bad : {R"("warnings": "2 steps"})", R"("warnings": [2]})"}) {
+    std::ofstream(dir / "result.json") << converged << bad;
+    EXPECT_FALSE(scheduler::read_result(dir, {"thrust"}, problem)) << bad;
+    EXPECT_EQ(problem, "result.json's \"warnings\" is not an array of strings") << bad;
+  }
   fs::remove_all(dir);
 }
