@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <system_error>
 
 #include "solver/cases/runner.hpp"
+#include "solver/io/atomic_file.hpp"
 #ifdef FSIDOE_WITH_NS2D
 #include "solver/cases/ns2d_fluid.hpp"
 #endif
@@ -97,6 +99,9 @@ int main(int argc, char** argv) {
 #endif
     try {
       code = fsidoe::cases::run_point(request, std::cout, std::cerr);
+    } catch (const std::system_error& e) {
+      std::cerr << "fsi-solve: " << e.what() << "\n";
+      code = fsidoe::io::is_no_space(e.code()) ? fsidoe::cases::kNoSpace : 1;
     } catch (const std::exception& e) {
       std::cerr << "fsi-solve: " << e.what() << "\n";
       code = 1;

@@ -208,7 +208,7 @@ nlohmann::json openapi() {
       "Attempt": {"type": "object", "required": ["number", "executor", "host", "pid", "job_id", "outcome", "started_at", "ended_at", "exit_code", "message", "stderr_tail", "progress"],
         "properties": {"number": {"type": "integer"}, "executor": {"type": "string"}, "host": {"type": "string"},
           "pid": {"type": "integer", "nullable": true}, "job_id": {"type": "string", "nullable": true},
-          "outcome": {"type": "string", "enum": ["running", "done", "crashed", "diverged", "invalid", "timeout", "cancelled", "lost"]},
+          "outcome": {"type": "string", "enum": ["running", "done", "crashed", "diverged", "invalid", "timeout", "cancelled", "lost", "no_space"]},
           "started_at": {"type": "number"}, "ended_at": {"type": "number", "nullable": true},
           "exit_code": {"type": "integer", "nullable": true}, "message": {"type": "string"},
           "stderr_tail": {"type": "string", "description": "the last 4 KiB of the attempt's stderr"}, "progress": {"type": "object"}}},

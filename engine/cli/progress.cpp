@@ -72,6 +72,16 @@ scheduler::Observer Progress::observer() {
       std::cout << campaign_.name << " resumed\n";
     std::cout << std::flush;
   };
+  o.on_no_space = [this](const std::string& problem) {
+    if (terminal_) std::cout << "\r\033[K";
+    std::cout << campaign_.name << ": no space left (" << problem
+              << "); waiting for space: nothing new starts, and what failed is done again once there is"
+              << std::endl;
+  };
+  o.on_space_again = [this] {
+    if (terminal_) std::cout << "\r\033[K";
+    std::cout << campaign_.name << ": space again, going on" << std::endl;
+  };
   return o;
 }
 

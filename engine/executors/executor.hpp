@@ -50,10 +50,22 @@ struct ExitStatus {
   std::optional<int> signal;     // the signal that ended it otherwise
   bool time_limit = false;       // a batch system ended it at its time limit
   std::string cause;             // a batch system's final state of the job (TIMEOUT, CANCELLED, ...)
+  bool no_space = false;         // its records could not be written: the device (or a quota) was full
 };
 
-// The exit record DIR/attempt-N.exit: "exit CODE" or "signal N". Nothing while it is missing or partial.
+// The exit code of a solver (and of the local supervisor) that could not write its files for want of space
+// (sysexits' EX_TEMPFAIL): the attempt is tried again once there is space, and does not count.
+inline constexpr int kNoSpaceExitCode = 75;
+
+// The exit record DIR/attempt-N.exit: exactly "exit CODE" (0-255) or "signal N" (1-64) and a newline.
+// Nothing while it is missing, partial or anything else (the supervisor writes it whole, atomically).
 std::optional<ExitStatus> read_exit_file(const std::filesystem::path& path);
+
+// Up to `max_bytes` of a file in an attempt's directory, where the solver writes too, from byte `offset`
+// (a negative one counts from the end: -4096 is the last 4 KiB). Only a regular file is read: nothing for a
+// missing file, a FIFO or device (which would block the reader) or a symbolic link (to elsewhere).
+std::optional<std::string> read_attempt_file(const std::filesystem::path& path, std::int64_t offset,
+                                             std::size_t max_bytes);
 
 // Thrown by launch when the backend cannot take the job now (a batch controller that does not answer):
 // the point stays pending and is tried again later, never marked failed for it.

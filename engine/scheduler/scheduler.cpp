@@ -1,8 +1,13 @@
 #include "engine/scheduler/scheduler.hpp"
 
+#include <sys/statvfs.h>
+#include <unistd.h>
+
 #include <cmath>
-#include <fstream>
 #include <sstream>
+#include <system_error>
+
+#include "solver/io/atomic_file.hpp"
 
 namespace fsidoe::scheduler {
 namespace {
@@ -11,27 +16,149 @@ using nlohmann::json;
 using store::Outcome;
 using store::PointState;
 
-void write_file_atomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+// Larger result files are no result of fsi-solve's (a few hundred bytes): not read into memory.
+constexpr size_t kMaxResultBytes = 16 << 20;
+// Deeper nesting is no result either, and a deep enough one would overflow the stack of a recursive dump.
+constexpr size_t kMaxResultDepth = 32;
+// Progress output is read this much at a time; a longer line is no progress line.
+constexpr size_t kProgressChunk = 1 << 20, kMaxProgressLine = 64 << 10;
+
+// Follows the JSON pointer of the value being parsed, so that a parse error can say where it is.
+class PathTracker : public nlohmann::json_sax<json> {
+ public:
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool key(string_t& name) override {
+    frames_.back().name = escape(name);
+    frames_.back().keyed = true;
+    return true;
   }
-  std::filesystem::rename(tmp, path);
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    problem_ = e.what();
+    // "[json.exception.out_of_range.406] number overflow parsing '1e999'": the part after the tag.
+    if (const auto tag = problem_.find("] ");
+        problem_.rfind("[json.exception.", 0) == 0 && tag != std::string::npos)
+      problem_ = problem_.substr(tag + 2);
+    return false;
+  }
+
+  // The pointer of the value at which parsing stopped ("/" for the document).
+  std::string where() const {
+    std::string path;
+    for (const auto& f : frames_)
+      if (f.array || f.keyed) path += "/" + (f.array ? std::to_string(f.index) : f.name);
+    return path.empty() ? "/" : path;
+  }
+  const std::string& problem() const { return problem_; }
+
+ private:
+  struct Frame {
+    bool array = false;
+    size_t index = 0;    // of the array's next value
+    bool keyed = false;  // an object's first key was read
+    std::string name;    // the object's last key
+  };
+  static std::string escape(const std::string& name) {  // RFC 6901
+    std::string out;
+    for (char c : name)
+      out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+    return out;
+  }
+  bool value() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+    return true;
+  }
+  bool open(bool array) {
+    if (frames_.size() >= kMaxResultDepth) {
+      problem_ = "nested deeper than " + std::to_string(kMaxResultDepth) + " levels";
+      return false;
+    }
+    frames_.push_back({array, 0, false, ""});
+    return true;
+  }
+  bool close() {
+    frames_.pop_back();
+    return value();
+  }
+
+  std::vector<Frame> frames_;
+  std::string problem_;
+};
+
+// Whether `value` is an object of numbers only (a progress line; the objectives or nondim values).
+bool all_numbers(const json& value, std::string* first_bad = nullptr) {
+  if (!value.is_object()) return false;
+  for (const auto& [name, entry] : value.items())
+    if (!entry.is_number()) {
+      if (first_bad) *first_bad = name;
+      return false;
+    }
+  return true;
 }
 
-std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Replaces each byte that does not belong to a well-formed UTF-8 sequence with U+FFFD.
+std::string valid_utf8(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (size_t i = 0; i < text.size();) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    size_t length = byte < 0x80           ? 1
+                    : (byte >> 5) == 0x6  ? 2
+                    : (byte >> 4) == 0xE  ? 3
+                    : (byte >> 3) == 0x1E ? 4
+                                          : 0;
+    bool ok = length > 0 && i + length <= text.size() && !(length == 2 && byte < 0xC2);
+    for (size_t k = 1; ok && k < length; ++k) ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && length == 3) {  // no overlong forms, no surrogates
+      const auto next = static_cast<unsigned char>(text[i + 1]);
+      ok = !(byte == 0xE0 && next < 0xA0) && !(byte == 0xED && next >= 0xA0);
+    }
+    if (ok && length == 4) {
+      const auto next = static_cast<unsigned char>(text[i + 1]);
+      ok = byte <= 0xF4 && !(byte == 0xF0 && next < 0x90) && !(byte == 0xF4 && next >= 0x90);
+    }
+    if (ok) {
+      out.append(text, i, length);
+      i += length;
+    } else {
+      out += "\xEF\xBF\xBD";
+      ++i;
+    }
+  }
+  return out;
+}
+
+// Whether an error is the device (or a quota) being full: the store's or a file's.
+bool is_no_space(const std::exception& e) {
+  if (dynamic_cast<const store::DiskFull*>(&e)) return true;
+  const auto* system = dynamic_cast<const std::system_error*>(&e);
+  return system && io::is_no_space(system->code());
 }
 
 }  // namespace
 
+bool has_space(const std::filesystem::path& directory, std::uintmax_t bytes) {
+  struct statvfs s {};
+  if (::statvfs(directory.c_str(), &s) != 0) return true;
+  const std::uintmax_t blocks = ::geteuid() == 0 ? s.f_bfree : s.f_bavail;
+  const bool inodes = s.f_files == 0 || s.f_favail > 0;  // some file systems report no inode counts
+  return blocks * s.f_frsize >= bytes && inodes;
+}
+
 Classification classify(const executors::ExitStatus& status, bool gone, bool timed_out, bool cancelled) {
   if (cancelled) return {Outcome::cancelled, false, "cancelled"};
+  if (status.no_space)
+    return {Outcome::no_space, true,
+            "no space left on the device: the attempt's pid file or exit record could not be written"};
   if (timed_out) return {Outcome::timeout, true, "exceeded the campaign's timeout_s"};
   if (status.time_limit)
     return {Outcome::timeout, true, "the batch system stopped it at its time limit (" + status.cause + ")"};
@@ -57,6 +184,10 @@ Classification classify(const executors::ExitStatus& status, bool gone, bool tim
       return {Outcome::diverged, false, "the coupling or the solver diverged (exit code 3)"};
     case 4:
       return {Outcome::timeout, true, "stopped by SIGTERM after writing a checkpoint (exit code 4)"};
+    case executors::kNoSpaceExitCode:
+      return {Outcome::no_space, true,
+              "no space left on the device for the solver's outputs (exit code " +
+                  std::to_string(executors::kNoSpaceExitCode) + ")"};
     default:
       return {Outcome::crashed, true, "crashed (exit code " + std::to_string(*status.exit_code) + ")"};
   }
@@ -66,18 +197,31 @@ std::optional<store::ResultRow> read_result(const std::filesystem::path& directo
                                             const std::vector<std::string>& objectives,
                                             std::string& problem) {
   const auto path = directory / "result.json";
-  if (!std::filesystem::exists(path)) {
+  std::error_code error;
+  const auto type = std::filesystem::symlink_status(path, error).type();
+  if (type == std::filesystem::file_type::not_found) {
     problem = "result.json is missing";
     return std::nullopt;
   }
-  json result;
-  try {
-    result = json::parse(read_file(path));
-  } catch (const json::parse_error&) {
-    problem = "result.json is incomplete or malformed";
+  const auto text = executors::read_attempt_file(path, 0, kMaxResultBytes + 1);
+  if (!text) {
+    problem = "result.json is not a regular file";
     return std::nullopt;
   }
-  if (!result.is_object() || result.value("status", "") != "converged") {
+  if (text->size() > kMaxResultBytes) {
+    problem = "result.json is larger than " + std::to_string(kMaxResultBytes >> 20) + " MiB";
+    return std::nullopt;
+  }
+  // A first pass that knows where it is: nlohmann's own errors (a number overflowing a double among them)
+  // name a byte offset only.
+  PathTracker tracker;
+  if (!json::sax_parse(*text, &tracker)) {
+    problem = "result.json is incomplete or malformed: " + tracker.where() + ": " + tracker.problem();
+    return std::nullopt;
+  }
+  const json result = json::parse(*text);
+  const auto status = result.is_object() ? result.find("status") : result.end();
+  if (!result.is_object() || status == result.end() || *status != "converged") {
     problem = "result.json does not report a converged run";
     return std::nullopt;
   }
@@ -94,14 +238,29 @@ std::optional<store::ResultRow> read_result(const std::filesystem::path& directo
       return std::nullopt;
     }
   }
+  for (const char* part : {"objectives", "nondim"}) {
+    std::string bad;
+    if (!all_numbers(result[part], &bad)) {
+      problem = std::string("result.json: /") + part + "/" + bad + " is not a number";
+      return std::nullopt;
+    }
+  }
+  const auto wall = result["cost"].find("wall_s");
+  if (wall != result["cost"].end() && !(wall->is_number() && wall->get<double>() >= 0)) {
+    problem = "result.json: /cost/wall_s is not a non-negative number";
+    return std::nullopt;
+  }
   store::ResultRow row;
   row.objectives = result["objectives"];
   row.nondim = result["nondim"];
   row.cost = result["cost"];
   row.solver = result["solver"];
-  row.wall_s = row.cost.value("wall_s", 0.0);
+  row.wall_s = wall != result["cost"].end() ? wall->get<double>() : 0.0;
+  // Only a regular file is served as the history (a link could name any file of this machine).
   const auto history = directory / "history.csv";
-  row.history_path = std::filesystem::exists(history) ? history.string() : "";
+  row.history_path = std::filesystem::is_regular_file(std::filesystem::symlink_status(history, error))
+                         ? history.string()
+                         : "";
   return row;
 }
 
@@ -118,14 +277,20 @@ json point_file(const campaign::Campaign& campaign, const store::PointRow& point
 }
 
 std::string file_tail(const std::filesystem::path& path, size_t max_bytes) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return "";
-  const auto size = static_cast<size_t>(in.tellg());
-  const size_t start = size > max_bytes ? size - max_bytes : 0;
-  in.seekg(static_cast<std::streamoff>(start));
-  std::string tail(size - start, '\0');
-  in.read(tail.data(), static_cast<std::streamsize>(tail.size()));
-  return tail;
+  return valid_utf8(
+      executors::read_attempt_file(path, -static_cast<std::int64_t>(max_bytes), max_bytes).value_or(""));
+}
+
+size_t parse_progress(const std::string& chunk, size_t max_line, json& last) {
+  const auto last_newline = chunk.rfind('\n');
+  if (last_newline == std::string::npos) return chunk.size() >= max_line ? chunk.size() : 0;
+  std::istringstream lines(chunk.substr(0, last_newline));
+  for (std::string line; std::getline(lines, line);) {
+    if (line.size() > max_line) continue;
+    auto parsed = json::parse(line, nullptr, /*allow_exceptions=*/false);
+    if (all_numbers(parsed)) last = std::move(parsed);
+  }
+  return last_newline + 1;
 }
 
 Scheduler::Scheduler(store::Store& store, const campaign::Campaign& campaign, store::CampaignRow row,
@@ -144,56 +309,100 @@ std::filesystem::path Scheduler::point_directory(const store::PointRow& point) c
 int Scheduler::slots_in_use() const { return static_cast<int>(running_.size()) * campaign_.solver.ranks; }
 
 store::Counts Scheduler::run() {
-  recover();
+  // A full device stops nothing: what failed for want of space is done again once there is space.
+  while (true) {
+    try {
+      recover();
+      break;
+    } catch (const std::exception& e) {
+      if (!is_no_space(e)) throw;
+      wait_for_space(e.what());
+      executor_.wait_for_activity(options_.space_retry_s);
+    }
+  }
   bool cancelling = false, paused = false;
   double next_state_check = 0, next_tick = 0;
   while (true) {
-    double now = store::now_seconds();
-    if (now >= next_state_check) {
-      const std::string state = store_.campaign_state(row_.id);
-      if (!cancelling && state == "cancelled") {
-        cancelling = true;
-        for (auto& [id, r] : running_) stop(r, true, now);
-      }
-      if ((state == "paused") != paused) {
-        paused = !paused;
-        if (observer_.on_pause) observer_.on_pause(paused);
-      }
-      next_state_check = now + 0.5;
-    }
-    const int free_slots = campaign_.executor.slots - slots_in_use();
-    if (!cancelling && !paused && free_slots >= campaign_.solver.ranks && now >= launch_paused_until_) {
-      for (const auto& point :
-           store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks)) {
-        if (!executor_.can_launch() || store::now_seconds() < launch_paused_until_) break;
-        if (!launch(point)) {
-          next_state_check = 0;  // paused or cancelled since the last look: see which at once
-          break;
+    try {
+      step(cancelling, paused, next_state_check, next_tick);
+      if (running_.empty() && (cancelling || !waiting_for_space_)) {
+        const auto counts = store_.counts(row_.id);
+        if (counts.pending == 0 || cancelling) {
+          if (observer_.on_tick) observer_.on_tick(counts);
+          return counts;
         }
       }
+    } catch (const std::exception& e) {
+      if (!is_no_space(e)) throw;
+      wait_for_space(e.what());
     }
-    for (auto it = running_.begin(); it != running_.end();) {
-      follow(it->second);
-      it = it->second.attempt.outcome == Outcome::running ? std::next(it) : running_.erase(it);
+    executor_.wait_for_activity(waiting_for_space_
+                                    ? std::min(options_.poll_interval_s, options_.space_retry_s)
+                                    : options_.poll_interval_s);
+  }
+}
+
+void Scheduler::wait_for_space(const std::string& problem) {
+  next_space_look_ = store::now_seconds() + options_.space_retry_s;
+  if (waiting_for_space_) return;
+  waiting_for_space_ = true;
+  if (observer_.on_no_space) observer_.on_no_space(problem);
+}
+
+void Scheduler::look_for_space(double now) {
+  if (!waiting_for_space_ || now < next_space_look_) return;
+  const auto store_directory = std::filesystem::absolute(store_.path()).parent_path();
+  if (!has_space(options_.runs_directory) || !has_space(store_directory)) {
+    next_space_look_ = now + options_.space_retry_s;
+    return;
+  }
+  // An attempt begun, or ended, while the store could not record its launch or its end is put right first.
+  recover();
+  waiting_for_space_ = false;
+  if (observer_.on_space_again) observer_.on_space_again();
+}
+
+void Scheduler::step(bool& cancelling, bool& paused, double& next_state_check, double& next_tick) {
+  double now = store::now_seconds();
+  look_for_space(now);
+  if (now >= next_state_check) {
+    const std::string state = store_.campaign_state(row_.id);
+    if (!cancelling && state == "cancelled") {
+      cancelling = true;
+      for (auto& [id, r] : running_) stop(r, true, now);
     }
-    now = store::now_seconds();
-    if (observer_.on_tick && now >= next_tick) {
-      observer_.on_tick(store_.counts(row_.id));
-      next_tick = now + 0.5;
+    if ((state == "paused") != paused) {
+      paused = !paused;
+      if (observer_.on_pause) observer_.on_pause(paused);
     }
-    if (running_.empty()) {
-      const auto counts = store_.counts(row_.id);
-      if (counts.pending == 0 || cancelling) {
-        if (observer_.on_tick) observer_.on_tick(counts);
-        return counts;
+    next_state_check = now + 0.5;
+  }
+  const int free_slots = campaign_.executor.slots - slots_in_use();
+  if (!cancelling && !paused && !waiting_for_space_ && free_slots >= campaign_.solver.ranks &&
+      now >= launch_paused_until_) {
+    for (const auto& point :
+         store_.points_in_state(row_.id, PointState::pending, free_slots / campaign_.solver.ranks)) {
+      if (!executor_.can_launch() || store::now_seconds() < launch_paused_until_ || waiting_for_space_) break;
+      if (!launch(point)) {
+        next_state_check = 0;  // paused or cancelled since the last look: see which at once
+        break;
       }
     }
-    executor_.wait_for_activity(options_.poll_interval_s);
+  }
+  for (auto it = running_.begin(); it != running_.end();) {
+    follow(it->second);
+    it = it->second.attempt.outcome == Outcome::running ? std::next(it) : running_.erase(it);
+  }
+  now = store::now_seconds();
+  if (observer_.on_tick && now >= next_tick) {
+    observer_.on_tick(store_.counts(row_.id));
+    next_tick = now + 0.5;
   }
 }
 
 void Scheduler::recover() {
   for (auto& [point, attempt] : store_.running_attempts(row_.id)) {
+    if (running_.count(attempt.id)) continue;  // followed already (a second look, after a full device)
     const executors::AttemptFiles files{point_directory(point), attempt.number};
     // A supervisor forked just before fsidoe died may not have written its pid file yet: give it a moment
     // before calling the attempt lost, or the point would run twice.
@@ -231,13 +440,9 @@ bool Scheduler::ingest_existing(const store::PointRow& point) {
   auto result = read_result(directory, campaign_.objectives, problem);
   if (!result) return false;
   // Only a result computed from exactly this point file belongs to this point.
-  std::error_code error;
-  json written;
-  try {
-    written = json::parse(read_file(directory / "point.json"));
-  } catch (const json::parse_error&) {
-    return false;
-  }
+  const auto written =
+      json::parse(executors::read_attempt_file(directory / "point.json", 0, kMaxResultBytes).value_or(""),
+                  nullptr, /*allow_exceptions=*/false);
   if (written != point_file(campaign_, point)) return false;
   auto attempt = store_.begin_attempt(point, "ingest", executor_.host());
   store::AttemptEnd end;
@@ -258,7 +463,7 @@ bool Scheduler::launch(const store::PointRow& point) {
   try {
     if (ingest_existing(point)) return true;
     std::filesystem::create_directories(directory);
-    write_file_atomically(point_path, point_file(campaign_, point).dump(2) + "\n");
+    io::write_atomically(point_path, point_file(campaign_, point).dump(2) + "\n");
     attempt = store_.begin_attempt(point, executor_.name(), executor_.host());
   } catch (const store::NotLaunchable&) {
     return false;
@@ -291,12 +496,15 @@ bool Scheduler::launch(const store::PointRow& point) {
     launch_paused_until_ = store::now_seconds() + kLaunchBackoff_s;
     return true;
   } catch (const std::exception& e) {
+    // A full device (the job script could not be written): the point waits for space, it did not fail.
+    const bool no_space = is_no_space(e);
     store::AttemptEnd end;
-    end.outcome = Outcome::crashed;
-    end.point_state = PointState::failed;
+    end.outcome = no_space ? Outcome::no_space : Outcome::crashed;
+    end.point_state = no_space ? PointState::pending : PointState::failed;
     end.message = std::string("could not launch: ") + e.what();
     store_.end_attempt(attempt, end);
     if (observer_.on_end) observer_.on_end(point, attempt, end);
+    if (no_space) wait_for_space(e.what());
     return true;
   }
   store_.set_attempt_process(attempt.id, r.job.process,
@@ -324,27 +532,24 @@ void Scheduler::follow(Running& r) {
   }
 
   // Progress: complete JSON lines appended to the attempt's stdout since the last look.
-  std::ifstream out(r.job.files.out(), std::ios::binary);
-  if (out) {
-    out.seekg(static_cast<std::streamoff>(r.progress_offset));
-    std::string chunk((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
-    const auto last_newline = chunk.rfind('\n');
-    if (last_newline != std::string::npos) {
-      r.progress_offset += last_newline + 1;
-      std::istringstream lines(chunk.substr(0, last_newline));
-      for (std::string line; std::getline(lines, line);) {
-        auto parsed = json::parse(line, nullptr, false);
-        if (parsed.is_object()) r.last_progress = std::move(parsed);
-      }
-      if (!r.last_progress.is_null() && now - r.last_progress_write >= options_.progress_interval_s) {
-        store_.record_progress(r.attempt.id, r.last_progress);
-        r.last_progress_write = now;
-      }
+  if (const auto chunk = executors::read_attempt_file(
+          r.job.files.out(), static_cast<std::int64_t>(r.progress_offset), kProgressChunk);
+      chunk && !chunk->empty()) {
+    const auto used = parse_progress(*chunk, kMaxProgressLine, r.last_progress);
+    r.progress_offset += used;
+    if (used > 0 && !r.last_progress.is_null() &&
+        now - r.last_progress_write >= options_.progress_interval_s) {
+      store_.record_progress(r.attempt.id, r.last_progress);
+      r.last_progress_write = now;
     }
   }
 
-  bool gone = false;
-  if (auto status = executor_.poll(r.job, gone)) finish(r, *status, gone);
+  // Polled once: an ending whose recording failed (a full store) is recorded again as it was seen.
+  if (!r.ending) {
+    bool gone = false;
+    if (auto status = executor_.poll(r.job, gone)) r.ending = std::pair{*status, gone};
+  }
+  if (r.ending) finish(r, r.ending->first, r.ending->second);
 }
 
 int Scheduler::counted_tries(const Running& r) {
@@ -365,6 +570,11 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
     if (c.outcome == Outcome::done) c = {Outcome::crashed, true, "exit code 0 but " + problem};
     if (c.outcome == Outcome::timeout && r.timed_out)
       c.message = "exceeded timeout_s = " + json(campaign_.solver.timeout_s).dump() + " s";
+    // A crash on a full device is taken for want of space: a solver that cannot write may fail in ways
+    // that name no cause (and its stderr could not be written either).
+    if (c.outcome == Outcome::crashed && !has_space(directory))
+      c = {Outcome::no_space, true,
+           "no space left on the device of " + directory.string() + " (" + c.message + ")"};
   }
   store::AttemptEnd end;
   end.outcome = c.outcome;
@@ -372,7 +582,9 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
   end.stderr_tail = file_tail(r.job.files.err(), 4096);
   end.message = c.message;
   if (c.outcome == Outcome::diverged) {
-    auto diverged = json::parse(read_file(directory / "result.json"), nullptr, false);
+    const auto diverged =
+        json::parse(executors::read_attempt_file(directory / "result.json", 0, kMaxResultBytes).value_or(""),
+                    nullptr, false);
     if (diverged.is_object() && diverged.contains("message") && diverged["message"].is_string())
       end.message += ": " + diverged["message"].get<std::string>();
   }
@@ -382,6 +594,8 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
     end.result->attempt_id = r.attempt.id;
   } else if (c.outcome == Outcome::cancelled) {
     end.point_state = PointState::cancelled;
+  } else if (c.outcome == Outcome::no_space) {
+    end.point_state = PointState::pending;  // not counted: tried again once there is space
   } else if (c.retryable && counted_tries(r) <= campaign_.executor.retries) {
     end.point_state = PointState::pending;
   } else {
@@ -391,6 +605,16 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
   store_.end_attempt(r.attempt, end);
   r.attempt.outcome = c.outcome;
   if (observer_.on_end) observer_.on_end(r.point, r.attempt, end);
+  if (c.outcome == Outcome::no_space) {
+    // Empty files of an attempt that could not write are no record of anything.
+    for (const auto& file : {r.job.files.out(), r.job.files.err(), r.job.files.pid(), r.job.files.exit()}) {
+      std::error_code error;
+      if (std::filesystem::is_regular_file(std::filesystem::symlink_status(file, error)) &&
+          std::filesystem::file_size(file, error) == 0)
+        std::filesystem::remove(file, error);
+    }
+    wait_for_space(c.message);
+  }
 }
 
 }  // namespace fsidoe::scheduler

@@ -15,12 +15,17 @@
 
 namespace fsidoe::scheduler {
 
+// How much free space counts as space again after a full device: enough for a point's outputs and the store's
+// next commits.
+inline constexpr std::uintmax_t kSpaceWanted = 1 << 20;
+
 struct Options {
   std::filesystem::path runs_directory;  // points live in runs_directory / campaign / point
   std::vector<std::string> solver;       // the solver command before "POINT.json --out DIR"
   std::vector<std::string> mpirun = {"mpirun"};
   double poll_interval_s = 0.2;      // longest wait between looks at adopted jobs and progress files
   double progress_interval_s = 1.0;  // at most one progress row per attempt per interval
+  double space_retry_s = 5.0;        // while the device is full: how often to look for space again
 };
 
 // What the scheduler tells whoever watches (the CLI's progress bar).
@@ -29,6 +34,10 @@ struct Observer {
   std::function<void(const store::PointRow&, const store::AttemptRow&)> on_start;
   std::function<void(const store::Counts&)> on_tick;
   std::function<void(bool paused)> on_pause;  // the campaign was paused or resumed (or found paused)
+  // The store's or the runs' device is full: the scheduler waits for space (`problem`: what failed), once;
+  // then space again, and it goes on.
+  std::function<void(const std::string& problem)> on_no_space;
+  std::function<void()> on_space_again;
 };
 
 // How an attempt ended, from the solver's exit and the files it left (docs/architecture.md, "The process
@@ -40,8 +49,10 @@ struct Classification {
 };
 Classification classify(const executors::ExitStatus& status, bool gone, bool timed_out, bool cancelled);
 
-// Reads DIR/result.json and checks it carries every objective as a finite number.
-// Returns nothing (and why in `problem`) when the file is missing, partial or not a converged result.
+// Reads DIR/result.json and checks every value fsidoe uses: each objective (the campaign's among them) and
+// each nondim value a finite number, cost.wall_s (if given) a non-negative one. Returns nothing, and why in
+// `problem` (naming the JSON path of a bad value), when the file is missing, not a regular file, partial,
+// malformed or not a converged result.
 std::optional<store::ResultRow> read_result(const std::filesystem::path& directory,
                                             const std::vector<std::string>& objectives, std::string& problem);
 
@@ -71,9 +82,14 @@ class Scheduler {
     std::uintmax_t progress_offset = 0;
     double last_progress_write = 0;
     nlohmann::json last_progress;
+    std::optional<std::pair<executors::ExitStatus, bool>> ending;  // as polled, and whether it was gone
   };
 
   void recover();
+  void step(bool& cancelling, bool& paused, double& next_state_check, double& next_tick);
+  // The device is full (what failed: `problem`): no launch until there is space again.
+  void wait_for_space(const std::string& problem);
+  void look_for_space(double now);
   // False when the point may not be launched now (paused or cancelled, or not pending any more).
   bool launch(const store::PointRow& point);
   bool ingest_existing(const store::PointRow& point);
@@ -92,9 +108,22 @@ class Scheduler {
   Observer observer_;
   std::map<store::Id, Running> running_;  // by attempt id
   double launch_paused_until_ = 0;
+  bool waiting_for_space_ = false;
+  double next_space_look_ = 0;
 };
 
-// The last `max_bytes` of a file (the stderr tail kept with an attempt).
+// Whether the device of `directory` has room for `bytes` more (for this user: root may use the blocks
+// reserved for it) and a free inode. Unknown (the directory cannot be looked at): true.
+bool has_space(const std::filesystem::path& directory, std::uintmax_t bytes = kSpaceWanted);
+
+// The last `max_bytes` of a file (the stderr tail kept with an attempt), as valid UTF-8 (a byte that is not
+// becomes U+FFFD): it goes into JSON documents.
 std::string file_tail(const std::filesystem::path& path, size_t max_bytes);
+
+// The progress lines in `chunk` (a solver's stdout from where the last call stopped): of its complete lines,
+// the last JSON object whose values are all numbers goes into `last`; anything else is ignored. Returns the
+// bytes used up: through the last newline, or all of a chunk of `max_line` bytes or more without one (a
+// line that long is no progress line).
+size_t parse_progress(const std::string& chunk, size_t max_line, nlohmann::json& last);
 
 }  // namespace fsidoe::scheduler

@@ -82,6 +82,32 @@ CREATE TABLE surrogates (
       R"sql(
 ALTER TABLE campaigns ADD COLUMN paused INTEGER NOT NULL DEFAULT 0 CHECK (paused IN (0, 1));
 )sql",
+      // 4: the outcome no_space (the attempt's device was full: tried again once there is space, not
+      // counted). SQLite changes a CHECK constraint by rebuilding the table.
+      R"sql(
+CREATE TABLE attempts_new (
+  id INTEGER PRIMARY KEY,
+  point_id INTEGER NOT NULL REFERENCES points(id),
+  number INTEGER NOT NULL,
+  executor TEXT NOT NULL,
+  host TEXT NOT NULL,
+  pid INTEGER,
+  job_id TEXT,
+  outcome TEXT NOT NULL CHECK (outcome IN
+    ('running', 'done', 'crashed', 'diverged', 'invalid', 'timeout', 'cancelled', 'lost', 'no_space')),
+  started_at REAL NOT NULL,
+  ended_at REAL,
+  exit_code INTEGER,
+  stderr_tail TEXT NOT NULL DEFAULT '',
+  message TEXT NOT NULL DEFAULT '',
+  progress TEXT NOT NULL DEFAULT '{}',
+  UNIQUE (point_id, number));
+INSERT INTO attempts_new SELECT id, point_id, number, executor, host, pid, job_id, outcome, started_at,
+  ended_at, exit_code, stderr_tail, message, progress FROM attempts;
+DROP TABLE attempts;
+ALTER TABLE attempts_new RENAME TO attempts;
+CREATE INDEX attempts_by_outcome ON attempts (outcome);
+)sql",
   };
   return steps;
 }

@@ -1,11 +1,24 @@
 #include "engine/store/sqlite.hpp"
 
+#include <cerrno>
+
 namespace fsidoe::store {
 namespace {
 
+// SQLite reports ENOSPC on a write as SQLITE_FULL, and a full quota (or ENOSPC from fsync) as an I/O error.
+bool disk_full(int rc, sqlite3* db) {
+  const int error = db ? sqlite3_system_errno(db) : 0;
+  return (rc & 0xff) == SQLITE_FULL || ((rc & 0xff) == SQLITE_IOERR && (error == ENOSPC || error == EDQUOT));
+}
+
+[[noreturn]] void fail(int rc, sqlite3* db, const std::string& message) {
+  if (disk_full(rc, db)) throw DiskFull(message);
+  throw SqliteError(message);
+}
+
 void check(int rc, sqlite3* db, const std::string& what) {
   if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW)
-    throw SqliteError(what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc)));
+    fail(rc, db, what + ": " + (db ? sqlite3_errmsg(db) : sqlite3_errstr(rc)));
 }
 
 }  // namespace
@@ -107,10 +120,10 @@ Statement Database::prepare(const std::string& sql) {
 
 void Database::execute(const std::string& sql) {
   char* error = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+  if (const int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error); rc != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw SqliteError(message + " (in: " + sql.substr(0, 80) + ")");
+    fail(rc, db_, message + " (in: " + sql.substr(0, 80) + ")");
   }
 }
 

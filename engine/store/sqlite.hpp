@@ -17,6 +17,13 @@ class SqliteError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The database could not be written for want of space: its device (or a quota) is full. The same write may
+// work once space is freed (the transaction was rolled back).
+class DiskFull : public SqliteError {
+ public:
+  using SqliteError::SqliteError;
+};
+
 // A cached statement in use; reset when it goes out of scope, so that no finished query keeps a read
 // transaction (and with it an old snapshot of the store) open.
 class Statement {

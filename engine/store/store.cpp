@@ -26,7 +26,7 @@ const std::string kCampaignState = "CASE WHEN state = 'active' AND paused = 1 TH
 
 Outcome outcome_from(const std::string& text) {
   for (auto o : {Outcome::running, Outcome::done, Outcome::crashed, Outcome::diverged, Outcome::invalid,
-                 Outcome::timeout, Outcome::cancelled, Outcome::lost})
+                 Outcome::timeout, Outcome::cancelled, Outcome::lost, Outcome::no_space})
     if (text == to_string(o)) return o;
   throw SqliteError("unknown attempt outcome in store: " + text);
 }
@@ -80,6 +80,8 @@ const char* to_string(Outcome outcome) {
       return "cancelled";
     case Outcome::lost:
       return "lost";
+    case Outcome::no_space:
+      return "no_space";
   }
   return "?";
 }
@@ -113,13 +115,21 @@ int Store::schema_version() {
 
 void Store::migrate() {
   const auto& steps = migrations();
+  if (schema_version() >= static_cast<int>(steps.size())) return;
+  // A step may rebuild a table that others refer to (how SQLite changes a CHECK constraint): foreign keys
+  // are off while the steps run (it cannot change inside a transaction), and checked before each commits.
+  db_.execute("PRAGMA foreign_keys = OFF");
   for (int version = schema_version(); version < static_cast<int>(steps.size()); ++version) {
     Transaction t(db_);
     if (schema_version() != version) break;  // another process migrated meanwhile
     db_.execute(steps[version]);
     db_.execute("PRAGMA user_version = " + std::to_string(version + 1));
+    if (db_.prepare("PRAGMA foreign_key_check").step())
+      throw SqliteError("store " + db_.path() + ": migration to schema version " +
+                        std::to_string(version + 1) + " broke a foreign key");
     t.commit();
   }
+  db_.execute("PRAGMA foreign_keys = ON");
 }
 
 void Store::insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
@@ -436,11 +446,11 @@ void Store::end_attempt(const AttemptRow& attempt, const AttemptEnd& end) {
         .bind(9, now)
         .run();
   }
-  // A lost attempt never ran: it does not count against the point's retries.
+  // A lost attempt never ran, a no_space one could not write: neither counts against the point's retries.
   auto s = db_.prepare("SELECT campaign_id, label FROM points WHERE id = ?");
   db_.prepare("UPDATE points SET state = ?, attempts = attempts - ?, updated_at = ? WHERE id = ?")
       .bind(1, to_string(end.point_state))
-      .bind(2, end.outcome == Outcome::lost ? 1 : 0)
+      .bind(2, end.outcome == Outcome::lost || end.outcome == Outcome::no_space ? 1 : 0)
       .bind(3, now)
       .bind(4, attempt.point_id)
       .run();

@@ -21,8 +21,9 @@ enum class PointState { pending, running, done, failed, timeout, cancelled };
 const char* to_string(PointState state);
 PointState point_state_from(const std::string& text);
 
-// How one attempt ended.
-enum class Outcome { running, done, crashed, diverged, invalid, timeout, cancelled, lost };
+// How one attempt ended. Lost (never launched) and no_space (its device was full) do not count against the
+// point's retries.
+enum class Outcome { running, done, crashed, diverged, invalid, timeout, cancelled, lost, no_space };
 const char* to_string(Outcome outcome);
 
 struct CampaignRow {
@@ -49,7 +50,7 @@ struct AttemptRow {
   Id id = 0;
   Id point_id = 0;
   int number = 0;   // sequential per point: names the attempt's files
-  int counted = 0;  // tries that count against retries, this one included (lost attempts do not count)
+  int counted = 0;  // tries that count against retries, this one included (lost and no_space ones do not)
   std::string executor, host;
   std::optional<std::int64_t> pid;
   std::optional<std::string> job_id;
@@ -114,7 +115,7 @@ struct WallTotals {
 
 class Store {
  public:
-  static constexpr int kSchemaVersion = 3;
+  static constexpr int kSchemaVersion = 4;
 
   // Opens (and for read_write creates and migrates) the store at `path`.
   Store(const std::string& path, Database::Mode mode = Database::Mode::read_write);

@@ -15,7 +15,9 @@
 
 namespace fsidoe::cases {
 
-enum ExitCode { kDone = 0, kInvalidInput = 2, kDiverged = 3, kStopped = 4 };
+// kNoSpace: an output could not be written for want of space (sysexits' EX_TEMPFAIL): the engine runs the
+// point again once there is space, without counting the attempt.
+enum ExitCode { kDone = 0, kInvalidInput = 2, kDiverged = 3, kStopped = 4, kNoSpace = 75 };
 
 struct RunRequest {
   std::string point_file;

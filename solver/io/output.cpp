@@ -1,30 +1,9 @@
 #include "solver/io/output.hpp"
 
-#include <unistd.h>
-
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
+#include <algorithm>
 #include <sstream>
-#include <stdexcept>
 
 namespace fsidoe::io {
-
-void write_atomically(const std::string& path, const std::string& content) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + temporary);
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary);
-    throw std::runtime_error("cannot rename " + temporary + " to " + path + ": " + error.message());
-  }
-}
 
 std::string history_csv(const std::vector<HistoryRow>& rows) {
   std::ostringstream out;

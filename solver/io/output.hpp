@@ -1,4 +1,5 @@
-// What fsi-solve writes: files replaced atomically, the history table, throttled progress lines.
+// What fsi-solve writes: files replaced atomically (solver/io/atomic_file.hpp), the history table, throttled
+// progress lines.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -6,11 +7,9 @@
 #include <string>
 #include <vector>
 
-namespace fsidoe::io {
+#include "solver/io/atomic_file.hpp"
 
-// Writes `content` to `path` through a temporary file in the same directory and a rename, so a
-// reader sees either the old file or the whole new one. Throws std::runtime_error on failure.
-void write_atomically(const std::string& path, const std::string& content);
+namespace fsidoe::io {
 
 // One row of history.csv.
 struct HistoryRow {

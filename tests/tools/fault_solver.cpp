@@ -23,12 +23,18 @@
 //   how (crash):       "exit" (default, exit code `code`, default 1) | "abort" (SIGABRT) | "segv" (SIGSEGV)
 //   ignore_sigterm:    true: SIGTERM is ignored (only SIGKILL stops it); default false
 //   message:           text for diverge/invalid/crash (stderr, and result.json for diverge)
+//   result (succeed):  the text written as result.json instead of the computed result (e.g. "1e999")
+//   write:             {"NAME": "text"}: files written in DIR before acting (attempt-N.exit, history.csv...)
+//   fifo, symlink:     ["NAME"], {"NAME": "TARGET"}: named pipes and symbolic links made in DIR before acting
+//   stdout, stderr:    raw text written to stdout / stderr before acting (malformed progress lines)
+// A write that fails for want of space ends the run with exit code 75, as fsi-solve does.
 // On SIGTERM (unless ignored) at any time it writes DIR/checkpoint.json and exits 4, like fsi-solve.
 // Under mpirun only rank 0 does any of this; the other ranks exit 0 at once.
 // Success: objectives thrust = St·h_s_star·1e3, bending_deg = 100·St, twist_deg = 1e4·h_s_star,
 // n_fsi = 4 + St (parameters missing from the point count as 1), so tests can check ingested values.
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -44,6 +50,9 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <system_error>
+
+#include "solver/io/atomic_file.hpp"
 
 namespace {
 
@@ -69,16 +78,7 @@ std::string read_text(const fs::path& path) {
   return s.str();
 }
 
-void write_atomically(const fs::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
+using fsidoe::io::write_atomically;
 
 double elapsed_s(const Context& c) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - c.started).count();
@@ -144,6 +144,19 @@ int act(const Context& c, const json& action, const fs::path& plan_dir, const si
   const std::string what = action.value("do", "succeed");
   const std::string message = action.value("message", "");
   if (action.value("ignore_sigterm", false)) std::signal(SIGTERM, SIG_IGN);
+  for (const auto& [name, text] : action.value("write", json::object()).items())
+    std::ofstream(c.out / name, std::ios::binary | std::ios::trunc) << text.get<std::string>();
+  for (const auto& name : action.value("fifo", json::array())) {
+    fs::remove(c.out / name.get<std::string>());
+    if (::mkfifo((c.out / name.get<std::string>()).c_str(), 0644) != 0)
+      throw std::runtime_error("cannot make the FIFO " + name.get<std::string>());
+  }
+  for (const auto& [name, target] : action.value("symlink", json::object()).items()) {
+    fs::remove(c.out / name);
+    fs::create_symlink(target.get<std::string>(), c.out / name);
+  }
+  std::cout << action.value("stdout", "") << std::flush;
+  std::cerr << action.value("stderr", "") << std::flush;
   work(c, action.value("sleep_s", 0.0), unblocked);
   if (action.contains("wait_for")) {
     fs::path release = action["wait_for"].get<std::string>();
@@ -152,11 +165,14 @@ int act(const Context& c, const json& action, const fs::path& plan_dir, const si
   }
   const std::string who = "fault-solver: " + c.point + " launch " + std::to_string(c.launch) + ": ";
   if (what == "succeed") {
-    std::ofstream history(c.out / "history.csv", std::ios::trunc);
-    history << "t,C_T,C_L,tip_deflection,bending,twist,n_fsi\n";
-    for (int i = 0; i < 10; ++i) history << 0.1 * i << ",0.1,0,0,0,0,4\n";
-    history.close();
-    write_atomically(c.out / "result.json", result(c).dump(2) + "\n");
+    if (fs::symlink_status(c.out / "history.csv").type() != fs::file_type::symlink) {
+      std::ostringstream history;
+      history << "t,C_T,C_L,tip_deflection,bending,twist,n_fsi\n";
+      for (int i = 0; i < 10; ++i) history << 0.1 * i << ",0.1,0,0,0,0,4\n";
+      write_atomically(c.out / "history.csv", history.str());
+    }
+    write_atomically(c.out / "result.json", action.contains("result") ? action["result"].get<std::string>()
+                                                                      : result(c).dump(2) + "\n");
     std::cerr << who << "converged" << std::endl;
     return 0;
   }
@@ -308,6 +324,9 @@ int main(int argc, char** argv) {
   }
   try {
     return act(c, action, plan_dir, unblocked);
+  } catch (const std::system_error& e) {
+    std::cerr << "fault-solver: " << e.what() << std::endl;
+    return fsidoe::io::is_no_space(e.code()) ? 75 : 64;
   } catch (const std::exception& e) {
     std::cerr << "fault-solver: " << e.what() << std::endl;
     return 64;

@@ -21,16 +21,39 @@ namespace fsidoe::executors {
 namespace {
 
 std::optional<std::pair<std::int64_t, unsigned long long>> read_pid_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
+  std::istringstream in(read_attempt_file(path, 0, 64).value_or(""));
   std::int64_t pid = 0;
   unsigned long long start = 0;
   if (!(in >> pid >> start) || pid <= 0) return std::nullopt;
   return std::pair{pid, start};
 }
 
-bool same_process_alive(std::int64_t pid, unsigned long long start_time) {
-  const auto current = process_start_time(pid);
-  return current && *current == start_time;
+// Whether `pid` is the live supervisor of this attempt: its command line names the attempt's pid file.
+// The pid file sits where the solver writes too, so its pid alone could name any process: adopting that
+// one would have its whole session signalled at the attempt's timeout.
+bool is_supervisor_of(std::int64_t pid, const AttemptFiles& files) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/cmdline", std::ios::binary);
+  std::vector<std::string> argv;
+  for (std::string word; std::getline(in, word, '\0');) argv.push_back(word);
+  if (argv.size() <= 4 || argv[1] != kSuperviseArgument) return false;
+  std::error_code error;  // the same file under another spelling of its path counts too
+  return argv[4] == files.pid().string() || std::filesystem::equivalent(argv[4], files.pid(), error);
+}
+
+// The live supervisor of an attempt: the one its pid file names, or else one found by its command line
+// (the pid file may be unreadable or rewritten).
+std::optional<std::int64_t> live_supervisor(const AttemptFiles& files) {
+  if (const auto pid = read_pid_file(files.pid());
+      pid && process_start_time(pid->first) == pid->second && is_supervisor_of(pid->first, files))
+    return pid->first;
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
+    const std::string name = entry.path().filename();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::int64_t pid = std::stoll(name);
+    if (is_supervisor_of(pid, files) && process_start_time(pid)) return pid;
+  }
+  return std::nullopt;
 }
 
 struct ProcessEntry {
@@ -41,6 +64,7 @@ struct ProcessEntry {
 // their ranks process groups of their own but keep them in it: the session is the job.
 std::vector<ProcessEntry> session_members(pid_t sid) {
   std::vector<ProcessEntry> members;
+  if (sid <= 0) return members;  // no job (0 would be the kernel's threads, or a container's outside)
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator("/proc", error)) {
     const std::string name = entry.path().filename();
@@ -157,36 +181,40 @@ bool LocalExecutor::was_started(const AttemptFiles& files) const {
 }
 
 std::optional<Job> LocalExecutor::adopt(const AttemptFiles& files) {
-  const auto pid = read_pid_file(files.pid());
-  if (!pid) return std::nullopt;
-  if (!same_process_alive(pid->first, pid->second) && !std::filesystem::exists(files.exit()))
-    return std::nullopt;
-  return Job{files, pid->first, ""};
+  if (const auto supervisor = live_supervisor(files)) return Job{files, *supervisor, ""};
+  // Ended while no fsidoe looked: poll reads its record.
+  if (read_exit_file(files.exit())) return Job{files, 0, ""};
+  return std::nullopt;
 }
 
 std::optional<ExitStatus> LocalExecutor::poll(const Job& job, bool& gone) {
   gone = false;
   if (auto status = read_exit_file(job.files.exit())) {
     int ignored = 0;
-    ::waitpid(static_cast<pid_t>(job.process), &ignored, WNOHANG);  // reap it if it is our child
+    if (job.process > 0) ::waitpid(static_cast<pid_t>(job.process), &ignored, WNOHANG);  // reap our child
     return status;
   }
   int status = 0;
-  const pid_t reaped = ::waitpid(static_cast<pid_t>(job.process), &status, WNOHANG);
-  bool alive = reaped == 0;
-  if (reaped < 0 && errno == ECHILD) {  // adopted after a restart: not our child
-    const auto pid = read_pid_file(job.files.pid());
-    alive = pid ? same_process_alive(pid->first, pid->second) : process_start_time(job.process).has_value();
+  bool alive = false, ours = false;
+  if (job.process > 0) {
+    const pid_t reaped = ::waitpid(static_cast<pid_t>(job.process), &status, WNOHANG);
+    alive = reaped == 0;
+    ours = reaped > 0;
+    if (reaped < 0 && errno == ECHILD)  // adopted after a restart: not our child
+      alive = is_supervisor_of(job.process, job.files) && process_start_time(job.process).has_value();
   }
   if (alive) return std::nullopt;
   if (auto late = read_exit_file(job.files.exit())) return late;
   gone = true;
-  return ExitStatus{std::nullopt, WIFSIGNALED(status) ? std::optional<int>(WTERMSIG(status)) : std::nullopt,
-                    false, ""};
+  ExitStatus ending;
+  if (ours && WIFSIGNALED(status)) ending.signal = WTERMSIG(status);
+  // The supervisor could not write the pid file or the exit record: the device is full.
+  if (ours && WIFEXITED(status) && WEXITSTATUS(status) == kNoSpaceExitCode) ending.no_space = true;
+  return ending;
 }
 
 void LocalExecutor::terminate(const Job& job) {
-  if (std::filesystem::exists(job.files.exit())) return;  // already ended: its pid may be reused by now
+  if (read_exit_file(job.files.exit())) return;  // already ended: its pid may be reused by now
   // SIGTERM goes to the processes doing the work, the leaves of the job's tree: under mpirun the ranks
   // checkpoint and exit 4 and mpirun passes that on, whereas a SIGTERM to mpirun itself ends with 1.
   const auto supervisor = static_cast<pid_t>(job.process);
@@ -197,9 +225,8 @@ void LocalExecutor::terminate(const Job& job) {
         std::any_of(members.begin(), members.end(), [&](const ProcessEntry& c) { return c.parent == m.pid; });
     if (m.pid != supervisor && !has_children) leaves.push_back(m.pid);
   }
-  // The solver has not started yet: the supervisor passes SIGTERM on once it has, if it is still ours.
-  const auto pid = read_pid_file(job.files.pid());
-  if (leaves.empty() && (!pid || same_process_alive(pid->first, pid->second))) leaves.push_back(supervisor);
+  // The solver has not started yet: the supervisor passes SIGTERM on once it has.
+  if (leaves.empty() && !members.empty()) leaves.push_back(supervisor);
   for (pid_t pid : leaves) ::kill(pid, SIGTERM);
 }
 

@@ -9,13 +9,12 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
+#include <system_error>
 
 #include "engine/executors/local/local_executor.hpp"
+#include "solver/io/atomic_file.hpp"
 
 extern char** environ;
 
@@ -31,13 +30,16 @@ extern "C" void forward_signal(int signal) {
   if (solver_pid > 0) ::kill(solver_pid, signal);
 }
 
-void write_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
+// Writes one of the attempt's records; on failure says why on stderr (the attempt's .err) and returns the
+// supervisor's exit code for it: kNoSpaceExitCode when the device is full, which the executor reports.
+std::optional<int> write_record(const std::string& path, const std::string& text) {
+  try {
+    io::write_atomically(path, text);
+    return std::nullopt;
+  } catch (const std::system_error& e) {
+    std::fprintf(stderr, "fsidoe supervisor: %s\n", e.what());
+    return io::is_no_space(e.code()) ? kNoSpaceExitCode : 1;
   }
-  std::filesystem::rename(tmp, path);
 }
 
 std::optional<int> niceness(const std::string& text) {
@@ -79,8 +81,11 @@ int supervise(const std::vector<std::string>& arguments) {
   sigemptyset(&action.sa_mask);
   ::sigaction(SIGTERM, &action, nullptr);
   ::sigaction(SIGINT, &action, nullptr);
-  write_atomically(pid_file, std::to_string(::getpid()) + " " +
-                                 std::to_string(process_start_time(::getpid()).value_or(0)) + "\n");
+  // Without its pid file no restarted fsidoe could adopt the solver: then it is not started at all.
+  if (const auto failed =
+          write_record(pid_file, std::to_string(::getpid()) + " " +
+                                     std::to_string(process_start_time(::getpid()).value_or(0)) + "\n"))
+    return *failed;
 
   std::vector<char*> argv;
   for (size_t i = 6; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
@@ -107,9 +112,10 @@ int supervise(const std::vector<std::string>& arguments) {
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
-  write_atomically(exit_file, WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) + "\n"
-                                                : "signal " + std::to_string(WTERMSIG(status)) + "\n");
-  return 0;
+  solver_pid = 0;  // reaped: its pid may be reused, a late SIGTERM must not reach that process
+  return write_record(exit_file, WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) + "\n"
+                                                   : "signal " + std::to_string(WTERMSIG(status)) + "\n")
+      .value_or(0);
 }
 
 }  // namespace fsidoe::executors

@@ -5,12 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <iostream>
 #include <set>
 #include <sstream>
 
 #include "engine/executors/slurm/command.hpp"
+#include "solver/io/atomic_file.hpp"
 
 namespace fsidoe::executors {
 namespace {
@@ -29,23 +29,6 @@ double now_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  const auto tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::filesystem::rename(tmp, path);
-}
-
 std::string trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return "";
@@ -61,7 +44,7 @@ std::string shell_quote(const std::string& word) {
 
 // The job name a job script written by job_script() names.
 std::optional<std::string> script_job_name(const std::filesystem::path& script) {
-  std::ifstream in(script);
+  std::istringstream in(read_attempt_file(script, 0, 1 << 16).value_or(""));
   for (std::string line; std::getline(in, line);)
     if (line.rfind(kNameLine, 0) == 0) return line.substr(std::strlen(kNameLine));
   return std::nullopt;
@@ -186,7 +169,7 @@ void SlurmExecutor::cancel_unanswered() const {
 }
 
 std::optional<std::string> SlurmExecutor::find_job(const AttemptFiles& files) const {
-  if (auto id = trim(read_text(files.job_id())); !id.empty()) return id;
+  if (auto id = trim(read_attempt_file(files.job_id(), 0, 64).value_or("")); !id.empty()) return id;
   const auto name = script_job_name(files.script());
   if (!name || !refresh()) return std::nullopt;
   const auto comment = job_comment(files);
@@ -222,7 +205,7 @@ Job SlurmExecutor::launch(const LaunchSpec& spec) {
   std::error_code ignored;
   std::filesystem::remove(f.exit(), ignored);
   std::filesystem::remove(f.job_id(), ignored);
-  write_atomically(f.script(), job_script(spec));
+  io::write_atomically(f.script(), job_script(spec));
   const auto r = run_command(sbatch_arguments(spec, settings_), settings_.command_timeout_s);
   if (!r.ok()) {
     // sbatch gave up on the controller, which may have queued the job all the same.
@@ -233,7 +216,7 @@ Job SlurmExecutor::launch(const LaunchSpec& spec) {
   const auto id = trim(r.out.substr(0, r.out.find(';')));  // "ID" or "ID;CLUSTER"
   if (id.empty() || id.find_first_not_of("0123456789_") != std::string::npos)
     throw std::runtime_error("sbatch printed no job id: " + trim(r.out));
-  write_atomically(f.job_id(), id + "\n");
+  io::write_atomically(f.job_id(), id + "\n");
   submitted_at_[id] = now_s();
   exit_watch_.watch(f.directory);
   return Job{f, 0, id};
@@ -250,7 +233,7 @@ bool SlurmExecutor::was_started(const AttemptFiles& files) const {
 std::optional<Job> SlurmExecutor::adopt(const AttemptFiles& files) {
   const auto id = find_job(files);
   // Found by name: the id file the killed fsidoe did not get to write.
-  if (id && !std::filesystem::exists(files.job_id())) write_atomically(files.job_id(), *id + "\n");
+  if (id && !std::filesystem::exists(files.job_id())) io::write_atomically(files.job_id(), *id + "\n");
   // Known to the controller (alive, or ended in a state poll() reports), or not known because it is silent.
   const bool exited = std::filesystem::exists(files.exit());
   if (!exited && (!id || (refresh() && !queue_.count(*id)))) return std::nullopt;
@@ -326,7 +309,7 @@ bool SlurmExecutor::is_queued(const Job& job) {
 }
 
 void SlurmExecutor::terminate(const Job& job) {
-  if (std::filesystem::exists(job.files.exit())) return;
+  if (read_exit_file(job.files.exit())) return;
   const auto id = job_id(job);
   if (id.empty()) return;
   // A pending job has nothing to save: cancelled if it is still pending when the controller looks (the

@@ -2,6 +2,7 @@
 #include "engine/scheduler/scheduler.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <deque>
 #include <fstream>
@@ -205,7 +206,11 @@ TEST(ReadResult, RejectsMissingPartialAndIncompleteFiles) {
   EXPECT_EQ(problem, "result.json is missing");
   std::ofstream(dir / "result.json") << R"({"status": "converged", "objectives": {"thr)";
   EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
-  EXPECT_EQ(problem, "result.json is incomplete or malformed");
+  EXPECT_EQ(
+      problem,
+      "result.json is incomplete or malformed: /objectives: parse error at line 1, column 44: syntax error "
+      "while parsing object key - invalid string: missing closing quote; last read: '\"thr'; expected "
+      "string literal");
   std::ofstream(dir / "result.json") << R"({"status": "diverged"})";
   EXPECT_FALSE(scheduler::read_result(dir, objectives, problem));
   EXPECT_EQ(problem, "result.json does not report a converged run");
@@ -219,4 +224,142 @@ TEST(ReadResult, RejectsMissingPartialAndIncompleteFiles) {
   ASSERT_TRUE(row);
   EXPECT_EQ(row->wall_s, 2);
   fs::remove_all(dir);
+}
+
+namespace {
+
+const std::vector<std::string> kObjectives = {"thrust"};
+
+// Why read_result refuses `text` as DIR/result.json ("" when it accepts it).
+std::string refusal(const std::string& text) {
+  const auto dir = fs::path(testing::TempDir()) / "read-result-values";
+  fs::create_directories(dir);
+  std::ofstream(dir / "result.json", std::ios::trunc) << text;
+  std::string problem;
+  const bool read = scheduler::read_result(dir, kObjectives, problem).has_value();
+  fs::remove_all(dir);
+  return read ? "" : problem;
+}
+
+std::string converged(const std::string& objectives, const std::string& nondim = "{}",
+                      const std::string& cost = R"({"wall_s": 1})") {
+  return R"({"status": "converged", "objectives": )" + objectives + R"(, "nondim": )" + nondim +
+         R"(, "cost": )" + cost + R"(, "solver": {}})";
+}
+
+}  // namespace
+
+TEST(ReadResult, ABadNumberIsAMalformedResultNamingItsJsonPath) {
+  EXPECT_EQ(refusal(converged(R"({"thrust": 1e999})")),
+            "result.json is incomplete or malformed: /objectives/thrust: number overflow parsing '1e999'");
+  EXPECT_EQ(refusal(converged(R"({"thrust": -1e999})")),
+            "result.json is incomplete or malformed: /objectives/thrust: number overflow parsing '-1e999'");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1})", R"({"St": 0.2, "Pi0": 1e999})")),
+            "result.json is incomplete or malformed: /nondim/Pi0: number overflow parsing '1e999'");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1})", "{}", R"({"wall_s": "slow"})")),
+            "result.json: /cost/wall_s is not a non-negative number");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1})", "{}", R"({"wall_s": -1})")),
+            "result.json: /cost/wall_s is not a non-negative number");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1, "n_fsi": "many"})")),
+            "result.json: /objectives/n_fsi is not a number");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1})", R"({"Pi1": [1]})")),
+            "result.json: /nondim/Pi1 is not a number");
+  EXPECT_EQ(refusal(R"({"status": 3})"), "result.json does not report a converged run");
+  EXPECT_EQ(refusal(R"([1, 2, {"a": [0, 1e400]}])"),
+            "result.json is incomplete or malformed: /2/a/1: number overflow parsing '1e400'");
+  EXPECT_EQ(
+      refusal(std::string(40, '[') + std::string(40, ']')),
+      "result.json is incomplete or malformed: /0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/0/"
+      "0/0: nested deeper than 32 levels");
+  EXPECT_EQ(refusal(converged(R"({"thrust": 0.1, "bending_deg": 2})")), "");
+}
+
+TEST(ReadResult, OnlyARegularFileIsReadAndOnlyARegularHistoryIsKept) {
+  const auto dir = fs::path(testing::TempDir()) / "read-result-files";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string problem;
+  ASSERT_EQ(::mkfifo((dir / "result.json").c_str(), 0600), 0);  // read, it would block for ever
+  EXPECT_FALSE(scheduler::read_result(dir, kObjectives, problem));
+  EXPECT_EQ(problem, "result.json is not a regular file");
+  fs::remove(dir / "result.json");
+  std::ofstream(dir / "real.json") << converged(R"({"thrust": 0.1})");
+  fs::create_symlink(dir / "real.json", dir / "result.json");
+  EXPECT_FALSE(scheduler::read_result(dir, kObjectives, problem));
+  EXPECT_EQ(problem, "result.json is not a regular file");
+  fs::remove(dir / "result.json");
+  fs::rename(dir / "real.json", dir / "result.json");
+  fs::create_symlink("/etc/passwd", dir / "history.csv");  // never served as the point's history
+  const auto row = scheduler::read_result(dir, kObjectives, problem);
+  ASSERT_TRUE(row);
+  EXPECT_EQ(row->history_path, "");
+  fs::remove(dir / "history.csv");
+  std::ofstream(dir / "history.csv") << "t\n";
+  EXPECT_EQ(scheduler::read_result(dir, kObjectives, problem)->history_path, (dir / "history.csv").string());
+  fs::remove_all(dir);
+}
+
+TEST(ParseProgress, KeepsTheLastObjectOfNumbersAndSkipsEverythingElse) {
+  json last;
+  const std::string chunk =
+      "{\"step\": 1, \"t\": 0.1}\n"
+      "not json\n"
+      "{\"step\": \"two\"}\n"
+      "[1, 2]\n"
+      "{\"t\": 1e999}\n"
+      "\xff\xfe binary\n"
+      "{\"step\": 3, \"steps\": 10}\n"
+      "{\"step\": 4";  // incomplete: read again next time
+  EXPECT_EQ(scheduler::parse_progress(chunk, 1024, last), chunk.rfind('\n') + 1);
+  EXPECT_EQ(last, (json{{"step", 3}, {"steps", 10}}));
+  // A line longer than the limit is skipped, also while its end has not been read yet.
+  const std::string endless(2048, 'x');
+  EXPECT_EQ(scheduler::parse_progress(endless, 1024, last), endless.size());
+  EXPECT_EQ(scheduler::parse_progress(std::string(100, 'x'), 1024, last), 0u);
+  EXPECT_EQ(last, (json{{"step", 3}, {"steps", 10}}));
+}
+
+TEST(FileTail, IsValidUtf8ForTheJsonItGoesInto) {
+  const auto path = fs::path(testing::TempDir()) / "tail.err";
+  std::ofstream(path, std::ios::binary) << "ok \xc3\xa9 \xff\xfe end \xe2\x82";
+  const auto tail = scheduler::file_tail(path, 4096);
+  EXPECT_EQ(tail, "ok \xc3\xa9 \xef\xbf\xbd\xef\xbf\xbd end \xef\xbf\xbd\xef\xbf\xbd");
+  EXPECT_NO_THROW((void)json(tail).dump());
+  fs::remove(path);
+}
+
+TEST(Classify, NoSpaceIsItsOwnEnding) {
+  using store::Outcome;
+  const auto solver = scheduler::classify({75, std::nullopt, false, ""}, false, false, false);
+  EXPECT_EQ(solver.outcome, Outcome::no_space);
+  EXPECT_EQ(solver.message, "no space left on the device for the solver's outputs (exit code 75)");
+  executors::ExitStatus supervisor;
+  supervisor.no_space = true;
+  const auto records = scheduler::classify(supervisor, true, false, false);
+  EXPECT_EQ(records.outcome, Outcome::no_space);
+  EXPECT_EQ(records.message,
+            "no space left on the device: the attempt's pid file or exit record could not be written");
+}
+
+TEST_F(SchedulerTest, ANoSpaceEndingDoesNotCountAgainstRetries) {
+  doc["executor"]["retries"] = 0;
+  executor.scripts["p0001"] = {{75}, {0, true}};
+  campaign = campaign::parse(doc);
+  store.emplace((directory / "fsidoe.db").string());
+  row = store->register_campaign(campaign, doe::build(campaign));
+  scheduler::Options options;
+  options.runs_directory = directory / "runs";
+  options.solver = {"/bin/true"};
+  options.space_retry_s = 0.01;
+  std::vector<std::string> said;
+  scheduler::Observer observer;
+  observer.on_no_space = [&](const std::string& problem) { said.push_back("no space: " + problem); };
+  observer.on_space_again = [&] { said.push_back("space again"); };
+  const auto counts = scheduler::Scheduler(*store, campaign, *row, executor, options, observer).run();
+  EXPECT_EQ(counts.done, 10);
+  EXPECT_EQ(outcomes("p0001"), (std::vector{store::Outcome::no_space, store::Outcome::done}));
+  EXPECT_EQ(store->point(row->id, "p0001")->attempts, 1);  // with retries 0, a counted one would fail it
+  EXPECT_EQ(said, (std::vector<std::string>{
+                      "no space: no space left on the device for the solver's outputs (exit code 75)",
+                      "space again"}));
 }

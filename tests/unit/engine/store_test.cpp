@@ -58,7 +58,7 @@ TEST_F(StoreTest, VersionOneStoreIsMigratedKeepingItsData) {
     db.execute("INSERT INTO campaigns (name, spec, created_at, updated_at) VALUES ('old', '{}', 1, 1)");
   }
   store::Store s(path);
-  EXPECT_EQ(s.schema_version(), 3);
+  EXPECT_EQ(s.schema_version(), store::Store::kSchemaVersion);
   ASSERT_TRUE(s.find_campaign("old").has_value());
   EXPECT_EQ(s.find_campaign("old")->state, "active");       // the column migration 3 adds, not paused
   s.database().execute("SELECT COUNT(*) FROM surrogates");  // the table migration 2 adds
@@ -74,7 +74,7 @@ TEST_F(StoreTest, NewerSchemaIsRefused) {
     FAIL();
   } catch (const store::SqliteError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "store " + path + " has schema version 99, newer than this fsidoe understands (3)");
+              "store " + path + " has schema version 99, newer than this fsidoe understands (4)");
   }
 }
 
@@ -164,6 +164,58 @@ TEST_F(StoreTest, LostAttemptsDoNotCountAndRetriesAreCounted) {
   s.end_attempt(second, crashed);
   EXPECT_EQ(s.point(c.id, p.label)->attempts, 1);
   EXPECT_EQ(s.begin_attempt(p, "local", "h").counted, 2);
+}
+
+TEST_F(StoreTest, NoSpaceAttemptsDoNotCount) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  const auto p = s.points(c.id).front();
+  store::AttemptEnd no_space;
+  no_space.outcome = store::Outcome::no_space;
+  no_space.point_state = store::PointState::pending;
+  s.end_attempt(s.begin_attempt(p, "local", "h"), no_space);
+  EXPECT_EQ(s.point(c.id, p.label)->attempts, 0);
+  EXPECT_EQ(s.attempts(p.id).front().outcome, store::Outcome::no_space);
+  EXPECT_EQ(s.begin_attempt(p, "local", "h").counted, 1);
+}
+
+TEST_F(StoreTest, VersionThreeStoreIsMigratedKeepingItsAttemptsAndResults) {
+  store::Id attempt_id = 0, point_id = 0;
+  {
+    store::Database db(path, store::Database::Mode::read_write);
+    for (int step = 0; step < 3; ++step) db.execute(store::migrations()[step]);
+    db.execute("PRAGMA user_version = 3");
+    db.execute("INSERT INTO campaigns (name, spec, created_at, updated_at) VALUES ('old', '{}', 1, 1)");
+    db.execute(
+        "INSERT INTO points (campaign_id, label, key, role, origin, scaled, physical, nondim, state, "
+        "attempts, "
+        "updated_at) VALUES (1, 'p0001', 'k', 'train', 'corner', '{}', '{}', '{}', 'done', 1, 1)");
+    point_id = db.last_insert_id();
+    db.execute(
+        "INSERT INTO attempts (point_id, number, executor, host, outcome, started_at, message) VALUES (" +
+        std::to_string(point_id) + ", 1, 'local', 'h', 'done', 1, 'kept')");
+    attempt_id = db.last_insert_id();
+    db.execute(
+        "INSERT INTO results (point_id, attempt_id, objectives, nondim, cost, solver, history_path, "
+        "wall_s, created_at) VALUES (" +
+        std::to_string(point_id) + ", " + std::to_string(attempt_id) +
+        ", '{\"thrust\": 1}', '{}', '{}', '{}', '', 2, 1)");
+  }
+  store::Store s(path);
+  EXPECT_EQ(s.schema_version(), store::Store::kSchemaVersion);
+  EXPECT_EQ(integrity(s.database()), "ok");
+  ASSERT_EQ(s.attempts(point_id).size(), 1u);
+  EXPECT_EQ(s.attempts(point_id).front().message, "kept");
+  EXPECT_EQ(s.result(point_id)->attempt_id, attempt_id);
+  EXPECT_EQ(s.result(point_id)->objectives["thrust"], 1);
+  auto check = s.database().prepare("PRAGMA foreign_key_check");
+  EXPECT_FALSE(check.step());
+  auto fk = s.database().prepare("PRAGMA foreign_keys");
+  fk.step();
+  EXPECT_EQ(fk.integer(0), 1);  // on again after the migration
+  // The rebuilt table takes the new outcome and still refuses unknown ones.
+  s.database().execute("UPDATE attempts SET outcome = 'no_space' WHERE id = " + std::to_string(attempt_id));
+  EXPECT_THROW(s.database().execute("UPDATE attempts SET outcome = 'odd'"), store::SqliteError);
 }
 
 TEST_F(StoreTest, CancelAndRetry) {
