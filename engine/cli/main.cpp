@@ -1,4 +1,6 @@
 // fsidoe: design-of-experiments campaigns over FSI simulations of flexible flapping and plunging wings.
+#include <sys/stat.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 
@@ -12,6 +14,19 @@ int main(int argc, char** argv) {
     return fsidoe::executors::supervise(std::vector<std::string>(argv + 2, argv + argc));
   CLI::App app{"fsidoe: design-of-experiments campaigns over FSI simulations of flapping and plunging wings"};
   app.require_subcommand(1);
+  // What fsidoe creates (the store and its -wal/-shm, runs/, the point files, the solvers' outputs, which
+  // inherit the mask) is its user's alone unless --umask says otherwise. Set before any command runs.
+  ::umask(077);
+  app.add_option_function<std::string>(
+         "--umask",
+         [](const std::string& mask) { ::umask(static_cast<mode_t>(std::stoul(mask, nullptr, 8))); },
+         "permissions denied on the files and directories fsidoe creates, in octal (default 077: the owner "
+         "only; 027: the group may read)")
+      ->check([](const std::string& mask) {
+        return !mask.empty() && mask.size() <= 4 && mask.find_first_not_of("01234567") == std::string::npos
+                   ? std::string()
+                   : "an octal mask such as 077 or 027, not \"" + mask + "\"";
+      });
   int exit_code = 0;
   const std::string db_help = "the campaign store (SQLite file)";
 

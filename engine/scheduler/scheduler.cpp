@@ -531,23 +531,31 @@ void Scheduler::follow(Running& r) {
     r.kill_at = INFINITY;
   }
 
+  // Polled once: an ending whose recording failed (a full store) is recorded again as it was seen. Polled
+  // before the progress is read, so that the last lines before the end are read too.
+  if (!r.ending) {
+    bool gone = false;
+    if (auto status = executor_.poll(r.job, gone)) r.ending = std::pair{*status, gone};
+  }
+
   // Progress: complete JSON lines appended to the attempt's stdout since the last look.
-  if (const auto chunk = executors::read_attempt_file(
-          r.job.files.out(), static_cast<std::int64_t>(r.progress_offset), kProgressChunk);
-      chunk && !chunk->empty()) {
+  const auto out = r.job.files.out();
+  auto chunk =
+      executors::read_attempt_file(out, static_cast<std::int64_t>(r.progress_offset), kProgressChunk);
+  if (r.ending && chunk && chunk->size() == kProgressChunk) {
+    // Ended with more than a chunk unread: only the last lines matter now (from the first whole one).
+    chunk = executors::read_attempt_file(out, -static_cast<std::int64_t>(kProgressChunk), kProgressChunk);
+    const auto first_end = chunk ? chunk->find('\n') : std::string::npos;
+    chunk = first_end == std::string::npos ? std::string() : chunk->substr(first_end + 1);
+  }
+  if (chunk && !chunk->empty()) {
     const auto used = parse_progress(*chunk, kMaxProgressLine, r.last_progress);
     r.progress_offset += used;
-    if (used > 0 && !r.last_progress.is_null() &&
+    if (used > 0 && !r.ending && !r.last_progress.is_null() &&
         now - r.last_progress_write >= options_.progress_interval_s) {
       store_.record_progress(r.attempt.id, r.last_progress);
       r.last_progress_write = now;
     }
-  }
-
-  // Polled once: an ending whose recording failed (a full store) is recorded again as it was seen.
-  if (!r.ending) {
-    bool gone = false;
-    if (auto status = executor_.poll(r.job, gone)) r.ending = std::pair{*status, gone};
   }
   if (r.ending) finish(r, r.ending->first, r.ending->second);
 }

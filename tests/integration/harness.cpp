@@ -166,14 +166,16 @@ void EngineTest::write_plan(const json& plan) {
   fs::rename(tmp, plan_);
 }
 
-std::unique_ptr<Process> EngineTest::start_run() {
+std::unique_ptr<Process> EngineTest::start_run(const std::vector<std::string>& global) {
   static int runs = 0;
   const std::string n = std::to_string(++runs);
-  return std::make_unique<Process>(
-      std::vector<std::string>{fsidoe_binary(), "run", campaign_file_.string(), "--db", db_.string(),
-                               "--solver", FAULT_SOLVER, "--no-serve"},
-      dir_, std::vector<std::string>{"FSIDOE_FAULT_PLAN=" + plan_.string()}, dir_ / ("run-" + n + ".out"),
-      dir_ / ("run-" + n + ".err"));
+  std::vector<std::string> argv = {fsidoe_binary()};
+  argv.insert(argv.end(), global.begin(), global.end());
+  argv.insert(argv.end(),
+              {"run", campaign_file_.string(), "--db", db_.string(), "--solver", FAULT_SOLVER, "--no-serve"});
+  return std::make_unique<Process>(argv, dir_,
+                                   std::vector<std::string>{"FSIDOE_FAULT_PLAN=" + plan_.string()},
+                                   dir_ / ("run-" + n + ".out"), dir_ / ("run-" + n + ".err"));
 }
 
 Output EngineTest::fsidoe(const std::vector<std::string>& args, double timeout_s) {
@@ -320,8 +322,8 @@ void EngineTest::expect_results_match_parameters() const {
 }
 
 void EngineTest::expect_no_solver_alive() const {
-  if (!fs::exists(dir_ / "runs" / "t")) return;
-  for (const auto& entry : fs::directory_iterator(dir_ / "runs" / "t")) {
+  if (!fs::exists(runs_dir())) return;
+  for (const auto& entry : fs::directory_iterator(runs_dir())) {
     if (!entry.is_directory()) continue;
     for (const auto& l : launches(entry.path().filename()))
       EXPECT_FALSE(alive(l.pid, l.start_time)) << entry.path().filename() << " launch " << l.number;
@@ -351,8 +353,8 @@ void EngineTest::expect_complete_with_single_launches() const {
 }
 
 void EngineTest::stop_solvers() const {
-  if (!fs::exists(dir_ / "runs" / "t")) return;
-  for (const auto& point : fs::directory_iterator(dir_ / "runs" / "t")) {
+  if (!fs::exists(runs_dir())) return;
+  for (const auto& point : fs::directory_iterator(runs_dir())) {
     if (!point.is_directory()) continue;
     for (const auto& file : fs::directory_iterator(point.path())) {
       const auto name = file.path().filename().string();

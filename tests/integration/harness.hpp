@@ -85,13 +85,15 @@ class EngineTest : public ::testing::Test {
   void write_campaign(const json& campaign);
   void write_plan(const json& plan);  // the fault solver's plan (FSIDOE_FAULT_PLAN)
 
-  // `fsidoe run` on the campaign file, store and fault solver of this test, in the background.
-  std::unique_ptr<Process> start_run();
+  // `fsidoe run` on the campaign file, store and fault solver of this test, in the background; `global`:
+  // options before the command (--umask).
+  std::unique_ptr<Process> start_run(const std::vector<std::string>& global = {});
   // Any fsidoe command line run to its end (fails the test if it takes longer than `timeout_s`).
   Output fsidoe(const std::vector<std::string>& args, double timeout_s = 60);
   Output run(double timeout_s = 60);  // `fsidoe run` to its end
 
-  fs::path point_dir(const std::string& label) const { return dir_ / "runs" / "t" / label; }
+  fs::path runs_dir() const { return db_.parent_path() / "runs" / "t"; }  // beside the store
+  fs::path point_dir(const std::string& label) const { return runs_dir() / label; }
   std::vector<Launch> launches(const std::string& label) const;
   int launch_count(const std::string& label) const { return static_cast<int>(launches(label).size()); }
   // Creates the file the plan's "wait_for" names, letting held solvers finish.

@@ -26,7 +26,9 @@
 //   result (succeed):  the text written as result.json instead of the computed result (e.g. "1e999")
 //   write:             {"NAME": "text"}: files written in DIR before acting (attempt-N.exit, history.csv...)
 //   fifo, symlink:     ["NAME"], {"NAME": "TARGET"}: named pipes and symbolic links made in DIR before acting
-//   stdout, stderr:    raw text written to stdout / stderr before acting (malformed progress lines)
+//   stdout, stderr:    text written to stdout / stderr before acting (malformed progress lines), each
+//                      character U+0000-U+00FF as one byte: "\u00ff" writes the byte 0xFF, no UTF-8
+//   long_line:         N: then a line of N bytes on stdout (no progress line can be that long)
 // A write that fails for want of space ends the run with exit code 75, as fsi-solve does.
 // On SIGTERM (unless ignored) at any time it writes DIR/checkpoint.json and exits 4, like fsi-solve.
 // Under mpirun only rank 0 does any of this; the other ranks exit 0 at once.
@@ -140,23 +142,40 @@ json result(const Context& c) {
           {"solver", {{"version", "fault-solver"}, {"fluid", "none"}, {"coupling", "none"}}}};
 }
 
+// The characters U+0000-U+00FF of UTF-8 `text` as one byte each (JSON strings cannot hold other bytes).
+std::string as_bytes(const std::string& text) {
+  std::string bytes;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if ((byte & 0xE0) == 0xC0 && i + 1 < text.size())
+      bytes += static_cast<char>(((byte & 0x1F) << 6) | (static_cast<unsigned char>(text[++i]) & 0x3F));
+    else
+      bytes += static_cast<char>(byte);
+  }
+  return bytes;
+}
+
 int act(const Context& c, const json& action, const fs::path& plan_dir, const sigset_t& unblocked) {
   const std::string what = action.value("do", "succeed");
   const std::string message = action.value("message", "");
   if (action.value("ignore_sigterm", false)) std::signal(SIGTERM, SIG_IGN);
-  for (const auto& [name, text] : action.value("write", json::object()).items())
+  const json writes = action.value("write", json::object()), fifos = action.value("fifo", json::array()),
+             links = action.value("symlink", json::object());
+  for (const auto& [name, text] : writes.items())
     std::ofstream(c.out / name, std::ios::binary | std::ios::trunc) << text.get<std::string>();
-  for (const auto& name : action.value("fifo", json::array())) {
+  for (const auto& name : fifos) {
     fs::remove(c.out / name.get<std::string>());
     if (::mkfifo((c.out / name.get<std::string>()).c_str(), 0644) != 0)
       throw std::runtime_error("cannot make the FIFO " + name.get<std::string>());
   }
-  for (const auto& [name, target] : action.value("symlink", json::object()).items()) {
+  for (const auto& [name, target] : links.items()) {
     fs::remove(c.out / name);
     fs::create_symlink(target.get<std::string>(), c.out / name);
   }
-  std::cout << action.value("stdout", "") << std::flush;
-  std::cerr << action.value("stderr", "") << std::flush;
+  std::cout << as_bytes(action.value("stdout", ""));
+  if (const size_t n = action.value("long_line", 0); n > 0) std::cout << std::string(n, 'y') << "\n";
+  std::cout << std::flush;
+  std::cerr << as_bytes(action.value("stderr", "")) << std::flush;
   work(c, action.value("sleep_s", 0.0), unblocked);
   if (action.contains("wait_for")) {
     fs::path release = action["wait_for"].get<std::string>();
