@@ -60,9 +60,14 @@ TEST_F(Faults, EachFaultIsClassifiedRetriedOrNotAndRecorded) {
                              "error: the point file is invalid (injected)"}});
   EXPECT_EQ(point_state("p0006"), "failed");
   // Exit 0 with a torn result.json is a crash, and retried.
-  expect_attempts("p0007", {{"crashed", "0", "exit code 0 but result.json is incomplete or malformed",
-                             "wrote a partial result.json"},
-                            {"done", "0", ""}});
+  // Torn where the fault solver's half of p0007's result ends: the message says where.
+  expect_attempts("p0007",
+                  {{"crashed", "0",
+                    "exit code 0 but result.json is incomplete or malformed: /nondim/nu: parse error at "
+                    "line 15, column 13: syntax error while parsing object key - invalid string: missing "
+                    "closing quote; last read: '\"rho_sta'; expected string literal",
+                    "wrote a partial result.json"},
+                   {"done", "0", ""}});
   EXPECT_EQ(point_state("p0007"), "done");
   for (int i = 8; i <= kPoints; ++i) expect_attempts(label(i), {{"done", "0", ""}});
 
