@@ -1,7 +1,6 @@
 #include "engine/executors/local/local_executor.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +13,7 @@
 #include <stdexcept>
 
 #include "engine/executors/local/supervisor.hpp"
+#include "engine/process/spawn.hpp"
 
 extern char** environ;
 
@@ -50,18 +50,6 @@ std::vector<ProcessEntry> session_members(pid_t sid) {
       members.push_back({pid, static_cast<pid_t>(stat->parent)});
   }
   return members;
-}
-
-// An executable named without a directory, found on PATH (execve does not search).
-std::string resolve_executable(const std::string& name) {
-  if (name.find('/') != std::string::npos) return name;
-  const char* path = std::getenv("PATH");
-  std::istringstream directories(path ? path : "/usr/local/bin:/usr/bin:/bin");
-  for (std::string directory; std::getline(directories, directory, ':');) {
-    const auto candidate = std::filesystem::path(directory.empty() ? "." : directory) / name;
-    if (::access(candidate.c_str(), X_OK) == 0) return candidate.string();
-  }
-  return name;
 }
 
 }  // namespace
@@ -109,10 +97,6 @@ Job LocalExecutor::launch(const LaunchSpec& spec) {
       supervisor_.string(), kSuperviseArgument, f.out().string(),      f.err().string(),
       f.pid().string(),     f.exit().string(),  std::to_string(nice_), "--"};
   arguments.insert(arguments.end(), spec.command.begin(), spec.command.end());
-  arguments[8] = resolve_executable(arguments[8]);
-  std::vector<char*> argv;
-  for (auto& a : arguments) argv.push_back(a.data());
-  argv.push_back(nullptr);
   // OpenMPI refuses root without these; ob1 halves mpirun's start-up here (docs/architecture.md).
   std::vector<std::string> environment;
   for (char** e = environ; *e; ++e) environment.emplace_back(*e);
@@ -123,32 +107,23 @@ Job LocalExecutor::launch(const LaunchSpec& spec) {
                      [&](const std::string& e) { return e.rfind(key, 0) == 0; }))
       environment.push_back(d);
   }
-  std::vector<char*> envp;
-  for (auto& e : environment) envp.push_back(e.data());
-  envp.push_back(nullptr);
   std::error_code ignored;
   std::filesystem::remove(f.exit(), ignored);
 
-  // posix_spawn (vfork + exec) instead of fork: no copy of fsidoe's page tables, no copy-on-write faults
-  // after it. The supervisor gets a session of its own, an empty signal mask and /dev/null for its input.
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attributes, &none);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSID | POSIX_SPAWN_SETSIGMASK);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, f.err().c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  // The supervisor gets a session of its own and /dev/null for its input.
+  process::SpawnOptions options;
+  options.argv = std::move(arguments);
+  options.environment = std::move(environment);
+  options.new_session = true;
+  options.redirects = {process::Redirect::file(0, "/dev/null", O_RDONLY),
+                       process::Redirect::file(1, "/dev/null", O_WRONLY),
+                       process::Redirect::file(2, f.err(), O_WRONLY | O_CREAT | O_APPEND)};
   pid_t pid = 0;
-  const int error = posix_spawn(&pid, argv[0], &actions, &attributes, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  if (error != 0)
-    throw std::runtime_error("cannot start the supervisor " + supervisor_.string() + ": " +
-                             std::strerror(error));
+  try {
+    pid = process::spawn(options);
+  } catch (const process::SpawnError& e) {
+    throw std::runtime_error("cannot start the supervisor: " + std::string(e.what()));
+  }
   return Job{f, pid, ""};
 }
 

@@ -16,8 +16,7 @@
 #include <sstream>
 
 #include "engine/executors/local/local_executor.hpp"
-
-extern char** environ;
+#include "engine/process/spawn.hpp"
 
 namespace fsidoe::executors {
 namespace {
@@ -82,31 +81,28 @@ int supervise(const std::vector<std::string>& arguments) {
   write_atomically(pid_file, std::to_string(::getpid()) + " " +
                                  std::to_string(process_start_time(::getpid()).value_or(0)) + "\n");
 
-  std::vector<char*> argv;
-  for (size_t i = 6; i < arguments.size(); ++i) argv.push_back(const_cast<char*>(arguments[i].c_str()));
-  argv.push_back(nullptr);
-  const pid_t child = ::fork();
-  if (child == 0) {
-    const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-    ::dup2(out_fd, 1);
-    ::dup2(err_fd, 2);
-    ::close_range(3, ~0U, 0);
-    struct sigaction defaults {};
-    defaults.sa_handler = SIG_DFL;
-    ::sigaction(SIGTERM, &defaults, nullptr);
-    ::sigaction(SIGINT, &defaults, nullptr);
-    ::execve(argv[0], argv.data(), environ);
-    std::fprintf(stderr, "fsidoe: cannot execute %s: %s\n", argv[0], std::strerror(errno));
-    ::_exit(127);
+  // The solver stays in this session (the session is the job: what terminate and kill reach); its exec
+  // failing is its attempt's ending (exit 127, as a shell reports it), told in its stderr file.
+  process::SpawnOptions solver;
+  solver.argv.assign(arguments.begin() + 6, arguments.end());
+  solver.redirects = {process::Redirect::file(1, out, O_WRONLY | O_CREAT | O_APPEND),
+                      process::Redirect::file(2, err, O_WRONLY | O_CREAT | O_APPEND)};
+  pid_t child = 0;
+  try {
+    child = process::spawn(solver);
+  } catch (const process::SpawnError& e) {
+    if (std::FILE* log = std::fopen(err.c_str(), "a")) {
+      std::fprintf(log, "fsidoe: %s\n", e.what());
+      std::fclose(log);
+    }
+    write_atomically(exit_file, "exit 127\n");
+    return 0;
   }
-  if (child < 0) return 126;
+  // A SIGTERM that came while the solver was being started found no pid to forward to.
   solver_pid = child;
   if (stop_requested) ::kill(child, SIGTERM);
 
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = process::wait_for(child);
   write_atomically(exit_file, WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) + "\n"
                                                 : "signal " + std::to_string(WTERMSIG(status)) + "\n");
   return 0;

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,12 +10,12 @@
 #include <csignal>
 #include <cstring>
 
-extern char** environ;
+#include "engine/process/spawn.hpp"
 
 namespace fsidoe::executors {
 
 std::string CommandResult::problem() const {
-  if (!started) return "cannot execute: " + err;
+  if (!started) return err;
   if (timed_out) return "no answer within the time limit";
   const auto line = err.substr(0, err.find('\n'));
   return line.empty() ? "exit code " + std::to_string(exit_code) : line;
@@ -26,42 +25,33 @@ CommandResult run_command(const std::vector<std::string>& argv, double timeout_s
   CommandResult result;
   int out_pipe[2], err_pipe[2];
   if (::pipe2(out_pipe, O_CLOEXEC) != 0) {
-    result.err = std::strerror(errno);
+    result.err = std::string("cannot make a pipe: ") + std::strerror(errno);
     return result;
   }
   if (::pipe2(err_pipe, O_CLOEXEC) != 0) {
-    result.err = std::strerror(errno);
+    result.err = std::string("cannot make a pipe: ") + std::strerror(errno);
     ::close(out_pipe[0]);
     ::close(out_pipe[1]);
     return result;
   }
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out_pipe[1], 1);
-  posix_spawn_file_actions_adddup2(&actions, err_pipe[1], 2);
-  // The caller may block SIGCHLD (the local executor does): the child starts with an empty mask.
-  posix_spawnattr_t attributes;
-  posix_spawnattr_init(&attributes);
-  sigset_t none;
-  sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attributes, &none);
-  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
+  process::SpawnOptions options;
+  options.argv = argv;
+  options.redirects = {process::Redirect::file(0, "/dev/null", O_RDONLY),
+                       process::Redirect::descriptor(1, out_pipe[1]),
+                       process::Redirect::descriptor(2, err_pipe[1])};
   pid_t pid = 0;
-  const int error = posix_spawnp(&pid, args[0], &actions, &attributes, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  posix_spawnattr_destroy(&attributes);
-  ::close(out_pipe[1]);
-  ::close(err_pipe[1]);
-  if (error != 0) {
-    result.err = argv[0] + ": " + std::strerror(error);
+  try {
+    pid = process::spawn(options);
+  } catch (const process::SpawnError& e) {
+    result.err = e.what();
     ::close(out_pipe[0]);
     ::close(err_pipe[0]);
+    ::close(out_pipe[1]);
+    ::close(err_pipe[1]);
     return result;
   }
+  ::close(out_pipe[1]);
+  ::close(err_pipe[1]);
   result.started = true;
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -92,9 +82,7 @@ CommandResult run_command(const std::vector<std::string>& argv, double timeout_s
   }
   for (auto& fd : fds)
     if (fd.fd >= 0) ::close(fd.fd);
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = process::wait_for(pid);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
 }

@@ -8,7 +8,7 @@
 namespace fsidoe::executors {
 
 struct CommandResult {
-  bool started = false;    // false: the program could not be executed at all
+  bool started = false;    // false: the program could not be executed at all (why in `err`)
   bool timed_out = false;  // killed after the time limit
   int exit_code = -1;      // 128 + signal when a signal ended it
   std::string out, err;

@@ -212,7 +212,7 @@ TEST_F(FakeSlurm, ASilentControllerDelaysSubmissionAndTrackingButEndsNothing) {
   } catch (const Unavailable&) {
     ADD_FAILURE() << "without sbatch there is nothing to wait for";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "sbatch failed: cannot execute: sbatch: No such file or directory");
+    EXPECT_STREQ(e.what(), "sbatch failed: cannot execute sbatch: No such file or directory");
   }
   setenv("PATH", (dir_.string() + "/bin:" + path_).c_str(), 1);
   const auto job = executor.launch(spec_in(dir_ / "point"));
