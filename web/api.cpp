@@ -35,6 +35,16 @@ store::PointRow require_point(store::Store& store, const store::CampaignRow& c, 
 
 json optional_json(const std::optional<double>& v) { return v ? json(*v) : json(); }
 
+// A query filter: empty selects everything; another name than the enum's is a 400 naming ?parameter.
+template <class E>
+std::optional<E> optional_filter(const std::string& text, const std::string& parameter) {
+  if (text.empty()) return std::nullopt;
+  if (auto value = store::from_string<E>(text)) return value;
+  throw ApiError(400,
+                 "unknown " + parameter + " \"" + text + "\" (expected " + store::names_listed<E>() + ")",
+                 "?" + parameter);
+}
+
 json attempt_json(const store::AttemptRow& a) {
   return {{"number", a.number},
           {"executor", a.executor},
@@ -85,7 +95,7 @@ json campaigns(store::Store& store) {
   json list = json::array();
   for (const auto& c : store.campaigns())
     list.push_back({{"name", c.name},
-                    {"state", c.state},
+                    {"state", store::to_string(c.state)},
                     {"created_at", c.created_at},
                     {"counts", counts_json(store.counts(c.id))}});
   return {{"campaigns", list}};
@@ -103,10 +113,10 @@ json campaign(store::Store& store, const std::string& name) {
   json eta;
   if (remaining == 0)
     eta = 0.0;
-  else if (walls.results > 0 && c.state == "active")
+  else if (walls.results > 0 && c.state == store::CampaignState::active)
     eta = walls.wall_s / walls.results * std::ceil(static_cast<double>(remaining) / concurrent);
   return {{"name", c.name},
-          {"state", c.state},
+          {"state", store::to_string(c.state)},
           {"created_at", c.created_at},
           {"spec", c.spec},
           {"counts", counts_json(counts)},
@@ -116,29 +126,20 @@ json campaign(store::Store& store, const std::string& name) {
 }
 
 json points(store::Store& store, const std::string& name, const std::string& state, const std::string& role) {
+  // The filters are parsed before the store is asked anything: a bad one is the request's fault.
+  const auto wanted_state = optional_filter<store::PointState>(state, "state");
+  const auto wanted_role = optional_filter<store::Role>(role, "role");
   const auto c = require_campaign(store, name);
-  if (!state.empty()) {
-    try {
-      store::point_state_from(state);
-    } catch (const store::SqliteError&) {
-      throw ApiError(
-          400,
-          "unknown state \"" + state + "\" (expected pending, running, done, failed, timeout or cancelled)",
-          "?state");
-    }
-  }
-  if (!role.empty() && role != "train" && role != "test" && role != "infill")
-    throw ApiError(400, "unknown role \"" + role + "\" (expected train, test or infill)", "?role");
   std::map<store::Id, json> progress;
   for (const auto& [p, a] : store.running_attempts(c.id)) progress[p.id] = a.progress;
   json list = json::array();
   for (const auto& p : store.points(c.id)) {
-    if (!state.empty() && state != store::to_string(p.state)) continue;
-    if (!role.empty() && role != p.role) continue;
+    if (wanted_state && *wanted_state != p.state) continue;
+    if (wanted_role && *wanted_role != p.role) continue;
     const auto result = store.result(p.id);
     const auto running = progress.find(p.id);
     list.push_back({{"id", p.label},
-                    {"role", p.role},
+                    {"role", store::to_string(p.role)},
                     {"origin", p.origin},
                     {"state", store::to_string(p.state)},
                     {"attempts", p.attempts},
@@ -167,10 +168,12 @@ json point(store::Store& store, const std::string& name, const std::string& labe
               {"solver", r->solver},
               {"wall_s", r->wall_s},
               {"history", !r->history_path.empty()}};
-  return {{"campaign", c.name}, {"id", p.label},          {"key", p.key},
-          {"role", p.role},     {"origin", p.origin},     {"state", store::to_string(p.state)},
-          {"scaled", p.scaled}, {"physical", p.physical}, {"nondim", p.nondim},
-          {"result", result},   {"attempts", attempts}};
+  return {{"campaign", c.name},  {"id", p.label},
+          {"key", p.key},        {"role", store::to_string(p.role)},
+          {"origin", p.origin},  {"state", store::to_string(p.state)},
+          {"scaled", p.scaled},  {"physical", p.physical},
+          {"nondim", p.nondim},  {"result", result},
+          {"attempts", attempts}};
 }
 
 json history(store::Store& store, const std::string& name, const std::string& label) {
@@ -209,11 +212,12 @@ store::Id resume_after(store::Store& store, const std::string& last_event_id, co
 std::string sse_event(const store::EventRow& event, const std::string& campaign) {
   json data = event.payload.is_object() ? event.payload : json{{"value", event.payload}};
   data["id"] = event.id;
-  data["kind"] = event.kind;
+  data["kind"] = store::to_string(event.kind);
   data["at"] = event.at;
   data["campaign"] = campaign.empty() ? json() : json(campaign);
   // dump() escapes newlines, so the data stays on the one line an SSE field may use.
-  return "id: " + std::to_string(event.id) + "\nevent: " + event.kind + "\ndata: " + data.dump() + "\n\n";
+  return "id: " + std::to_string(event.id) + "\nevent: " + store::to_string(event.kind) +
+         "\ndata: " + data.dump() + "\n\n";
 }
 
 json parse_body(const std::string& body) {
@@ -259,7 +263,7 @@ json cancel(store::Store& store, const std::string& name, const std::filesystem:
   const int cancelled = store.cancel(c.id);
   const auto stop = scheduler::stop_orphaned_attempts(store, c, campaign_runs, executor);
   return {{"campaign", c.name},
-          {"state", store.campaign_state(c.id)},
+          {"state", store::to_string(store.campaign_state(c.id))},
           {"cancelled", cancelled},
           {"runner_alive", stop.runner_alive},
           {"terminated", stop.terminated},
@@ -275,7 +279,7 @@ json pause(store::Store& store, const std::string& name, bool pause) {
     throw ApiError(409, e.what(), "/api/campaigns/" + c.name + (pause ? "/pause" : "/resume"));
   }
   return {{"campaign", c.name},
-          {"state", store.campaign_state(c.id)},
+          {"state", store::to_string(store.campaign_state(c.id))},
           {"changed", changed},
           {"counts", counts_json(store.counts(c.id))}};
 }
@@ -291,7 +295,7 @@ json retry(store::Store& store, const std::string& name, const std::string& labe
                    "/api/campaigns/" + c.name + "/points/" + p.label + "/retry");
   store.retry(c.id, {p.label});
   return {{"campaign", c.name},
-          {"campaign_state", store.campaign_state(c.id)},
+          {"campaign_state", store::to_string(store.campaign_state(c.id))},
           {"point", p.label},
           {"state", store::to_string(store.point(c.id, p.label)->state)}};
 }

@@ -1,12 +1,15 @@
-// The OpenAPI 3 description of what server.cpp serves; tests/unit/web checks it lists every route.
+// The OpenAPI 3 description of what server.cpp serves; tests/unit/web checks it lists every route. The
+// enum lists come from the store's tables (engine/store/enums.hpp), so a new value shows up here.
 #include <nlohmann/json.hpp>
 
+#include "engine/store/enums.hpp"
 #include "web/api.hpp"
 
 namespace fsidoe::web::api {
+namespace {
 
-nlohmann::json openapi() {
-  static const nlohmann::json document = nlohmann::json::parse(R"json({
+nlohmann::json described() {
+  auto document = nlohmann::json::parse(R"json({
   "openapi": "3.0.3",
   "info": {"title": "fsidoe", "version": "1",
            "description": "Campaigns, their points and results, and a live event feed. JSON everywhere; every error is {\"error\": message, \"path\": where} with a 4xx status, path being a JSON pointer into the body, a query parameter (?state), a header (Last-Event-ID) or the URL path of an unknown resource."},
@@ -33,7 +36,7 @@ nlohmann::json openapi() {
       "parameters": [{"$ref": "#/components/parameters/name"}],
       "responses": {"200": {"description": "cancelled", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "state", "cancelled", "runner_alive", "terminated", "counts"],
-        "properties": {"campaign": {"type": "string"}, "state": {"type": "string"}, "cancelled": {"type": "integer", "description": "points cancelled now"},
+        "properties": {"campaign": {"type": "string"}, "state": {"$ref": "#/components/schemas/CampaignState"}, "cancelled": {"type": "integer", "description": "points cancelled now"},
           "runner_alive": {"type": "boolean", "description": "a runner holds the campaign and stops its solvers itself"},
           "terminated": {"type": "integer", "description": "running solvers signalled here (0 when a runner is alive)"},
           "counts": {"$ref": "#/components/schemas/Counts"}}}}}},
@@ -63,7 +66,7 @@ nlohmann::json openapi() {
       "parameters": [{"$ref": "#/components/parameters/name"}, {"$ref": "#/components/parameters/id"}],
       "responses": {"200": {"description": "pending again", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "campaign_state", "point", "state", "runner"],
-        "properties": {"campaign": {"type": "string"}, "campaign_state": {"type": "string"}, "point": {"type": "string"},
+        "properties": {"campaign": {"type": "string"}, "campaign_state": {"$ref": "#/components/schemas/CampaignState"}, "point": {"type": "string"},
           "state": {"$ref": "#/components/schemas/PointState"}, "runner": {"$ref": "#/components/schemas/Runner"}}}}}},
                     "401": {"$ref": "#/components/responses/Unauthorized"},
                     "404": {"$ref": "#/components/responses/NotFound"},
@@ -76,7 +79,7 @@ nlohmann::json openapi() {
     "/api/campaigns/{name}/points": {"get": {"summary": "the campaign's points, optionally filtered",
       "parameters": [{"$ref": "#/components/parameters/name"},
         {"name": "state", "in": "query", "schema": {"$ref": "#/components/schemas/PointState"}},
-        {"name": "role", "in": "query", "schema": {"type": "string", "enum": ["train", "test", "infill"]}}],
+        {"name": "role", "in": "query", "schema": {"$ref": "#/components/schemas/Role"}}],
       "responses": {"200": {"description": "points", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "points"],
         "properties": {"campaign": {"type": "string"}, "points": {"type": "array", "items": {"$ref": "#/components/schemas/Point"}}}}}}},
@@ -126,7 +129,7 @@ nlohmann::json openapi() {
         "type": "object", "required": ["campaign", "thrust", "coupling"],
         "properties": {"campaign": {"type": "string"}, "thrust": {"$ref": "#/components/schemas/ScalingLaw"}, "coupling": {"$ref": "#/components/schemas/ScalingLaw"}}}}}},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
-    "/api/events": {"get": {"summary": "server-sent events from the store: point_state, progress, campaign_created, campaign_state, surrogate_version",
+    "/api/events": {"get": {"summary": "server-sent events from the store, named by their kind (components/schemas/EventKind)",
       "description": "Each event has an id, the event kind as its event name, and as data the stored payload with id, kind, at and campaign added. A stream ends after a while (the server's event_stream_s); EventSource reconnects and resumes after Last-Event-ID. Without Last-Event-ID or ?after only new events follow. At most half the server's threads stream at once; beyond that 503.",
       "parameters": [
         {"name": "Last-Event-ID", "in": "header", "schema": {"type": "integer", "minimum": 0}, "description": "resume after this event (takes precedence over after)"},
@@ -170,8 +173,11 @@ nlohmann::json openapi() {
           "fit": {"type": "object", "nullable": true, "properties": {"coefficient": {"type": "number"}, "exponent": {"type": "number"}, "r_squared": {"type": "number"}, "points": {"type": "integer"}, "skipped": {"type": "integer"}}},
           "error": {"type": "string", "nullable": true}, "published": {"type": "object"},
           "points": {"type": "array", "items": {"type": "object", "description": "id, role, the shape factor and y"}}}},
-      "PointState": {"type": "string", "enum": ["pending", "running", "done", "failed", "timeout", "cancelled"]},
-      "CampaignState": {"type": "string", "enum": ["active", "paused", "cancelled"]},
+      "PointState": {"type": "string"},
+      "CampaignState": {"type": "string"},
+      "Outcome": {"type": "string", "description": "how an attempt ended (running while it has not)"},
+      "EventKind": {"type": "string", "description": "an event's kind: its event name on /api/events"},
+      "Role": {"type": "string", "description": "train points fit the surrogates, test points check them"},
       "PauseChange": {"type": "object", "required": ["campaign", "state", "changed", "counts"],
         "properties": {"campaign": {"type": "string"}, "state": {"$ref": "#/components/schemas/CampaignState"},
           "changed": {"type": "boolean", "description": "false when the campaign already was so"},
@@ -197,7 +203,7 @@ nlohmann::json openapi() {
           "pid": {"type": "integer", "description": "the runner's pid, when started"},
           "log": {"type": "string", "description": "the file its output is appended to, when started"}}},
       "Point": {"type": "object", "required": ["id", "role", "origin", "state", "attempts", "scaled", "physical", "nondim", "objectives", "wall_s", "progress"],
-        "properties": {"id": {"type": "string"}, "role": {"type": "string", "enum": ["train", "test", "infill"]},
+        "properties": {"id": {"type": "string"}, "role": {"$ref": "#/components/schemas/Role"},
           "origin": {"type": "string"}, "state": {"$ref": "#/components/schemas/PointState"}, "attempts": {"type": "integer"},
           "scaled": {"type": "object", "additionalProperties": {"type": "number"}},
           "physical": {"type": "object", "additionalProperties": {"type": "number"}},
@@ -208,13 +214,13 @@ nlohmann::json openapi() {
       "Attempt": {"type": "object", "required": ["number", "executor", "host", "pid", "job_id", "outcome", "started_at", "ended_at", "exit_code", "message", "stderr_tail", "progress"],
         "properties": {"number": {"type": "integer"}, "executor": {"type": "string"}, "host": {"type": "string"},
           "pid": {"type": "integer", "nullable": true}, "job_id": {"type": "string", "nullable": true},
-          "outcome": {"type": "string", "enum": ["running", "done", "crashed", "diverged", "invalid", "timeout", "cancelled", "lost"]},
+          "outcome": {"$ref": "#/components/schemas/Outcome"},
           "started_at": {"type": "number"}, "ended_at": {"type": "number", "nullable": true},
           "exit_code": {"type": "integer", "nullable": true}, "message": {"type": "string"},
           "stderr_tail": {"type": "string", "description": "the last 4 KiB of the attempt's stderr"}, "progress": {"type": "object"}}},
       "PointDetail": {"type": "object", "required": ["campaign", "id", "key", "role", "origin", "state", "scaled", "physical", "nondim", "result", "attempts"],
         "properties": {"campaign": {"type": "string"}, "id": {"type": "string"}, "key": {"type": "string"},
-          "role": {"type": "string"}, "origin": {"type": "string"}, "state": {"$ref": "#/components/schemas/PointState"},
+          "role": {"$ref": "#/components/schemas/Role"}, "origin": {"type": "string"}, "state": {"$ref": "#/components/schemas/PointState"},
           "scaled": {"type": "object"}, "physical": {"type": "object"}, "nondim": {"type": "object"},
           "result": {"type": "object", "nullable": true, "properties": {"attempt": {"type": "integer"}, "objectives": {"type": "object"},
             "nondim": {"type": "object"}, "cost": {"type": "object"}, "solver": {"type": "object"}, "wall_s": {"type": "number"}, "history": {"type": "boolean"}}},
@@ -222,6 +228,19 @@ nlohmann::json openapi() {
     }
   }
 })json");
+  auto& schemas = document["components"]["schemas"];
+  schemas["CampaignState"]["enum"] = store::names<store::CampaignState>();
+  schemas["PointState"]["enum"] = store::names<store::PointState>();
+  schemas["Outcome"]["enum"] = store::names<store::Outcome>();
+  schemas["EventKind"]["enum"] = store::names<store::EventKind>();
+  schemas["Role"]["enum"] = store::names<store::Role>();
+  return document;
+}
+
+}  // namespace
+
+nlohmann::json openapi() {
+  static const nlohmann::json document = described();
   return document;
 }
 

@@ -207,13 +207,18 @@ bool Server::Impl::pump(store::Store& store, EventCursor& cursor, httplib::DataS
 }
 
 void Server::Impl::routes() {
-  // Every handler's ApiError becomes its status with {"error", "path"}; anything else is a 500.
+  // Every handler's ApiError becomes its status with {"error", "path"}, and so does what the store refuses
+  // (a point or campaign gone or changed since the handler looked); anything else, a SqliteError among
+  // them, is a 500.
   const auto handle = [](auto body) {
     return [body](const httplib::Request& request, httplib::Response& response) {
       try {
         body(request, response);
       } catch (const ApiError& e) {
         reply(response, e.status(), e.body());
+      } catch (const store::StoreError& e) {
+        const int status = e.kind() == store::StoreError::Kind::not_found ? 404 : 409;
+        reply(response, status, {{"error", e.what()}, {"path", request.path}});
       }
     };
   };

@@ -225,7 +225,8 @@ void SurrogateService::refit_finished(store::Store& reader, store::Id& cursor) {
        batch = reader.events_after(cursor, 1000))
     for (const auto& event : batch) {
       cursor = event.id;
-      if (event.kind == "point_state" && event.campaign_id && event.payload.value("state", "") != "running")
+      if (event.kind == store::EventKind::point_state && event.campaign_id &&
+          event.payload.value("state", "") != store::to_string(store::PointState::running))
         touched.insert(*event.campaign_id);
     }
   if (touched.empty()) return;
@@ -281,11 +282,13 @@ json SurrogateService::scaling(store::Store& reader, const std::string& name) {
     const double gf = number(r->nondim, "gamma_fsi"), nf = number(r->objectives, "n_fsi");
     if (std::isfinite(g) && std::isfinite(ct) && std::isfinite(p1) && std::isfinite(s)) {
       gamma_thrust.push_back(g), thrust.push_back(ct), pi1.push_back(p1), st.push_back(s);
-      thrust_points.push_back({{"id", p.label}, {"role", p.role}, {"gamma_thrust", g}, {"y", ct / (p1 * s)}});
+      thrust_points.push_back(
+          {{"id", p.label}, {"role", store::to_string(p.role)}, {"gamma_thrust", g}, {"y", ct / (p1 * s)}});
     }
     if (std::isfinite(gf) && std::isfinite(nf)) {
       gamma_fsi.push_back(gf), n_fsi.push_back(nf);
-      coupling_points.push_back({{"id", p.label}, {"role", p.role}, {"gamma_fsi", gf}, {"y", nf}});
+      coupling_points.push_back(
+          {{"id", p.label}, {"role", store::to_string(p.role)}, {"gamma_fsi", gf}, {"y", nf}});
     }
   }
   const auto vector = [](const std::vector<double>& v) {

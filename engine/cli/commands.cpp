@@ -216,7 +216,7 @@ int run(const RunOptions& options) {
       return 1;
     }
     const auto row = store.register_campaign(campaign, design);
-    if (row.state == "cancelled") {
+    if (row.state == store::CampaignState::cancelled) {
       std::cerr << "campaign \"" << campaign.name << "\" was cancelled; `fsidoe retry " << campaign.name
                 << "` makes its points pending again\n";
     }
@@ -307,8 +307,8 @@ int design(const std::string& campaign_file, const std::string& format) {
     json scaled = json::object();
     for (size_t j = 0; j < campaign.variables.size(); ++j) scaled[campaign.variables[j].name] = p.scaled[j];
     json row = {
-        {"id", p.id},       {"role", doe::to_string(p.role)}, {"origin", p.origin},
-        {"scaled", scaled}, {"physical", json(p.physical)},   {"nondim", json(nondim::to_map(scaling))}};
+        {"id", p.id},       {"role", store::to_string(p.role)}, {"origin", p.origin},
+        {"scaled", scaled}, {"physical", json(p.physical)},     {"nondim", json(nondim::to_map(scaling))}};
     if (auto ct = nondim::apriori_thrust(scaling)) row["apriori"] = {{"thrust", *ct}};
     rows.push_back(row);
   }
@@ -362,7 +362,7 @@ int status(const std::string& db, const std::string& name, bool as_json) {
         running.push_back(entry);
       }
       out.push_back({{"campaign", c.name},
-                     {"state", c.state},
+                     {"state", store::to_string(c.state)},
                      {"total", n.total()},
                      {"pending", n.pending},
                      {"running", n.running},
@@ -461,10 +461,10 @@ int retry(const std::string& db, const std::string& name, const std::vector<std:
               << " points pending again; `fsidoe run` runs them (a running one "
               << "picks them up)\n";
     return 0;
-  } catch (const store::SqliteError& e) {
+  } catch (const store::StoreError& e) {  // no such point, or one that cannot be retried
     std::cerr << "error: " << e.what() << "\n";
     return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // a fault of the store file (SqliteError) among others
     std::cerr << "error: " << e.what() << "\n";
     return 1;
   }
@@ -480,7 +480,7 @@ int export_results(const std::string& db, const std::string& name, const std::st
     for (const auto& p : store->points(row->id)) {
       const auto result = store->result(p.id);
       points.push_back({{"id", p.label},
-                        {"role", p.role},
+                        {"role", store::to_string(p.role)},
                         {"state", store::to_string(p.state)},
                         {"attempts", p.attempts},
                         {"physical", p.physical},

@@ -34,8 +34,6 @@ std::string point_id(size_t index) {
 
 }  // namespace
 
-const char* to_string(Role role) { return role == Role::train ? "train" : "test"; }
-
 std::vector<UnitPoint> fccd(size_t n) {
   std::vector<UnitPoint> points;
   for (size_t corner = 0; corner < (size_t{1} << n); ++corner) {

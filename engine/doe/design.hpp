@@ -9,14 +9,14 @@
 #include <vector>
 
 #include "engine/campaign/campaign.hpp"
+#include "engine/store/enums.hpp"
 #include "solver/nondim/nondim.hpp"
 
 namespace fsidoe::doe {
 
 using UnitPoint = std::vector<double>;  // coordinates in [0, 1]^n of the scaled design box
 
-enum class Role { train, test };
-const char* to_string(Role role);
+using store::Role;  // the point roles are the store's vocabulary (engine/store/enums.hpp)
 
 struct DesignPoint {
   std::string id;  // p0001, ... in design order

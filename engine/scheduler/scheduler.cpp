@@ -150,12 +150,12 @@ store::Counts Scheduler::run() {
   while (true) {
     double now = store::now_seconds();
     if (now >= next_state_check) {
-      const std::string state = store_.campaign_state(row_.id);
-      if (!cancelling && state == "cancelled") {
+      const auto state = store_.campaign_state(row_.id);
+      if (!cancelling && state == store::CampaignState::cancelled) {
         cancelling = true;
         for (auto& [id, r] : running_) stop(r, true, now);
       }
-      if ((state == "paused") != paused) {
+      if ((state == store::CampaignState::paused) != paused) {
         paused = !paused;
         if (observer_.on_pause) observer_.on_pause(paused);
       }

@@ -24,11 +24,11 @@ constexpr const char* kTrainingFrom =
 // A campaign's state as the store's readers see it: "paused" is an active campaign's flag.
 const std::string kCampaignState = "CASE WHEN state = 'active' AND paused = 1 THEN 'paused' ELSE state END";
 
-Outcome outcome_from(const std::string& text) {
-  for (auto o : {Outcome::running, Outcome::done, Outcome::crashed, Outcome::diverged, Outcome::invalid,
-                 Outcome::timeout, Outcome::cancelled, Outcome::lost})
-    if (text == to_string(o)) return o;
-  throw SqliteError("unknown attempt outcome in store: " + text);
+// A stored name as its enum value: another text is a fault of the store's content, not of a request.
+template <class E>
+E stored(const std::string& text) {
+  if (auto value = from_string<E>(text)) return *value;
+  throw SqliteError(std::string("the store holds an unknown ") + EnumNames<E>::what + " \"" + text + "\"");
 }
 
 }  // namespace
@@ -37,60 +37,14 @@ double now_seconds() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-const char* to_string(PointState state) {
-  switch (state) {
-    case PointState::pending:
-      return "pending";
-    case PointState::running:
-      return "running";
-    case PointState::done:
-      return "done";
-    case PointState::failed:
-      return "failed";
-    case PointState::timeout:
-      return "timeout";
-    case PointState::cancelled:
-      return "cancelled";
-  }
-  return "?";
-}
-
-PointState point_state_from(const std::string& text) {
-  for (auto s : {PointState::pending, PointState::running, PointState::done, PointState::failed,
-                 PointState::timeout, PointState::cancelled})
-    if (text == to_string(s)) return s;
-  throw SqliteError("unknown point state in store: " + text);
-}
-
-const char* to_string(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::running:
-      return "running";
-    case Outcome::done:
-      return "done";
-    case Outcome::crashed:
-      return "crashed";
-    case Outcome::diverged:
-      return "diverged";
-    case Outcome::invalid:
-      return "invalid";
-    case Outcome::timeout:
-      return "timeout";
-    case Outcome::cancelled:
-      return "cancelled";
-    case Outcome::lost:
-      return "lost";
-  }
-  return "?";
-}
-
 CampaignChanged::CampaignChanged(const std::string& name, std::vector<std::string> changed_paths)
-    : std::runtime_error([&] {
-        std::string s =
-            "campaign \"" + name + "\" is already in the store with a different definition; changed: ";
-        for (size_t i = 0; i < changed_paths.size(); ++i) s += (i ? ", " : "") + changed_paths[i];
-        return s + " (use another name or another --db)";
-      }()),
+    : StoreError(Kind::conflict,
+                 [&] {
+                   std::string s = "campaign \"" + name +
+                                   "\" is already in the store with a different definition; changed: ";
+                   for (size_t i = 0; i < changed_paths.size(); ++i) s += (i ? ", " : "") + changed_paths[i];
+                   return s + " (use another name or another --db)";
+                 }()),
       changed_paths_(std::move(changed_paths)) {}
 
 Store::Store(const std::string& path, Database::Mode mode)
@@ -122,18 +76,18 @@ void Store::migrate() {
   }
 }
 
-void Store::insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+void Store::insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, EventKind kind,
                          const json& payload) {
   db_.prepare("INSERT INTO events (campaign_id, point_id, kind, payload, at) VALUES (?, ?, ?, ?, ?)")
       .bind(1, campaign_id)
       .bind(2, point_id)
-      .bind(3, kind)
+      .bind(3, to_string(kind))
       .bind(4, payload.dump())
       .bind(5, now_seconds())
       .run();
 }
 
-void Store::add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+void Store::add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, EventKind kind,
                       const json& payload) {
   Transaction t(db_);
   insert_event(campaign_id, point_id, kind, payload);
@@ -170,7 +124,7 @@ CampaignRow Store::register_campaign(const campaign::Campaign& campaign,
         .bind(1, campaign_id)
         .bind(2, p.id)
         .bind(3, p.key)
-        .bind(4, doe::to_string(p.role))
+        .bind(4, to_string(p.role))
         .bind(5, p.origin)
         .bind(6, scaled.dump())
         .bind(7, physical.dump())
@@ -178,7 +132,7 @@ CampaignRow Store::register_campaign(const campaign::Campaign& campaign,
         .bind(9, now)
         .run();
   }
-  insert_event(campaign_id, std::nullopt, "campaign_created",
+  insert_event(campaign_id, std::nullopt, EventKind::campaign_created,
                {{"campaign", campaign.name}, {"points", design.size()}});
   t.commit();
   return *find_campaign(campaign.name);
@@ -189,14 +143,17 @@ std::optional<CampaignRow> Store::find_campaign(const std::string& name) {
       db_.prepare("SELECT id, name, spec, " + kCampaignState + ", created_at FROM campaigns WHERE name = ?");
   s.bind(1, name);
   if (!s.step()) return std::nullopt;
-  return CampaignRow{s.integer(0), s.text(1), json::parse(s.text(2)), s.text(3), s.real(4)};
+  return CampaignRow{s.integer(0), s.text(1), json::parse(s.text(2)), stored<CampaignState>(s.text(3)),
+                     s.real(4)};
 }
 
 std::vector<CampaignRow> Store::campaigns() {
   std::vector<CampaignRow> rows;
   auto s =
       db_.prepare("SELECT id, name, spec, " + kCampaignState + ", created_at FROM campaigns ORDER BY id");
-  while (s.step()) rows.push_back({s.integer(0), s.text(1), json::parse(s.text(2)), s.text(3), s.real(4)});
+  while (s.step())
+    rows.push_back(
+        {s.integer(0), s.text(1), json::parse(s.text(2)), stored<CampaignState>(s.text(3)), s.real(4)});
   return rows;
 }
 
@@ -206,12 +163,12 @@ PointRow Store::read_point(Statement& s) {
   p.campaign_id = s.integer(1);
   p.label = s.text(2);
   p.key = s.text(3);
-  p.role = s.text(4);
+  p.role = stored<Role>(s.text(4));
   p.origin = s.text(5);
   p.scaled = json::parse(s.text(6));
   p.physical = json::parse(s.text(7));
   p.nondim = json::parse(s.text(8));
-  p.state = point_state_from(s.text(9));
+  p.state = stored<PointState>(s.text(9));
   p.attempts = static_cast<int>(s.integer(10));
   return p;
 }
@@ -225,7 +182,7 @@ AttemptRow Store::read_attempt(Statement& s, int c) {
   a.host = s.text(c + 4);
   a.pid = s.optional_integer(c + 5);
   a.job_id = s.optional_text(c + 6);
-  a.outcome = outcome_from(s.text(c + 7));
+  a.outcome = stored<Outcome>(s.text(c + 7));
   a.started_at = s.real(c + 8);
   a.ended_at = s.optional_real(c + 9);
   if (auto code = s.optional_integer(c + 10)) a.exit_code = static_cast<int>(*code);
@@ -267,7 +224,7 @@ Counts Store::counts(Id campaign_id) {
   s.bind(1, campaign_id);
   while (s.step()) {
     const int n = static_cast<int>(s.integer(1));
-    switch (point_state_from(s.text(0))) {
+    switch (stored<PointState>(s.text(0))) {
       case PointState::pending:
         c.pending = n;
         break;
@@ -341,11 +298,11 @@ AttemptRow Store::begin_attempt(const PointRow& point, const std::string& execut
       "SELECT p.attempts, p.state, (SELECT COUNT(*) FROM attempts a WHERE a.point_id = p.id) FROM points p "
       "WHERE p.id = ?");
   s.bind(1, point.id);
-  if (!s.step() || point_state_from(s.text(1)) != PointState::pending)
+  if (!s.step() || stored<PointState>(s.text(1)) != PointState::pending)
     throw NotLaunchable("point " + point.label + " is not pending");
   // In this transaction: once a pause or cancel has committed, no attempt begins.
-  if (const std::string state = campaign_state(point.campaign_id); state != "active")
-    throw NotLaunchable("point " + point.label + ": the campaign is " + state);
+  if (const auto state = campaign_state(point.campaign_id); state != CampaignState::active)
+    throw NotLaunchable("point " + point.label + ": the campaign is " + to_string(state));
   const int counted = static_cast<int>(s.integer(0)) + 1;
   const int number = static_cast<int>(s.integer(2)) + 1;
   db_.prepare(
@@ -371,8 +328,8 @@ AttemptRow Store::begin_attempt(const PointRow& point, const std::string& execut
       .bind(2, now)
       .bind(3, point.id)
       .run();
-  insert_event(point.campaign_id, point.id, "point_state",
-               {{"point", point.label}, {"state", "running"}, {"attempt", number}});
+  insert_event(point.campaign_id, point.id, EventKind::point_state,
+               {{"point", point.label}, {"state", to_string(PointState::running)}, {"attempt", number}});
   t.commit();
   return attempt;
 }
@@ -400,7 +357,7 @@ void Store::record_progress(Id attempt_id, const json& progress) {
   if (s.step()) {
     json payload = progress;
     payload["point"] = s.text(2);
-    insert_event(s.integer(0), s.integer(1), "progress", payload);
+    insert_event(s.integer(0), s.integer(1), EventKind::progress, payload);
   }
   t.commit();
 }
@@ -418,7 +375,9 @@ void Store::end_attempt(const AttemptRow& attempt, const AttemptEnd& end) {
       .bind(5, end.message)
       .bind(6, attempt.id)
       .run();
-  if (db_.changes() == 0) throw SqliteError("attempt " + std::to_string(attempt.id) + " has already ended");
+  if (db_.changes() == 0)
+    throw StoreError(StoreError::Kind::conflict,
+                     "attempt " + std::to_string(attempt.id) + " has already ended");
   if (end.result) {
     const auto& r = *end.result;
     db_.prepare(
@@ -453,7 +412,7 @@ void Store::end_attempt(const AttemptRow& attempt, const AttemptEnd& end) {
   if (end.exit_code) payload["exit_code"] = *end.exit_code;
   if (!end.message.empty()) payload["message"] = end.message;
   if (end.result) payload["objectives"] = end.result->objectives;
-  insert_event(s.integer(0), attempt.point_id, "point_state", payload);
+  insert_event(s.integer(0), attempt.point_id, EventKind::point_state, payload);
   t.commit();
 }
 
@@ -505,7 +464,8 @@ int Store::cancel(Id campaign_id) {
       .bind(2, campaign_id)
       .run();
   const int cancelled = db_.changes();
-  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", "cancelled"}, {"points", cancelled}});
+  insert_event(campaign_id, std::nullopt, EventKind::campaign_state,
+               {{"state", to_string(CampaignState::cancelled)}, {"points", cancelled}});
   t.commit();
   return cancelled;
 }
@@ -526,12 +486,12 @@ int Store::retry(Id campaign_id, const std::vector<std::string>& labels) {
     for (const auto& label : labels) {
       auto s = db_.prepare("SELECT state FROM points WHERE campaign_id = ? AND label = ?");
       s.bind(1, campaign_id).bind(2, label);
-      if (!s.step()) throw SqliteError("no point " + label + " in this campaign");
-      const auto state = point_state_from(s.text(0));
+      if (!s.step()) throw StoreError(StoreError::Kind::not_found, "no point " + label + " in this campaign");
+      const auto state = stored<PointState>(s.text(0));
       if (state == PointState::pending || state == PointState::running || state == PointState::done)
-        throw SqliteError("point " + label + " is " + to_string(state) +
-                          ": only failed, timeout or cancelled "
-                          "points can be retried");
+        throw StoreError(StoreError::Kind::conflict,
+                         "point " + label + " is " + to_string(state) +
+                             ": only failed, timeout or cancelled points can be retried");
       db_.prepare("UPDATE points SET state = 'pending', updated_at = ? WHERE campaign_id = ? AND label = ?")
           .bind(1, now)
           .bind(2, campaign_id)
@@ -544,8 +504,8 @@ int Store::retry(Id campaign_id, const std::vector<std::string>& labels) {
       .bind(1, now)
       .bind(2, campaign_id)
       .run();
-  insert_event(campaign_id, std::nullopt, "campaign_state",
-               {{"state", campaign_state(campaign_id)}, {"retried", changed}});
+  insert_event(campaign_id, std::nullopt, EventKind::campaign_state,
+               {{"state", to_string(campaign_state(campaign_id))}, {"retried", changed}});
   t.commit();
   return changed;
 }
@@ -555,27 +515,29 @@ bool Store::resume(Id campaign_id) { return set_paused(campaign_id, false); }
 
 bool Store::set_paused(Id campaign_id, bool paused) {
   Transaction t(db_);
-  const std::string state = campaign_state(campaign_id);
-  const std::string from = paused ? "active" : "paused", to = paused ? "paused" : "active";
+  const auto state = campaign_state(campaign_id);
+  const auto from = paused ? CampaignState::active : CampaignState::paused;
+  const auto to = paused ? CampaignState::paused : CampaignState::active;
   if (state == to) return false;
   if (state != from)
-    throw CampaignStateError("the campaign is " + state + ": only " +
+    throw CampaignStateError(std::string("the campaign is ") + to_string(state) + ": only " +
                              (paused ? "an active one pauses" : "a paused one resumes"));
   db_.prepare("UPDATE campaigns SET paused = ?, updated_at = ? WHERE id = ?")
       .bind(1, paused ? 1 : 0)
       .bind(2, now_seconds())
       .bind(3, campaign_id)
       .run();
-  insert_event(campaign_id, std::nullopt, "campaign_state", {{"state", to}});
+  insert_event(campaign_id, std::nullopt, EventKind::campaign_state, {{"state", to_string(to)}});
   t.commit();
   return true;
 }
 
-std::string Store::campaign_state(Id campaign_id) {
+CampaignState Store::campaign_state(Id campaign_id) {
   auto s = db_.prepare("SELECT " + kCampaignState + " FROM campaigns WHERE id = ?");
   s.bind(1, campaign_id);
-  if (!s.step()) throw SqliteError("no campaign with id " + std::to_string(campaign_id));
-  return s.text(0);
+  if (!s.step())
+    throw StoreError(StoreError::Kind::not_found, "no campaign with id " + std::to_string(campaign_id));
+  return stored<CampaignState>(s.text(0));
 }
 
 int Store::add_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
@@ -596,7 +558,7 @@ int Store::add_surrogate(Id campaign_id, const std::string& objective, const std
       .bind(5, summary.dump())
       .bind(6, created_at)
       .run();
-  insert_event(campaign_id, std::nullopt, "surrogate_version",
+  insert_event(campaign_id, std::nullopt, EventKind::surrogate_version,
                {{"objective", objective}, {"version", version}, {"points", summary.value("points", json())}});
   t.commit();
   return version;
@@ -628,7 +590,7 @@ std::vector<EventRow> Store::events_after(Id after, int limit) {
       "SELECT id, campaign_id, point_id, kind, payload, at FROM events WHERE id > ? ORDER BY id LIMIT ?");
   s.bind(1, after).bind(2, limit);
   while (s.step())
-    rows.push_back({s.integer(0), s.optional_integer(1), s.optional_integer(2), s.text(3),
+    rows.push_back({s.integer(0), s.optional_integer(1), s.optional_integer(2), stored<EventKind>(s.text(3)),
                     json::parse(s.text(4)), s.real(5)});
   return rows;
 }

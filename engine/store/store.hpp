@@ -10,26 +10,18 @@
 
 #include "engine/campaign/campaign.hpp"
 #include "engine/doe/design.hpp"
+#include "engine/store/enums.hpp"
 #include "engine/store/sqlite.hpp"
 
 namespace fsidoe::store {
 
 using Id = std::int64_t;
 
-// Point states (docs/architecture.md): pending -> running -> done | failed | timeout | cancelled.
-enum class PointState { pending, running, done, failed, timeout, cancelled };
-const char* to_string(PointState state);
-PointState point_state_from(const std::string& text);
-
-// How one attempt ended.
-enum class Outcome { running, done, crashed, diverged, invalid, timeout, cancelled, lost };
-const char* to_string(Outcome outcome);
-
 struct CampaignRow {
   Id id = 0;
   std::string name;
   nlohmann::json spec;  // the normalized campaign
-  std::string state;    // "active" | "paused" | "cancelled"
+  CampaignState state = CampaignState::active;
   double created_at = 0;
 };
 
@@ -38,7 +30,7 @@ struct PointRow {
   Id campaign_id = 0;
   std::string label;
   std::string key;
-  std::string role;
+  Role role = Role::train;
   std::string origin;
   nlohmann::json scaled, physical, nondim;
   PointState state = PointState::pending;
@@ -72,7 +64,7 @@ struct ResultRow {
 struct EventRow {
   Id id = 0;
   std::optional<Id> campaign_id, point_id;
-  std::string kind;
+  EventKind kind = EventKind::progress;
   nlohmann::json payload;
   double at = 0;
 };
@@ -149,7 +141,8 @@ class Store {
   AttemptRow begin_attempt(const PointRow& point, const std::string& executor, const std::string& host);
   void set_attempt_process(Id attempt_id, std::int64_t pid, const std::optional<std::string>& job_id);
   void record_progress(Id attempt_id, const nlohmann::json& progress);
-  // Ends an attempt, stores its result if any, and moves the point on (one transaction).
+  // Ends an attempt, stores its result if any, and moves the point on (one transaction). StoreError
+  // (conflict) when the attempt has already ended.
   void end_attempt(const AttemptRow& attempt, const AttemptEnd& end);
   std::vector<AttemptRow> attempts(Id point_id);
   std::vector<std::pair<PointRow, AttemptRow>> running_attempts(Id campaign_id);
@@ -160,14 +153,14 @@ class Store {
   // by whoever runs them. Returns the number of points cancelled now.
   int cancel(Id campaign_id);
   // Failed, timed-out and cancelled points (or the listed ones) back to pending; a cancelled campaign
-  // active again (a paused one stays paused).
+  // active again (a paused one stays paused). StoreError: a listed point that is not there (not_found) or
+  // is pending, running or done (conflict); then nothing changes.
   int retry(Id campaign_id, const std::vector<std::string>& labels);
   // Pause: no new point is launched until resume; running ones run to their end. Only an active campaign
   // pauses and only a paused one resumes (else CampaignStateError); returns false when it already was so.
   bool pause(Id campaign_id);
   bool resume(Id campaign_id);
-  // "active", "paused" or "cancelled".
-  std::string campaign_state(Id campaign_id);
+  CampaignState campaign_state(Id campaign_id);  // StoreError (not_found) for an unknown id
 
   // Surrogate versions per campaign and objective. Adding one takes the next version number and records a
   // surrogate_version event in the same transaction; returns the version.
@@ -178,7 +171,7 @@ class Store {
 
   std::vector<EventRow> events_after(Id after, int limit);
   Id last_event_id();  // 0 while there is none
-  void add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+  void add_event(std::optional<Id> campaign_id, std::optional<Id> point_id, EventKind kind,
                  const nlohmann::json& payload);
 
   Database& database() { return db_; }
@@ -186,7 +179,7 @@ class Store {
  private:
   void migrate();
   bool set_paused(Id campaign_id, bool paused);
-  void insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, const std::string& kind,
+  void insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, EventKind kind,
                     const nlohmann::json& payload);
   PointRow read_point(Statement& s);
   AttemptRow read_attempt(Statement& s, int first_column);
@@ -197,20 +190,36 @@ class Store {
   std::map<Id, std::pair<std::int64_t, std::vector<std::string>>> training_labels_;
 };
 
-// begin_attempt on a point that is not to be launched now.
-class NotLaunchable : public std::runtime_error {
+// What the store refuses to do, as opposed to a fault of the database (SqliteError): the caller asked for
+// something that is not there or that its state does not allow. The CLI answers these with exit 2, the
+// REST API with 404 or 409; a SqliteError is exit 1 or 500.
+class StoreError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  enum class Kind {
+    not_found,  // no such campaign or point
+    conflict,   // the state of the campaign, point or attempt does not allow it
+  };
+  StoreError(Kind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  Kind kind() const { return kind_; }
+
+ private:
+  Kind kind_;
+};
+
+// begin_attempt on a point that is not to be launched now.
+class NotLaunchable : public StoreError {
+ public:
+  explicit NotLaunchable(const std::string& message) : StoreError(Kind::conflict, message) {}
 };
 
 // A change the campaign's state does not allow (pausing a cancelled campaign).
-class CampaignStateError : public std::runtime_error {
+class CampaignStateError : public StoreError {
  public:
-  using std::runtime_error::runtime_error;
+  explicit CampaignStateError(const std::string& message) : StoreError(Kind::conflict, message) {}
 };
 
 // Re-using a name with a different campaign: what changed, as JSON paths.
-class CampaignChanged : public std::runtime_error {
+class CampaignChanged : public StoreError {
  public:
   CampaignChanged(const std::string& name, std::vector<std::string> changed_paths);
   const std::vector<std::string>& changed_paths() const { return changed_paths_; }

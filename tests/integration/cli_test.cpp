@@ -1,6 +1,7 @@
 // The fsidoe command line as a user meets it: validation before anything is written, a changed campaign
 // refused, and the machine-readable shapes of `design`, `export` and `status`.
 #include <cmath>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -88,6 +89,35 @@ TEST_F(Cli, AChangedCampaignUnderTheSameNameIsRefusedAndTheSameOneResumes) {
             std::string::npos)
       << again.out;
   expect_complete_with_single_launches();
+}
+
+// What the store refuses (no such point, one that cannot be retried) is the user's to fix: exit 2. A store
+// file that is not a database is a fault, not invalid input: exit 1, with SQLite's own words.
+TEST_F(Cli, ARefusedRequestExits2AndAFaultOfTheStoreFileExits1) {
+  const auto first = run();
+  ASSERT_EQ(first.code, 0) << first.err;
+  const auto missing = fsidoe({"retry", "t", "--point", "p9999", "--db", db_.string()});
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_EQ(missing.err, "error: no point p9999 in this campaign\n");
+  const auto done = fsidoe({"retry", "t", "--point", "p0001", "--db", db_.string()});
+  EXPECT_EQ(done.code, 2);
+  EXPECT_EQ(done.err,
+            "error: point p0001 is done: only failed, timeout or cancelled points can be retried\n");
+
+  const auto garbage = dir_ / "garbage.db";
+  { std::ofstream(garbage) << std::string(4096, 'x'); }
+  const std::string fault = "error: file is not a database (in: PRAGMA journal_mode = WAL)\n";
+  for (const std::vector<std::string>& command : {std::vector<std::string>{"retry", "t"},
+                                                  {"retry", "t", "--point", "p0001"},
+                                                  {"pause", "t"},
+                                                  {"cancel", "t"},
+                                                  {"status"}}) {
+    auto args = command;
+    args.insert(args.end(), {"--db", garbage.string()});
+    const auto o = fsidoe(args);
+    EXPECT_EQ(o.code, 1) << command.front();
+    EXPECT_EQ(o.err, fault) << command.front();
+  }
 }
 
 TEST_F(Cli, DesignPrintsEveryPointInEachFormatWithoutStoringAnything) {

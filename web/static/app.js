@@ -3,18 +3,37 @@
 // events (/api/events), so nothing polls.
 'use strict';
 
+// The API's vocabulary (engine/store/enums.hpp; the enum lists of /api/openapi.json), used only here.
+const CAMPAIGN = {active: 'active', paused: 'paused', cancelled: 'cancelled'};
+const POINT = {
+  pending: 'pending',
+  running: 'running',
+  done: 'done',
+  failed: 'failed',
+  timeout: 'timeout',
+  cancelled: 'cancelled'
+};
+const RETRYABLE = [POINT.failed, POINT.timeout, POINT.cancelled];
+const ROLE = {train: 'train', test: 'test'};
+// The event kinds the dashboard follows (surrogate_version changes nothing it shows).
+const EVENT = {
+  point_state: 'point_state',
+  progress: 'progress',
+  campaign_state: 'campaign_state',
+  campaign_created: 'campaign_created'
+};
+
 const STATE_COLOURS = {
-  pending: '#9e9e9e',
-  running: '#1565c0',
-  done: '#2e7d32',
-  failed: '#c62828',
-  timeout: '#ef6c00',
-  cancelled: '#5d4037',
+  [POINT.pending]: '#9e9e9e',
+  [POINT.running]: '#1565c0',
+  [POINT.done]: '#2e7d32',
+  [POINT.failed]: '#c62828',
+  [POINT.timeout]: '#ef6c00',
+  [POINT.cancelled]: '#5d4037',
 };
 const ROLE_SYMBOLS = {
-  train: 'circle',
-  test: 'diamond',
-  infill: 'square'
+  [ROLE.train]: 'circle',
+  [ROLE.test]: 'diamond'
 };
 
 const view = {
@@ -88,7 +107,7 @@ async function cancelCampaign() {
 // Pause holds back new points (running ones finish); resume lets the runner go on, or starts one.
 async function togglePause() {
   const name = view.campaign;
-  const verb = view.state === 'paused' ? 'resume' : 'pause';
+  const verb = view.state === CAMPAIGN.paused ? 'resume' : 'pause';
   const body = await write(`/api/campaigns/${encodeURIComponent(name)}/${verb}`, `${verb} ${name}`);
   if (!body) return;
   say('ok',
@@ -167,25 +186,26 @@ async function selectCampaign(name) {
 function showProgress(campaign) {
   const c = campaign.counts;
   document.getElementById('cancel-campaign').disabled =
-      campaign.state === 'cancelled' || c.pending + c.running === 0;
+      campaign.state === CAMPAIGN.cancelled || c.pending + c.running === 0;
   view.state = campaign.state;
   const pause = document.getElementById('pause-campaign');
-  pause.textContent = campaign.state === 'paused' ? 'resume' : 'pause';
-  pause.disabled = campaign.state === 'cancelled' || (campaign.state === 'active' && c.pending === 0);
+  pause.textContent = campaign.state === CAMPAIGN.paused ? 'resume' : 'pause';
+  pause.disabled =
+      campaign.state === CAMPAIGN.cancelled || (campaign.state === CAMPAIGN.active && c.pending === 0);
   const finished = c.done + c.failed + c.timeout + c.cancelled;
   const bar = document.getElementById('progress-bar');
   bar.style.width = `${c.total ? (100 * finished) / c.total : 0}%`;
   const text = document.getElementById('progress-text');
   text.textContent = `${c.done} of ${c.total} points done` +
       (c.pending + c.running === 0     ? ' · complete' :
-           campaign.state === 'paused' ? ' · paused' :
+           campaign.state === CAMPAIGN.paused ? ' · paused' :
                                          ` · ETA ${duration(campaign.eta_s)}`);
   text.dataset.done = c.done;
   view.done = c.done;
   text.dataset.total = c.total;
   text.dataset.finished = finished;
   document.getElementById('counts').textContent =
-      ['pending', 'running', 'done', 'failed', 'timeout', 'cancelled'].map((s) => `${s} ${c[s]}`).join(' · ');
+      Object.values(POINT).map((s) => `${s} ${c[s]}`).join(' · ');
 }
 
 async function loadPoints() {
@@ -222,7 +242,7 @@ function showTable(points) {
     cells.forEach(
         (value, i) => tr.append(element('td', String(value), i === 2 ? `state-${p.state}` : undefined)));
     const action = element('td');
-    if (['failed', 'timeout', 'cancelled'].includes(p.state)) {
+    if (RETRYABLE.includes(p.state)) {
       const retry = element('button', 'retry', 'retry');
       retry.type = 'button';
       retry.addEventListener('click', (event) => {
@@ -427,8 +447,8 @@ async function showSurrogate() {
   const z = ys.map((_, j) => prediction.mean.slice(j * n, (j + 1) * n));
   const traces =
       [{type: 'contour', x: xs, y: ys, z, colorscale: 'Viridis', colorbar: {title: {text: objective}}}];
-  for (const role of ['train', 'test']) {
-    const mine = (view.points || []).filter((p) => p.role === role && p.state === 'done');
+  for (const role of Object.values(ROLE)) {
+    const mine = (view.points || []).filter((p) => p.role === role && p.state === POINT.done);
     traces.push({
       name: role,
       type: 'scatter',
@@ -439,7 +459,7 @@ async function showSurrogate() {
       marker: {
         symbol: ROLE_SYMBOLS[role],
         size: 10,
-        color: role === 'train' ? '#fff' : '#f44336',
+        color: role === ROLE.train ? '#fff' : '#f44336',
         line: {width: 1}
       },
     });
@@ -667,10 +687,10 @@ function subscribe() {
       scheduleRefresh();
     else
       loadCampaigns().catch(console.error);
-    if (event.kind === 'point_state' && event.point === view.point && event.state === 'done')
+    if (event.kind === EVENT.point_state && event.point === view.point && event.state === POINT.done)
       selectPoint(view.point).catch(console.error);
   };
-  for (const kind of ['point_state', 'progress', 'campaign_state', 'campaign_created'])
+  for (const kind of Object.values(EVENT))
     events.addEventListener(kind, onEvent);
 }
 

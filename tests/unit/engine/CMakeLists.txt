@@ -7,4 +7,5 @@ fsidoe_unit_test(engine_local_executor_test SOURCES local_executor_test.cpp LIBS
 target_compile_definitions(engine_local_executor_test PRIVATE FSIDOE_EXECUTABLE="$<TARGET_FILE:fsidoe>")
 add_dependencies(engine_local_executor_test fsidoe)
 fsidoe_unit_test(engine_run_lock_test SOURCES run_lock_test.cpp LIBS fsidoe_engine)
+fsidoe_unit_test(engine_enums_test SOURCES enums_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_spawn_test SOURCES spawn_test.cpp LIBS fsidoe_engine)

@@ -60,7 +60,8 @@ TEST_F(StoreTest, VersionOneStoreIsMigratedKeepingItsData) {
   store::Store s(path);
   EXPECT_EQ(s.schema_version(), 3);
   ASSERT_TRUE(s.find_campaign("old").has_value());
-  EXPECT_EQ(s.find_campaign("old")->state, "active");       // the column migration 3 adds, not paused
+  EXPECT_EQ(s.find_campaign("old")->state,
+            store::CampaignState::active);                  // the column migration 3 adds, not paused
   s.database().execute("SELECT COUNT(*) FROM surrogates");  // the table migration 2 adds
 }
 
@@ -119,8 +120,14 @@ TEST_F(StoreTest, AttemptLifecycleIsTransactional) {
   s.end_attempt(attempt, end);
   EXPECT_EQ(s.counts(c.id).done, 1);
   EXPECT_EQ(s.result(p.id)->objectives["thrust"], 0.3);
-  // Ending it again fails and rolls back whole: still one result, still done.
-  EXPECT_THROW(s.end_attempt(attempt, end), store::SqliteError);
+  // Ending it again is refused and rolls back whole: still one result, still done.
+  try {
+    s.end_attempt(attempt, end);
+    FAIL();
+  } catch (const store::StoreError& e) {
+    EXPECT_EQ(e.kind(), store::StoreError::Kind::conflict);
+    EXPECT_EQ(std::string(e.what()), "attempt " + std::to_string(attempt.id) + " has already ended");
+  }
   EXPECT_EQ(s.counts(c.id).done, 1);
   EXPECT_EQ(s.attempts(p.id).size(), 1u);
   EXPECT_EQ(integrity(s.database()), "ok");
@@ -172,7 +179,7 @@ TEST_F(StoreTest, CancelAndRetry) {
   auto p = s.points(c.id).front();
   auto attempt = s.begin_attempt(p, "local", "h");
   EXPECT_EQ(s.cancel(c.id), 11);  // every pending point; the running one is stopped by its runner
-  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::cancelled);
   store::AttemptEnd end;
   end.outcome = store::Outcome::cancelled;
   end.point_state = store::PointState::cancelled;
@@ -181,11 +188,12 @@ TEST_F(StoreTest, CancelAndRetry) {
   try {
     s.retry(c.id, {"p9999"});
     FAIL();
-  } catch (const store::SqliteError& e) {
+  } catch (const store::StoreError& e) {
+    EXPECT_EQ(e.kind(), store::StoreError::Kind::not_found);
     EXPECT_STREQ(e.what(), "no point p9999 in this campaign");
   }
   EXPECT_EQ(s.retry(c.id, {"p0002"}), 1);
-  EXPECT_EQ(s.campaign_state(c.id), "active");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::active);
   EXPECT_EQ(s.retry(c.id, {}), 11);
   EXPECT_EQ(s.counts(c.id).pending, 12);
 }
@@ -196,14 +204,14 @@ TEST_F(StoreTest, PauseAndResumeOnlyActiveAndPausedCampaignsEachWithItsEvent) {
   const auto last_state_event = [&] {
     json state;
     for (const auto& e : s.events_after(0, 1000))
-      if (e.kind == "campaign_state") state = e.payload["state"];
+      if (e.kind == store::EventKind::campaign_state) state = e.payload["state"];
     return state;
   };
   EXPECT_FALSE(s.resume(c.id));  // active: nothing to resume
   EXPECT_TRUE(s.pause(c.id));
-  EXPECT_EQ(s.campaign_state(c.id), "paused");
-  EXPECT_EQ(s.find_campaign(c.name)->state, "paused");
-  EXPECT_EQ(s.campaigns().front().state, "paused");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::paused);
+  EXPECT_EQ(s.find_campaign(c.name)->state, store::CampaignState::paused);
+  EXPECT_EQ(s.campaigns().front().state, store::CampaignState::paused);
   EXPECT_EQ(last_state_event(), "paused");
   EXPECT_FALSE(s.pause(c.id));
   // No attempt begins in a paused campaign: the check is in begin_attempt's own transaction.
@@ -216,15 +224,15 @@ TEST_F(StoreTest, PauseAndResumeOnlyActiveAndPausedCampaignsEachWithItsEvent) {
   EXPECT_EQ(s.counts(c.id).running, 0);
   // Retrying points of a paused campaign leaves it paused.
   s.retry(c.id, {});
-  EXPECT_EQ(s.campaign_state(c.id), "paused");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::paused);
   EXPECT_EQ(last_state_event(), "paused");
   EXPECT_TRUE(s.resume(c.id));
-  EXPECT_EQ(s.campaign_state(c.id), "active");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::active);
   EXPECT_EQ(last_state_event(), "active");
   // Cancel ends a pause: a later retry makes the campaign active, not paused again.
   s.pause(c.id);
   s.cancel(c.id);
-  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::cancelled);
   for (const auto& [change, expected] :
        {std::pair{&store::Store::pause, "the campaign is cancelled: only an active one pauses"},
         std::pair{&store::Store::resume, "the campaign is cancelled: only a paused one resumes"}}) {
@@ -235,9 +243,9 @@ TEST_F(StoreTest, PauseAndResumeOnlyActiveAndPausedCampaignsEachWithItsEvent) {
       EXPECT_STREQ(e.what(), expected);
     }
   }
-  EXPECT_EQ(s.campaign_state(c.id), "cancelled");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::cancelled);
   s.retry(c.id, {});
-  EXPECT_EQ(s.campaign_state(c.id), "active");
+  EXPECT_EQ(s.campaign_state(c.id), store::CampaignState::active);
 }
 
 TEST_F(StoreTest, EventsRecordEveryStateChangeInOrder) {
@@ -248,10 +256,10 @@ TEST_F(StoreTest, EventsRecordEveryStateChangeInOrder) {
   s.record_progress(attempt.id, {{"step", 10}, {"steps", 800}});
   const auto events = s.events_after(0, 100);
   ASSERT_EQ(events.size(), 3u);
-  EXPECT_EQ(events[0].kind, "campaign_created");
-  EXPECT_EQ(events[1].kind, "point_state");
+  EXPECT_EQ(events[0].kind, store::EventKind::campaign_created);
+  EXPECT_EQ(events[1].kind, store::EventKind::point_state);
   EXPECT_EQ(events[1].payload["state"], "running");
-  EXPECT_EQ(events[2].kind, "progress");
+  EXPECT_EQ(events[2].kind, store::EventKind::progress);
   EXPECT_EQ(events[2].payload["point"], p.label);
   EXPECT_EQ(s.events_after(events[1].id, 100).size(), 1u);
 }
@@ -284,7 +292,7 @@ TEST_F(StoreTest, SurrogateVersionsAreNumberedPerObjectiveWithTheirEvent) {
   ASSERT_EQ(versions.size(), 2u);
   EXPECT_EQ(versions[0].created_at, 10.0);
   const auto events = s.events_after(0, 100);
-  EXPECT_EQ(events.back().kind, "surrogate_version");
+  EXPECT_EQ(events.back().kind, store::EventKind::surrogate_version);
   EXPECT_EQ(events.back().payload["objective"], "n_fsi");
   EXPECT_EQ(events.back().payload["version"], 1);
 }

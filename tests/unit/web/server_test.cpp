@@ -199,10 +199,18 @@ TEST_F(ServerTest, PointsCarryResultsOnceDone) {
 }
 
 TEST_F(ServerTest, UnknownFilterValuesAre400NamingTheParameter) {
-  const auto state = get("/api/campaigns/plunging-airfoil/points?state=finished", 400);
-  EXPECT_EQ(state["path"], "?state");
-  EXPECT_NE(state["error"].get<std::string>().find("finished"), std::string::npos);
-  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=x", 400)["path"], "?role");
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?state=finished", 400),
+            json({{"error",
+                   "unknown state \"finished\" (expected pending, running, done, failed, timeout or "
+                   "cancelled)"},
+                  {"path", "?state"}}));
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=x", 400),
+            json({{"error", "unknown role \"x\" (expected train or test)"}, {"path", "?role"}}));
+  // Nothing produces infill points (yet): the role is not one.
+  EXPECT_EQ(get("/api/campaigns/plunging-airfoil/points?role=infill", 400)["path"], "?role");
+  // A filter is parsed before the store is asked: a bad one is a 400 whatever the campaign.
+  EXPECT_EQ(get("/api/campaigns/nope/points?state=finished", 400)["path"], "?state");
+  EXPECT_EQ(get("/api/campaigns/nope/points?state=done", 404)["path"], "/api/campaigns/nope");
 }
 
 TEST_F(ServerTest, PointDetailListsEveryAttemptWithItsStderrTail) {
@@ -496,6 +504,22 @@ TEST_F(ServerTest, StopEndsOpenEventStreams) {
   stream.get();
 }
 
+// The document's enum lists are the store's tables (engine/store/enums.hpp): a value added there is here.
+TEST_F(ServerTest, OpenApiEnumListsAreTheStoresVocabulary) {
+  const auto schemas = get("/api/openapi.json", 200)["components"]["schemas"];
+  EXPECT_EQ(schemas["CampaignState"]["enum"], json(store::names<store::CampaignState>()));
+  EXPECT_EQ(schemas["PointState"]["enum"], json(store::names<store::PointState>()));
+  EXPECT_EQ(schemas["Outcome"]["enum"], json(store::names<store::Outcome>()));
+  EXPECT_EQ(schemas["EventKind"]["enum"], json(store::names<store::EventKind>()));
+  EXPECT_EQ(schemas["Role"]["enum"], json({"train", "test"}));  // no "infill": nothing makes such points
+  // Every use of a state, outcome or role refers to its schema: no list of its own to drift.
+  const std::string text = get("/api/openapi.json", 200).dump();
+  EXPECT_EQ(text.find("\"infill\""), std::string::npos);
+  size_t enums = 0;
+  for (auto at = text.find("\"enum\""); at != std::string::npos; at = text.find("\"enum\"", at + 1)) ++enums;
+  EXPECT_EQ(enums, 5u);
+}
+
 // The OpenAPI document and the server agree: every documented operation answers with a documented status
 // and content type, and a JSON body has the properties its schema requires.
 TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
@@ -703,7 +727,7 @@ TEST_F(WritingTest, EveryWritingEndpointNeedsTheToken) {
   auto response = client->Post("/api/campaigns/plunging-airfoil/cancel", "", "application/json");
   ASSERT_TRUE(response);
   EXPECT_EQ(response->get_header_value("WWW-Authenticate"), "Bearer");
-  EXPECT_EQ(writer->campaign_state(id), "active");
+  EXPECT_EQ(writer->campaign_state(id), store::CampaignState::active);
   EXPECT_FALSE(writer->find_campaign("second"));
 }
 
@@ -758,7 +782,7 @@ TEST_F(WritingTest, PauseAndResumeACampaign) {
   EXPECT_EQ(paused["state"], "paused");
   EXPECT_EQ(paused["changed"], true);
   EXPECT_EQ(paused["counts"]["pending"], 12);
-  EXPECT_EQ(writer->campaign_state(id), "paused");
+  EXPECT_EQ(writer->campaign_state(id), store::CampaignState::paused);
   EXPECT_EQ(get("/api/campaigns/plunging-airfoil", 200)["state"], "paused");
   EXPECT_EQ(get("/api/campaigns", 200)["campaigns"][0]["state"], "paused");
   EXPECT_EQ(post("/api/campaigns/plunging-airfoil/pause", "", bearer(), 200)["changed"], false);
@@ -773,7 +797,7 @@ TEST_F(WritingTest, PauseAndResumeACampaign) {
   EXPECT_EQ(refused["path"], "/api/campaigns/plunging-airfoil/pause");
   EXPECT_EQ(post("/api/campaigns/plunging-airfoil/resume", "", bearer(), 409)["error"],
             "the campaign is cancelled: only a paused one resumes");
-  EXPECT_EQ(writer->campaign_state(id), "cancelled");
+  EXPECT_EQ(writer->campaign_state(id), store::CampaignState::cancelled);
   EXPECT_EQ(post("/api/campaigns/nope/pause", "", bearer(), 404)["path"], "/api/campaigns/nope");
 }
 

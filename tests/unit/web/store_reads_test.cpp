@@ -57,7 +57,7 @@ TEST_F(StoreReads, TrainingRowsAreTheDoneNonTestPointsInIdOrder) {
   const auto id = register_reference();
   std::vector<std::string> test_points;
   for (const auto& p : store->points(id))
-    if (p.role == "test") test_points.push_back(p.label);
+    if (p.role == store::Role::test) test_points.push_back(p.label);
   ASSERT_EQ(test_points.size(), 2u);
   end(id, "p0003", store::PointState::done, 1.5);
   end(id, "p0001", store::PointState::done, 0.5);
@@ -109,7 +109,8 @@ TEST_F(StoreReads, AReadOnlyConnectionSeesEveryCommitSinceItsLastAnswer) {
   EXPECT_TRUE(reader.training_labels(id).empty());  // answered again without a change
   end(id, "p0002", store::PointState::done, 1.0);
   EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0002"}));
-  store->add_event(id, std::nullopt, "note", json::object());  // any commit, even one that changes no label
+  store->add_event(id, std::nullopt, store::EventKind::campaign_state,
+                   json::object());  // any commit, even one that changes no label
   EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0002"}));
   end(id, "p0001", store::PointState::done, 1.0);
   EXPECT_EQ(reader.training_labels(id), std::vector<std::string>({"p0001", "p0002"}));
