@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "engine/campaign/solver_check.hpp"
 #include "engine/scheduler/stop.hpp"
 
 namespace fsidoe::web::api {
@@ -230,7 +231,8 @@ json parse_body(const std::string& body) {
   }
 }
 
-Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check) {
+Created create_campaign(store::Store& store, const std::string& body,
+                        const std::vector<std::string>& solver) {
   const json document = parse_body(body);
   campaign::Campaign c;
   std::vector<doe::DesignPoint> design;
@@ -238,7 +240,7 @@ Created create_campaign(store::Store& store, const std::string& body, const Solv
   try {
     c = campaign::parse(document);
     design = doe::build(c);
-    if (check) issues = check(c, design.front());
+    issues = campaign::solver_settings_issues(c, design.front(), solver);
   } catch (const campaign::ValidationError& e) {
     issues = e.issues();
   }
@@ -257,11 +259,11 @@ Created create_campaign(store::Store& store, const std::string& body, const Solv
   return {existed ? 200 : 201, campaign(store, c.name)};
 }
 
-json cancel(store::Store& store, const std::string& name, const std::filesystem::path& campaign_runs,
+json cancel(store::Store& store, const std::string& name, const store::RunsLayout& runs,
             executors::Executor& executor) {
   const auto c = require_campaign(store, name);
   const int cancelled = store.cancel(c.id);
-  const auto stop = scheduler::stop_orphaned_attempts(store, c, campaign_runs, executor);
+  const auto stop = scheduler::stop_orphaned_attempts(store, c, runs, executor);
   return {{"campaign", c.name},
           {"state", store::to_string(store.campaign_state(c.id))},
           {"cancelled", cancelled},

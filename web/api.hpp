@@ -2,8 +2,6 @@
 // onto cpp-httplib), so the views are plain functions over a store connection.
 #pragma once
 
-#include <filesystem>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -11,6 +9,7 @@
 #include <vector>
 
 #include "engine/executors/executor.hpp"
+#include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 
 namespace fsidoe::web {
@@ -39,11 +38,6 @@ class ApiError : public std::runtime_error {
   nlohmann::json details_;
 };
 
-// The solver's own check of a campaign's solver settings (`fsi-solve --check`, run by the CLI), so that
-// POST /api/campaigns validates exactly as `fsidoe run` does; issues name paths in the campaign.
-using SolverCheck =
-    std::function<std::vector<campaign::Issue>(const campaign::Campaign&, const doe::DesignPoint&)>;
-
 struct Created {
   int status;  // 201 registered now, 200 already there with the same definition
   nlohmann::json body;
@@ -71,13 +65,14 @@ std::string sse_event(const store::EventRow& event, const std::string& campaign)
 // A request body as JSON; anything else (malformed, numbers beyond double) is a 400 at "/".
 nlohmann::json parse_body(const std::string& body);
 
-// Writing, on a read-write connection. A campaign is validated like `fsidoe run` validates it (400 with
-// every issue); a name already taken by a different definition is a 409 listing the changed paths.
-Created create_campaign(store::Store& store, const std::string& body, const SolverCheck& check);
-// Cancels the campaign in the store; when no runner holds it, its running solvers (in `campaign_runs`)
-// get SIGTERM through `executor` here. The answer says which (runner_alive, terminated).
-nlohmann::json cancel(store::Store& store, const std::string& name,
-                      const std::filesystem::path& campaign_runs, executors::Executor& executor);
+// Writing, on a read-write connection. A campaign is validated like `fsidoe run` validates it, its solver
+// settings by `solver` (400 with every issue); a name already taken by a different definition is a 409
+// listing the changed paths.
+Created create_campaign(store::Store& store, const std::string& body, const std::vector<std::string>& solver);
+// Cancels the campaign in the store; when no runner holds it, its running solvers (in `runs`) get SIGTERM
+// through `executor` here. The answer says which (runner_alive, terminated).
+nlohmann::json cancel(store::Store& store, const std::string& name, const store::RunsLayout& runs,
+                      executors::Executor& executor);
 // Pause (`pause` true) or resume: only an active campaign pauses and only a paused one resumes (a cancelled
 // one is a 409); pausing a paused campaign changes nothing ("changed": false).
 nlohmann::json pause(store::Store& store, const std::string& name, bool pause);

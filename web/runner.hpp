@@ -26,12 +26,9 @@ struct RunnerStart {
 };
 
 // Starts a runner for the campaign when it has pending or running points and no runner holds its lock;
-// the stored spec is written to runs/CAMPAIGN/campaign.json for it. Throws std::runtime_error when the
-// process cannot be started.
+// the stored spec is written to runs/CAMPAIGN/campaign.json for it (store::RunsLayout). Throws
+// std::runtime_error when the process cannot be started.
 RunnerStart start_runner(const RunnerCommand& command, store::Store& store,
                          const store::CampaignRow& campaign);
-
-// runs/CAMPAIGN beside the store: the point directories, the runner's lock, spec and log.
-std::filesystem::path campaign_runs(const std::string& db, const std::string& campaign);
 
 }  // namespace fsidoe::web

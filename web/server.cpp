@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "engine/executors/make_executor.hpp"
+#include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 #include "web/api.hpp"
 #include "web/multiplexing_server.hpp"
@@ -257,7 +258,7 @@ void Server::Impl::routes() {
   http.Post("/api/campaigns", handle([this](const httplib::Request& request, httplib::Response& response) {
               authorize(request, response);
               store::Store store(options.db);
-              auto created = api::create_campaign(store, request.body, options.check_solver);
+              auto created = api::create_campaign(store, request.body, options.solver);
               created.body["runner"] = start_runner(store, created.body["name"].get<std::string>());
               reply(response, created.status, created.body);
             }));
@@ -271,7 +272,8 @@ void Server::Impl::routes() {
               // The campaign's own backend signals the solvers no runner looks after (SIGTERM or scancel).
               const auto executor =
                   executors::make_executor(campaign::parse(campaign->spec).executor, "/proc/self/exe");
-              reply(response, 200, api::cancel(store, name, campaign_runs(options.db, name), *executor));
+              reply(response, 200,
+                    api::cancel(store, name, store::RunsLayout::beside(options.db), *executor));
             }));
   http.Post(R"(/api/campaigns/([^/]+)/pause)",
             handle([this](const httplib::Request& request, httplib::Response& response) {
@@ -352,6 +354,10 @@ void Server::Impl::routes() {
 }
 
 Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+  if (impl_->options.solver.empty())
+    throw std::invalid_argument(
+        "the server needs the solver command (ServerOptions::solver): POST "
+        "/api/campaigns checks the solver settings with it");
   impl_->surrogates = std::make_unique<SurrogateService>(impl_->options.db);
   // Without TCP_NODELAY every response waits on Nagle + delayed ACK (~40 ms); the default keep-alive
   // limit of 5 requests makes clients reconnect constantly under load (docs/architecture.md).

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "web/api.hpp"
 #include "web/runner.hpp"
@@ -34,7 +35,9 @@ struct ServerOptions {
   // Writing endpoints need "Authorization: Bearer TOKEN"; empty: the token file beside the store,
   // created on first start (web/token.hpp).
   std::string token{};
-  SolverCheck check_solver{};  // POST /api/campaigns: the solver settings check, if any
+  // The solver command (fsi-solve's path, and any arguments before POINT.json): POST /api/campaigns
+  // validates a campaign's solver settings with it as `fsidoe run` does. Required.
+  std::vector<std::string> solver{};
   // POST /api/campaigns and .../retry start `fsidoe run` for the campaign with this; `fsidoe` sets
   // /proc/self/exe, while a server without it (a library user, a test) starts none.
   RunnerCommand runner{};
@@ -42,6 +45,7 @@ struct ServerOptions {
 
 class Server {
  public:
+  // Throws std::invalid_argument when options.solver is empty.
   explicit Server(ServerOptions options);
   ~Server();  // stops and joins
   Server(const Server&) = delete;

@@ -1,9 +1,6 @@
 #include "engine/cli/commands.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,18 +15,18 @@
 #include <sstream>
 
 #include "engine/campaign/campaign.hpp"
+#include "engine/campaign/solver_check.hpp"
 #include "engine/cli/progress.hpp"
 #include "engine/doe/design.hpp"
 #include "engine/executors/make_executor.hpp"
 #include "engine/scheduler/run_lock.hpp"
 #include "engine/scheduler/scheduler.hpp"
 #include "engine/scheduler/stop.hpp"
+#include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 #include "solver/nondim/nondim.hpp"
 #include "web/server.hpp"
 #include "web/token.hpp"
-
-extern char** environ;
 
 namespace fsidoe::cli {
 namespace {
@@ -121,49 +118,6 @@ std::vector<std::string> solver_command(const std::string& requested) {
   return {fs::absolute(solver).string()};
 }
 
-// The solver validates its own settings (`fsi-solve --check`): one implementation of those rules. Its
-// messages name paths in the point file; in the campaign they sit under /solver.
-std::vector<campaign::Issue> solver_settings_issues(const campaign::Campaign& campaign,
-                                                    const doe::DesignPoint& point,
-                                                    const std::vector<std::string>& solver) {
-  char directory_template[] = "/tmp/fsidoe-check-XXXXXX";
-  const char* directory = ::mkdtemp(directory_template);
-  if (!directory) return {};
-  const fs::path point_path = fs::path(directory) / "point.json", messages = fs::path(directory) / "messages";
-  store::PointRow row;
-  row.label = point.id;
-  row.physical = json(point.physical);
-  std::ofstream(point_path) << scheduler::point_file(campaign, row).dump();
-  std::vector<std::string> arguments = solver;
-  arguments.insert(arguments.end(), {"--check", point_path.string()});
-  std::vector<char*> argv;
-  for (auto& a : arguments) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, messages.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 2, 1);
-  pid_t pid = 0;
-  int status = 0;
-  const bool spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0;
-  posix_spawn_file_actions_destroy(&actions);
-  while (spawned && ::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  std::vector<campaign::Issue> issues;
-  if (spawned && WIFEXITED(status) && WEXITSTATUS(status) == 2) {
-    std::ifstream in(messages);
-    for (std::string line; std::getline(in, line);) {
-      const auto colon = line.find(": ");
-      if (line.rfind("/", 0) == 0 && colon != std::string::npos)
-        issues.push_back({"/solver" + line.substr(0, colon), line.substr(colon + 2)});
-      else if (!line.empty())
-        issues.push_back({"/solver", line});
-    }
-  }
-  fs::remove_all(directory);
-  return issues;
-}
-
 // The server's options for a store: POST /api/campaigns validates the solver settings as `run` does.
 web::ServerOptions server_options(const std::string& db, const std::string& bind, int port,
                                   const std::vector<std::string>& solver) {
@@ -171,9 +125,7 @@ web::ServerOptions server_options(const std::string& db, const std::string& bind
   options.db = db;
   options.bind = bind;
   options.port = port;
-  options.check_solver = [solver](const campaign::Campaign& campaign, const doe::DesignPoint& point) {
-    return solver_settings_issues(campaign, point, solver);
-  };
+  options.solver = solver;
   options.runner = {"/proc/self/exe", solver.front()};  // campaigns posted or retried get a runner
   return options;
 }
@@ -201,15 +153,16 @@ int run(const RunOptions& options) {
               << " is not an executable file (build it, or give --solver)\n";
     return 2;
   }
-  if (const auto issues = solver_settings_issues(campaign, design.front(), solver); !issues.empty()) {
-    print_validation_error(options.campaign_file, campaign::ValidationError(issues));
-    return 2;
-  }
   try {
+    if (const auto issues = campaign::solver_settings_issues(campaign, design.front(), solver);
+        !issues.empty()) {
+      print_validation_error(options.campaign_file, campaign::ValidationError(issues));
+      return 2;
+    }
     store::Store store(options.db);
-    const fs::path runs = fs::absolute(options.db).parent_path() / "runs";
-    fs::create_directories(runs / campaign.name);
-    scheduler::RunLock lock(runs / campaign.name / ".lock", 3.0);
+    const auto runs = store::RunsLayout::beside(options.db);
+    fs::create_directories(runs.campaign(campaign.name));
+    scheduler::RunLock lock(runs.lock(campaign.name), 3.0);
     if (!lock.held()) {
       std::cerr << "error: campaign \"" << campaign.name << "\" is being run by another fsidoe on "
                 << options.db << "\n";
@@ -235,14 +188,14 @@ int run(const RunOptions& options) {
       }
     }
     scheduler::Options scheduler_options;
-    scheduler_options.runs_directory = runs;
+    scheduler_options.runs_directory = runs.root();
     scheduler_options.solver = solver;
     Progress progress(campaign, store.counts(row.id), ::isatty(STDOUT_FILENO) != 0);
     scheduler::Scheduler scheduler(store, campaign, row, *executor, scheduler_options, progress.observer());
     const auto counts = scheduler.run();
     progress.finish(counts);
     std::cout << "store: " << fs::absolute(options.db).string()
-              << "  point files: " << (runs / campaign.name).string() << "\n";
+              << "  point files: " << runs.campaign(campaign.name).string() << "\n";
     return counts.done == counts.total() ? 0 : 1;
   } catch (const store::CampaignChanged& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -409,8 +362,8 @@ int cancel(const std::string& db, const std::string& name) {
     const int cancelled = store->cancel(row->id);
     const auto settings = campaign::parse(row->spec).executor;
     const auto executor = executors::make_executor(settings, "/proc/self/exe");
-    const auto stop = scheduler::stop_orphaned_attempts(
-        *store, *row, fs::absolute(db).parent_path() / "runs" / row->name, *executor);
+    const auto stop =
+        scheduler::stop_orphaned_attempts(*store, *row, store::RunsLayout::beside(db), *executor);
     std::cout << "cancelled " << row->name << ": " << cancelled << " pending points cancelled"
               << (stop.runner_alive
                       ? "; the running fsidoe stops the running points"

@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "engine/store/layout.hpp"
+
 namespace fsidoe::scheduler {
 namespace {
 
@@ -138,7 +140,7 @@ Scheduler::Scheduler(store::Store& store, const campaign::Campaign& campaign, st
       observer_(std::move(observer)) {}
 
 std::filesystem::path Scheduler::point_directory(const store::PointRow& point) const {
-  return options_.runs_directory / campaign_.name / point.label;
+  return store::RunsLayout(options_.runs_directory).point(campaign_.name, point.label);
 }
 
 int Scheduler::slots_in_use() const { return static_cast<int>(running_.size()) * campaign_.solver.ranks; }

@@ -16,7 +16,7 @@
 namespace fsidoe::scheduler {
 
 struct Options {
-  std::filesystem::path runs_directory;  // points live in runs_directory / campaign / point
+  std::filesystem::path runs_directory;  // the store's runs/ (store::RunsLayout)
   std::vector<std::string> solver;       // the solver command before "POINT.json --out DIR"
   std::vector<std::string> mpirun = {"mpirun"};
   double poll_interval_s = 0.2;      // longest wait between looks at adopted jobs and progress files

@@ -5,14 +5,14 @@
 namespace fsidoe::scheduler {
 
 StopReport stop_orphaned_attempts(store::Store& store, const store::CampaignRow& campaign,
-                                  const std::filesystem::path& campaign_runs, executors::Executor& executor) {
+                                  const store::RunsLayout& runs, executors::Executor& executor) {
   StopReport report;
-  std::filesystem::create_directories(campaign_runs);
-  const RunLock lock(campaign_runs / ".lock");
+  std::filesystem::create_directories(runs.campaign(campaign.name));
+  const RunLock lock(runs.lock(campaign.name));
   report.runner_alive = !lock.held();
   if (report.runner_alive) return report;
   for (const auto& [point, attempt] : store.running_attempts(campaign.id)) {
-    if (auto job = executor.adopt({campaign_runs / point.label, attempt.number})) {
+    if (auto job = executor.adopt({runs.point(campaign.name, point.label), attempt.number})) {
       executor.terminate(*job);
       ++report.terminated;
     }

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "engine/executors/executor.hpp"
+#include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 
 namespace fsidoe::scheduler {
@@ -15,8 +16,8 @@ struct StopReport {
   int terminated = 0;         // running attempts sent SIGTERM here (none when a runner is alive)
 };
 
-// `campaign_runs` is runs/CAMPAIGN beside the store, where the point directories live.
+// `runs` is the store's runs/ directory, where the campaign's lock and point directories live.
 StopReport stop_orphaned_attempts(store::Store& store, const store::CampaignRow& campaign,
-                                  const std::filesystem::path& campaign_runs, executors::Executor& executor);
+                                  const store::RunsLayout& runs, executors::Executor& executor);
 
 }  // namespace fsidoe::scheduler

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "engine/scheduler/run_lock.hpp"
+#include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 #include "tests/unit/engine/campaign_fixture.hpp"
 #include "web/server.hpp"
@@ -37,6 +38,7 @@ class RunnerTest : public ::testing::Test {
     options.db = db;
     options.port = 0;
     options.threads = 4;
+    options.solver = {FSI_SOLVE_EXECUTABLE};
     options.runner = {FSIDOE_EXECUTABLE, FSI_SOLVE_EXECUTABLE};
     server.emplace(options);
     server->start();
@@ -104,9 +106,9 @@ class RunnerTest : public ::testing::Test {
 
   // Whether the campaign's run lock is free: its runner, if it had one, has exited.
   bool lock_free(const std::string& name) const {
-    const auto runs = web::campaign_runs(db, name);
-    if (!fs::exists(runs)) return true;
-    return scheduler::RunLock(runs / ".lock").held();
+    const auto runs = store::RunsLayout::beside(db);
+    if (!fs::exists(runs.campaign(name))) return true;
+    return scheduler::RunLock(runs.lock(name)).held();
   }
 
   // The first running point whose solver is under way (it reported a step): its label and attempt number.
@@ -144,7 +146,7 @@ TEST_F(RunnerTest, APostedCampaignIsRunToTheEndByTheRunnerItStarts) {
   ASSERT_EQ(created["runner"]["started"], true) << created.dump();
   EXPECT_GT(created["runner"]["pid"].get<long>(), 0);
   const fs::path log = created["runner"]["log"].get<std::string>();
-  EXPECT_EQ(log, web::campaign_runs(db, "quick") / "runner.log");
+  EXPECT_EQ(log, fs::path(directory / "runs" / "quick" / "runner.log"));
   // Whatever it runs, one runner: a second post while it runs starts none. (Its points take milliseconds
   // of solver time, too short to see one report progress; the runner holds the lock from its first
   // point to its end.)
@@ -183,7 +185,7 @@ TEST_F(RunnerTest, CancelStopsTheSolversOfARunnerThatDied) {
   EXPECT_EQ(cancelled["cancelled"], 8);
   // SIGTERM: the solver checkpoints and exits 4, which its supervisor records.
   const auto exit_file =
-      web::campaign_runs(db, "slow") / label / ("attempt-" + std::to_string(attempt) + ".exit");
+      directory / "runs" / "slow" / label / ("attempt-" + std::to_string(attempt) + ".exit");
   wait_for(
       "the solver's exit", [&] { return fs::exists(exit_file); }, 10);
   std::ifstream in(exit_file);

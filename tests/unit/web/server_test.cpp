@@ -70,6 +70,7 @@ class ServerTest : public ::testing::Test {
     options.event_stream_s = 0.5;
     options.max_body_bytes = 4096;
     options.read_timeout_s = 0.3;
+    options.solver = {FSI_SOLVE_EXECUTABLE};
     start();
   }
   void TearDown() override {
@@ -661,7 +662,9 @@ TEST(StaticFiles, ContentTypesByExtension) {
 }
 
 TEST_F(ServerTest, ABusyPortIsReportedByAddress) {
-  web::Server second(web::ServerOptions{db, "127.0.0.1", server->port(), 1});
+  auto taken = options;
+  taken.port = server->port();
+  web::Server second(taken);
   try {
     second.start();
     FAIL();
@@ -764,17 +767,38 @@ TEST_F(WritingTest, InvalidCampaignsAre400NamingEveryField) {
   EXPECT_FALSE(writer->find_campaign("third"));
 }
 
-TEST_F(WritingTest, TheSolverSettingsCheckRunsBeforeAnythingIsStored) {
-  options.check_solver = [](const campaign::Campaign&, const doe::DesignPoint&) {
-    return std::vector<campaign::Issue>{{"/solver/fluid/panels", "must be an integer >= 4"}};
-  };
-  start();
-  const auto refused = post("/api/campaigns", other_campaign(), bearer(), 400);
-  EXPECT_EQ(refused,
-            json({{"error", "must be an integer >= 4"},
-                  {"path", "/solver/fluid/panels"},
-                  {"issues", {{{"error", "must be an integer >= 4"}, {"path", "/solver/fluid/panels"}}}}}));
+TEST_F(WritingTest, TheSolversOwnSettingsCheckRunsBeforeAnythingIsStored) {
+  // The campaign's own rules pass a key in /solver/fluid through; fsi-solve --check knows none such.
+  auto c = reference_campaign();
+  c["name"] = "second";
+  c["solver"]["fluid"]["bogus"] = 1;
+  const auto refused = post("/api/campaigns", c.dump(), bearer(), 400);
+  EXPECT_EQ(refused, json({{"error", "unknown key"},
+                           {"path", "/solver/fluid/bogus"},
+                           {"issues", {{{"error", "unknown key"}, {"path", "/solver/fluid/bogus"}}}}}));
   EXPECT_FALSE(writer->find_campaign("second"));
+}
+
+TEST_F(WritingTest, ASolverThatCannotBeExecutedIsAFaultNotASkippedCheck) {
+  options.solver = {(directory / "no-such-solver").string()};
+  start();
+  const auto refused = post("/api/campaigns", other_campaign(), bearer(), 500);
+  EXPECT_EQ(refused["error"], "cannot check the solver settings: cannot execute " +
+                                  (directory / "no-such-solver").string() + ": No such file or directory");
+  EXPECT_FALSE(writer->find_campaign("second"));
+}
+
+TEST(ServerOptions, AServerWithoutTheSolverCommandIsRefused) {
+  web::ServerOptions options;
+  try {
+    web::Server server(options);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(
+        e.what(),
+        "the server needs the solver command (ServerOptions::solver): POST /api/campaigns checks the "
+        "solver settings with it");
+  }
 }
 
 TEST_F(WritingTest, PauseAndResumeACampaign) {
