@@ -8,6 +8,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "engine/store/layout.hpp"
 #include "solver/io/atomic_file.hpp"
 
 namespace fsidoe::scheduler {
@@ -312,7 +313,7 @@ Scheduler::Scheduler(store::Store& store, const campaign::Campaign& campaign, st
       observer_(std::move(observer)) {}
 
 std::filesystem::path Scheduler::point_directory(const store::PointRow& point) const {
-  return options_.runs_directory / campaign_.name / point.label;
+  return store::RunsLayout(options_.runs_directory).point(campaign_.name, point.label);
 }
 
 int Scheduler::slots_in_use() const { return static_cast<int>(running_.size()) * campaign_.solver.ranks; }
@@ -375,12 +376,12 @@ void Scheduler::step(bool& cancelling, bool& paused, double& next_state_check, d
   double now = store::now_seconds();
   look_for_space(now);
   if (now >= next_state_check) {
-    const std::string state = store_.campaign_state(row_.id);
-    if (!cancelling && state == "cancelled") {
+    const auto state = store_.campaign_state(row_.id);
+    if (!cancelling && state == store::CampaignState::cancelled) {
       cancelling = true;
       for (auto& [id, r] : running_) stop(r, true, now);
     }
-    if ((state == "paused") != paused) {
+    if ((state == store::CampaignState::paused) != paused) {
       paused = !paused;
       if (observer_.on_pause) observer_.on_pause(paused);
     }

@@ -8,3 +8,5 @@ target_compile_definitions(engine_local_executor_test PRIVATE FSIDOE_EXECUTABLE=
 add_dependencies(engine_local_executor_test fsidoe)
 fsidoe_unit_test(engine_run_lock_test SOURCES run_lock_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_atomic_file_test SOURCES atomic_file_test.cpp LIBS fsidoe_atomic_file)
+fsidoe_unit_test(engine_enums_test SOURCES enums_test.cpp LIBS fsidoe_engine)
+fsidoe_unit_test(engine_spawn_test SOURCES spawn_test.cpp LIBS fsidoe_engine)
