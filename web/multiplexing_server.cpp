@@ -1,32 +1,43 @@
 #include "web/multiplexing_server.hpp"
 
 #include <arpa/inet.h>
+#include <malloc.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/epoll.h>
 #include <sys/eventfd.h>
+#include <sys/select.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <cerrno>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
+
+#include "web/request_head.hpp"
 
 namespace fsidoe::web {
 
 struct MultiplexingServer::Connection {
   socket_t sock = INVALID_SOCKET;
-  std::array<char, 4096> buffer{};  // read ahead of the request being parsed
-  std::size_t begin = 0, end = 0;
+  // Received and not parsed yet: the request head being gathered, then what follows it (the first bytes
+  // of its body, requests pipelined behind it).
+  std::string input;
+  std::size_t begin = 0;  // input[begin, size) is still to be parsed
   std::size_t requests = 0;
-  bool busy = false;     // a worker has it: the idle sweep leaves it alone
-  bool closing = false;  // shut down by the idle sweep; the worker that sees it readable closes it
+  bool busy = false;         // a worker has it: the sweep leaves it alone
+  bool closing = false;      // shut down by the sweep; the worker that sees it readable closes it
+  bool peer_closed = false;  // the client has sent all it will (end of file)
   Clock::time_point idle_since{};
+  // When a request head began to arrive that is not whole yet: the sweep closes the connection once it has
+  // taken longer than the read timeout (slowloris: a byte a second held a worker for ever).
+  std::optional<Clock::time_point> head_since;
 };
 
 struct MultiplexingServer::Worker {
@@ -42,6 +53,20 @@ namespace {
 constexpr auto kStuckAfter = std::chrono::milliseconds(200);
 // A worker beyond the base count leaves after this long without a request.
 constexpr auto kIdleExit = std::chrono::seconds(10);
+// How often the sweep looks for connections past their head deadline or idle for too long.
+constexpr auto kSweepEvery = std::chrono::milliseconds(100);
+// What one readiness reads at most while a request head is gathered.
+constexpr std::size_t kReceiveChunk = 16 * 1024;
+// A connection's buffer larger than this is given back after its request (a large head or body start).
+constexpr std::size_t kKeptInput = 64 * 1024;
+// After a request or answer of more than this the allocator hands its free memory back to the system:
+// glibc keeps freed large buffers (a 32 MiB body, its copies) in its arenas, and a fuzz once left the
+// server at 250 MB from 13.5 MB idle.
+constexpr std::size_t kTrimAfter = 1u << 20;
+// Closing with unread input resets the connection, which can destroy an answer before its client reads
+// it: an answer that closes reads on for this long (or this much) first.
+constexpr auto kLinger = std::chrono::milliseconds(200);
+constexpr std::size_t kLingerBytes = 1u << 20;
 
 // The worker a handler runs on, for release_current_worker.
 thread_local MultiplexingServer* current_server = nullptr;
@@ -98,6 +123,49 @@ void address_of(socket_t sock, bool peer, std::string& ip, int& port) {
   ip = text;
 }
 
+const char* reason_phrase(int status) {
+  switch (status) {
+    case 400:
+      return "Bad Request";
+    case 408:
+      return "Request Timeout";
+    case 413:
+      return "Payload Too Large";
+    case 414:
+      return "URI Too Long";
+    case 431:
+      return "Request Header Fields Too Large";
+    default:
+      return "Error";
+  }
+}
+
+// An answer of the server's own, before httplib has seen the request: the JSON error body every other
+// refusal has, and the end of the connection.
+std::string error_answer(int status, const std::string& message, const std::string& path) {
+  const std::string body = nlohmann::json({{"error", message}, {"path", path}})
+                               .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  return "HTTP/1.1 " + std::to_string(status) + " " + reason_phrase(status) +
+         "\r\nContent-Type: application/json\r\nContent-Length: " + std::to_string(body.size()) +
+         "\r\nConnection: close\r\n\r\n" + body;
+}
+
+bool send_all(socket_t sock, std::string_view data, int timeout_ms) {
+  while (!data.empty()) {
+    if (!wait_until_ready(sock, POLLOUT, timeout_ms)) return false;
+    const ssize_t n = retry_interrupted([&] { return ::send(sock, data.data(), data.size(), MSG_NOSIGNAL); });
+    if (n <= 0) return false;
+    data.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+// Statuses httplib answers before it has read a request's body (a malformed head, a bad Range, a refused
+// Expect): the body's bytes would be taken for the connection's next request.
+bool may_leave_body_unread(int status) {
+  return status == 400 || status == 413 || status == 414 || status == 416 || status == 417 || status >= 500;
+}
+
 }  // namespace
 
 // One request's view of a connection; what it reads ahead stays in the connection for the next request.
@@ -106,31 +174,41 @@ class ConnectionStream final : public httplib::Stream {
   ConnectionStream(MultiplexingServer::Connection& connection, int read_timeout_ms, int write_timeout_ms)
       : c_(connection), read_ms_(read_timeout_ms), write_ms_(write_timeout_ms) {}
 
-  bool is_readable() const override {
-    return c_.begin < c_.end || wait_until_ready(c_.sock, POLLIN, read_ms_);
-  }
+  bool is_readable() const override { return buffered() > 0 || wait_until_ready(c_.sock, POLLIN, read_ms_); }
   bool is_writable() const override { return wait_until_ready(c_.sock, POLLOUT, write_ms_); }
 
   ssize_t read(char* ptr, size_t size) override {
-    if (c_.begin == c_.end) {
-      if (!wait_until_ready(c_.sock, POLLIN, read_ms_)) return -1;
-      if (size >= c_.buffer.size())  // a large body straight into its destination
-        return retry_interrupted([&] { return ::recv(c_.sock, ptr, size, 0); });
-      const ssize_t n =
-          retry_interrupted([&] { return ::recv(c_.sock, c_.buffer.data(), c_.buffer.size(), 0); });
-      if (n <= 0) return n;
+    if (buffered() == 0) {
+      c_.input.clear();
       c_.begin = 0;
-      c_.end = static_cast<std::size_t>(n);
+      if (!wait_until_ready(c_.sock, POLLIN, read_ms_)) return -1;
+      if (size >= kReceiveChunk) {  // a large body straight into its destination
+        const ssize_t n = retry_interrupted([&] { return ::recv(c_.sock, ptr, size, 0); });
+        if (n > 0) traffic_ += static_cast<std::size_t>(n);
+        return n;
+      }
+      c_.input.resize(kReceiveChunk);
+      const ssize_t n =
+          retry_interrupted([&] { return ::recv(c_.sock, c_.input.data(), c_.input.size(), 0); });
+      c_.input.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+      if (n <= 0) return n;
+      traffic_ += static_cast<std::size_t>(n);
     }
-    const std::size_t count = std::min(size, c_.end - c_.begin);
-    std::memcpy(ptr, c_.buffer.data() + c_.begin, count);
+    const std::size_t count = std::min(size, buffered());
+    std::memcpy(ptr, c_.input.data() + c_.begin, count);
     c_.begin += count;
     return static_cast<ssize_t>(count);
   }
 
   ssize_t write(const char* ptr, size_t size) override {
+    // httplib writes each status line whole, first: the answer's status is read from it (100 Continue
+    // comes before the real one).
+    if ((status_ == 0 || status_ == 100) && size >= 12 && std::string_view(ptr, 5) == "HTTP/")
+      status_ = std::atoi(std::string(ptr + 9, 3).c_str());
     if (!is_writable()) return -1;
-    return retry_interrupted([&] { return ::send(c_.sock, ptr, size, MSG_NOSIGNAL); });
+    const ssize_t n = retry_interrupted([&] { return ::send(c_.sock, ptr, size, MSG_NOSIGNAL); });
+    if (n > 0) traffic_ += static_cast<std::size_t>(n);
+    return n;
   }
 
   void get_remote_ip_and_port(std::string& ip, int& port) const override {
@@ -141,9 +219,16 @@ class ConnectionStream final : public httplib::Stream {
   }
   socket_t socket() const override { return c_.sock; }
 
+  int status() const { return status_; }
+  std::size_t traffic() const { return traffic_; }  // bytes received from the socket and sent
+
  private:
+  std::size_t buffered() const { return c_.input.size() - c_.begin; }
+
   MultiplexingServer::Connection& c_;
   int read_ms_, write_ms_;
+  int status_ = 0;
+  std::size_t traffic_ = 0;
 };
 
 MultiplexingServer::MultiplexingServer(int workers, int most_threads)
@@ -172,6 +257,12 @@ MultiplexingServer::MultiplexingServer(int workers, int most_threads)
 MultiplexingServer::~MultiplexingServer() { close_connections(); }
 
 bool MultiplexingServer::process_and_close_socket(socket_t sock) {
+  // httplib (Debian's, built with select) answers every request on a socket numbered FD_SETSIZE or more
+  // with a 500: such a connection is closed at once instead, which bounds the open connections too.
+  if (sock >= FD_SETSIZE) {
+    ::close(sock);
+    return false;
+  }
   int yes = 1;
   ::setsockopt(sock, IPPROTO_TCP, TCP_NODELAY, &yes, sizeof yes);
   auto connection = std::make_unique<Connection>();
@@ -214,9 +305,13 @@ void MultiplexingServer::work(Worker& self) {
     }
     auto& connection = *static_cast<Connection*>(event.data.ptr);
     connection.busy = true;
+    const bool closing = connection.closing;
     self.answering_since = Clock::now();
     lock.unlock();
-    serve(connection, self);
+    if (closing)
+      drop(connection);
+    else
+      serve(connection, self);
     lock.lock();
     self.answering_since.reset();
     if (!self.in_pool) break;  // released: pool_ no longer counts it
@@ -241,13 +336,26 @@ void MultiplexingServer::look_after_workers() {
           return !w.in_pool || (w.answering_since && now - *w.answering_since > kStuckAfter);
         });
     if (all_stuck && threads_.size() < most_threads_) start_worker();
-    // Kept-alive connections idle longer than httplib's keep-alive timeout are closed, as httplib does:
-    // shut down here, closed by the worker their end of file wakes (only a worker frees a connection).
-    if (now - last_sweep > std::chrono::seconds(1)) {
+    // Kept-alive connections idle longer than httplib's keep-alive timeout are closed, as httplib does, and
+    // so are those whose request head has taken longer than the read timeout since its first byte: shut
+    // down here, closed by the worker their end of file wakes (only a worker frees a connection).
+    if (now - last_sweep >= kSweepEvery) {
       last_sweep = now;
-      const auto timeout = std::chrono::seconds(keep_alive_timeout_sec_);
+      const auto idle_limit = std::chrono::seconds(keep_alive_timeout_sec_);
+      const auto head_limit =
+          std::chrono::seconds(read_timeout_sec_) + std::chrono::microseconds(read_timeout_usec_);
       for (auto& [sock, connection] : connections_) {
-        if (connection->busy || connection->closing || now - connection->idle_since < timeout) continue;
+        if (connection->busy || connection->closing) continue;
+        if (connection->head_since) {
+          if (now - *connection->head_since < head_limit) continue;
+          const std::string answer = error_answer(
+              408, "the request head did not arrive within the read timeout of its first byte", "/");
+          // Without waiting: the client may read nothing at all.
+          [[maybe_unused]] const ssize_t sent =
+              ::send(sock, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+        } else if (now - connection->idle_since < idle_limit) {
+          continue;
+        }
         connection->closing = true;
         ::shutdown(sock, SHUT_RDWR);
       }
@@ -261,22 +369,73 @@ void MultiplexingServer::look_after_workers() {
 }
 
 void MultiplexingServer::serve(Connection& connection, const Worker& self) {
+  if (!receive(connection)) return drop(connection);
   const int read_ms = milliseconds(read_timeout_sec_, read_timeout_usec_);
   const int write_ms = milliseconds(write_timeout_sec_, write_timeout_usec_);
   for (;;) {
+    const std::string_view pending(connection.input.data() + connection.begin,
+                                   connection.input.size() - connection.begin);
+    if (pending.empty()) {
+      if (connection.peer_closed) return drop(connection);
+      break;
+    }
+    const RequestHead head = inspect_request_head(pending, payload_max_length_);
+    if (head.verdict == RequestHead::Verdict::refused) return refuse(connection, head, write_ms);
+    if (head.verdict == RequestHead::Verdict::incomplete) {
+      if (connection.peer_closed) return drop(connection);
+      if (!connection.head_since) connection.head_since = Clock::now();
+      break;  // its next bytes make the connection readable again
+    }
+    connection.head_since.reset();
+    // Before its blank line (the head's last two bytes): httplib sees a length and reads no body.
+    if (head.lacks_length) connection.input.insert(connection.begin + head.size - 2, "Content-Length: 0\r\n");
     ConnectionStream stream(connection, read_ms, write_ms);
     const bool last = ++connection.requests >= keep_alive_max_count_;
     bool closed = false;
-    const bool answered = process_request(stream, last, closed, nullptr);
+    const bool answered = process_request(stream, last || head.close, closed, nullptr);
+    connection.input.erase(0, connection.begin);
+    connection.begin = 0;
+    if (connection.input.capacity() > kKeptInput) connection.input.shrink_to_fit();
+    if (stream.traffic() > kTrimAfter) ::malloc_trim(0);  // the request's buffers are freed by now
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) closed = true;
     }
-    if (!answered || closed || last) return drop(connection);
+    if (!answered || closed || last || head.close || may_leave_body_unread(stream.status()))
+      return drop(connection);
     // A request that arrived behind this one (pipelined) is read already: no readiness will announce it.
-    if (connection.begin == connection.end || !self.in_pool) break;
+    if (!self.in_pool) break;
   }
   wait_for_next_request(connection);
+}
+
+bool MultiplexingServer::receive(Connection& connection) {
+  if (connection.begin == connection.input.size()) {
+    connection.input.clear();
+    connection.begin = 0;
+  }
+  char chunk[kReceiveChunk];
+  const ssize_t n =
+      retry_interrupted([&] { return ::recv(connection.sock, chunk, sizeof chunk, MSG_DONTWAIT); });
+  if (n > 0) connection.input.append(chunk, static_cast<std::size_t>(n));
+  if (n == 0) connection.peer_closed = true;
+  return n >= 0 || errno == EAGAIN || errno == EWOULDBLOCK;
+}
+
+void MultiplexingServer::refuse(Connection& connection, const RequestHead& head, int write_ms) {
+  if (send_all(connection.sock, error_answer(head.status, head.error, head.path), write_ms)) {
+    ::shutdown(connection.sock, SHUT_WR);
+    const auto until = Clock::now() + kLinger;
+    char sink[kReceiveChunk];
+    for (std::size_t discarded = 0; discarded < kLingerBytes;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now()).count();
+      if (left <= 0 || !wait_until_ready(connection.sock, POLLIN, static_cast<int>(left))) break;
+      const ssize_t n = retry_interrupted([&] { return ::recv(connection.sock, sink, sizeof sink, 0); });
+      if (n <= 0) break;
+      discarded += static_cast<std::size_t>(n);
+    }
+  }
+  drop(connection);
 }
 
 void MultiplexingServer::wait_for_next_request(Connection& connection) {

@@ -3,7 +3,9 @@
 // on 2 cores, served in whatever order the kernel's scheduler picked, and a latency tail of its making.
 // Here idle connections wait in one epoll set, and a worker per core takes them from it as they become
 // readable, in the order they did. A response that takes long on purpose (an event stream) hands its worker's
-// place to a new one.
+// place to a new one. A request head is gathered as it arrives, without holding a worker, and must be whole
+// within the read timeout of its first byte; its framing is checked before httplib parses it
+// (web/request_head.hpp).
 #pragma once
 
 #include <httplib.h>
@@ -17,6 +19,8 @@
 #include <vector>
 
 namespace fsidoe::web {
+
+struct RequestHead;
 
 class MultiplexingServer : public httplib::Server {
  public:
@@ -44,6 +48,10 @@ class MultiplexingServer : public httplib::Server {
 
   void work(Worker& self);
   void serve(Connection& connection, const Worker& self);
+  // Reads what the connection has received (without waiting); false when it failed.
+  bool receive(Connection& connection);
+  // Answers a request head refused before httplib parsed it, and closes the connection.
+  void refuse(Connection& connection, const RequestHead& head, int write_ms);
   void wait_for_next_request(Connection& connection);
   void drop(Connection& connection);
   void look_after_workers();  // stuck workers, idle connections, ended threads

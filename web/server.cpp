@@ -1,9 +1,11 @@
 #include "web/server.hpp"
 
+#include <arpa/inet.h>
 #include <httplib.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
@@ -58,7 +60,76 @@ void serve_file(const std::string& root, const std::string& relative, const http
   send(response, 200, content.str(), content_type(*file));
 }
 
+std::string lower(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return text;
+}
+
+// An address as a Host header names it: lower case, an IPv6 address in brackets, an IPv4-mapped one
+// (how an IPv4 client appears on a socket bound to ::) as IPv4.
+std::string host_form(std::string address) {
+  address = lower(std::move(address));
+  if (address.rfind("::ffff:", 0) == 0 && address.find('.') != std::string::npos) return address.substr(7);
+  if (address.find(':') != std::string::npos && address.front() != '[') return "[" + address + "]";
+  return address;
+}
+
+// The name in a Host header's value (NAME, NAME:PORT, [IPv6]:PORT) in host_form; empty when malformed.
+std::string host_name(const std::string& host) {
+  std::string name = host, port;
+  if (!name.empty() && name.front() == '[') {
+    const auto close = name.find(']');
+    if (close == std::string::npos) return "";
+    port = name.substr(close + 1);
+    name.erase(close + 1);
+    if (!port.empty() && port.front() != ':') return "";
+    if (!port.empty()) port.erase(0, 1);
+  } else if (const auto colon = name.find(':'); colon != std::string::npos) {
+    port = name.substr(colon + 1);
+    name.erase(colon);
+  }
+  if (name.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(), [](unsigned char c) { return std::isdigit(c); }))
+    return "";
+  return lower(name);
+}
+
+bool is_loopback(const std::string& address) {
+  if (lower(address) == "localhost") return true;
+  in_addr v4{};
+  if (::inet_pton(AF_INET, address.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  in6_addr v6{};
+  if (::inet_pton(AF_INET6, address.c_str(), &v6) == 1)
+    return IN6_IS_ADDR_LOOPBACK(&v6) || (IN6_IS_ADDR_V4MAPPED(&v6) && v6.s6_addr[12] == 127);
+  return false;
+}
+
+// The JSON-body endpoints' gate: a page of another site may POST text/plain (or a form) here without
+// asking first (no CORS preflight), never application/json.
+void require_json(const httplib::Request& request) {
+  const std::string type = request.get_header_value("Content-Type");
+  std::string media = lower(type.substr(0, type.find(';')));
+  media.erase(std::remove_if(media.begin(), media.end(), [](char c) { return c == ' ' || c == '\t'; }),
+              media.end());
+  if (media == "application/json") return;
+  throw ApiError(415,
+                 request.method + " " + request.path + " needs \"Content-Type: application/json\" (" +
+                     (type.empty() ? std::string("none given") : "not \"" + type + "\"") + ")",
+                 "Content-Type");
+}
+
 }  // namespace
+
+std::string exposure_warning(const ServerOptions& options) {
+  if (is_loopback(options.bind)) return "";
+  return "listening on " + options.bind + ", not a loopback address: whoever reaches it " +
+         (options.token_for_reads ? std::string("")
+                                  : "reads every campaign and result without the token (--token-for-reads "
+                                    "requires it for reads too), and ") +
+         "sees the token in clear when it is sent (plain HTTP: put a TLS proxy in front, or bind to "
+         "127.0.0.1 and tunnel with ssh -L)";
+}
 
 struct Server::Impl {
   explicit Impl(ServerOptions o) : options(std::move(o)), http(options.workers, options.threads) {}
@@ -96,7 +167,43 @@ struct Server::Impl {
     return stop_signal.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return stopping; });
   }
 
-  // The writing endpoints' gate: 401 (before anything else is looked at) without the right bearer token.
+  // Who may ask what: the dashboard's files are open, the API's reads too unless token_for_reads, writes
+  // need the token.
+  enum class Access { page, read, write };
+
+  // Every request's gate, before anything else is looked at: a Host that names this server (421 for
+  // another, DNS rebinding), then the token where the access needs it (401).
+  void gate(const httplib::Request& request, httplib::Response& response, Access access) const {
+    check_host(request);
+    if (access == Access::write || (access == Access::read && options.token_for_reads))
+      authorize(request, response);
+  }
+
+  void check_host(const httplib::Request& request) const {
+    const auto count = request.get_header_value_count("Host");
+    if (count > 1) throw ApiError(400, "more than one Host header", "Host");
+    if (count == 0) {
+      // HTTP/1.0 has none; a browser (what rebinding needs) always sends one.
+      if (request.version == "HTTP/1.0") return;
+      throw ApiError(400, "an HTTP/1.1 request needs a Host header", "Host");
+    }
+    const std::string host = request.get_header_value("Host");
+    const std::string name = host_name(host);
+    // The connection's own address too: on a wildcard bind, the address the client reached.
+    std::vector<std::string> names = {"localhost", "127.0.0.1", "[::1]", host_form(options.bind),
+                                      host_form(request.local_addr)};
+    for (const auto& allowed : options.allow_hosts) names.push_back(host_form(allowed));
+    if (!name.empty() && std::find(names.begin(), names.end(), name) != names.end()) return;
+    std::string accepted = "localhost, 127.0.0.1, [::1]";
+    if (!is_loopback(options.bind)) accepted += ", " + host_form(options.bind);
+    for (const auto& allowed : options.allow_hosts) accepted += ", " + host_form(allowed);
+    throw ApiError(421,
+                   "Host \"" + host + "\" does not name this server (" + accepted +
+                       "; `--allow-host NAME` allows another name)",
+                   "Host");
+  }
+
+  // The token's gate: 401 without the right bearer token.
   void authorize(const httplib::Request& request, httplib::Response& response) const {
     if (!request.has_header("Authorization")) {
       response.set_header("WWW-Authenticate", "Bearer");
@@ -208,57 +315,61 @@ bool Server::Impl::pump(store::Store& store, EventCursor& cursor, httplib::DataS
 
 void Server::Impl::routes() {
   // Every handler's ApiError becomes its status with {"error", "path"}; anything else is a 500.
-  const auto handle = [](auto body) {
-    return [body](const httplib::Request& request, httplib::Response& response) {
+  const auto handle = [this](Access access, auto body) {
+    return [this, access, body](const httplib::Request& request, httplib::Response& response) {
       try {
+        gate(request, response, access);
         body(request, response);
       } catch (const ApiError& e) {
         reply(response, e.status(), e.body());
       }
     };
   };
-  http.Get("/api/openapi.json", handle([](const httplib::Request&, httplib::Response& response) {
+  http.Get("/api/openapi.json",
+           handle(Access::read, [](const httplib::Request&, httplib::Response& response) {
              reply(response, 200, api::openapi());
            }));
-  http.Get("/api/campaigns", handle([this](const httplib::Request&, httplib::Response& response) {
+  http.Get("/api/campaigns",
+           handle(Access::read, [this](const httplib::Request&, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200, api::campaigns(store));
            }));
   http.Get(R"(/api/campaigns/([^/]+))",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200, api::campaign(store, request.matches[1]));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points)",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200,
                    api::points(store, request.matches[1], request.get_param_value("state"),
                                request.get_param_value("role")));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+))",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200, api::point(store, request.matches[1], request.matches[2]));
            }));
   http.Get(R"(/api/campaigns/([^/]+)/points/([^/]+)/history)",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200, api::history(store, request.matches[1], request.matches[2]));
            }));
-  http.Get("/api/events", handle([this](const httplib::Request& request, httplib::Response& response) {
+  http.Get("/api/events",
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              events(request, response);
            }));
-  http.Post("/api/campaigns", handle([this](const httplib::Request& request, httplib::Response& response) {
-              authorize(request, response);
+  http.Post("/api/campaigns",
+            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
+              require_json(request);
               store::Store store(options.db);
               auto created = api::create_campaign(store, request.body, options.check_solver);
               created.body["runner"] = start_runner(store, created.body["name"].get<std::string>());
               reply(response, created.status, created.body);
             }));
   http.Post(R"(/api/campaigns/([^/]+)/cancel)",
-            handle([this](const httplib::Request& request, httplib::Response& response) {
-              authorize(request, response);
+            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
               store::Store store(options.db);
               const std::string name = request.matches[1];
               const auto campaign = store.find_campaign(name);
@@ -269,14 +380,12 @@ void Server::Impl::routes() {
               reply(response, 200, api::cancel(store, name, campaign_runs(options.db, name), *executor));
             }));
   http.Post(R"(/api/campaigns/([^/]+)/pause)",
-            handle([this](const httplib::Request& request, httplib::Response& response) {
-              authorize(request, response);
+            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
               store::Store store(options.db);
               reply(response, 200, api::pause(store, request.matches[1], true));
             }));
   http.Post(R"(/api/campaigns/([^/]+)/resume)",
-            handle([this](const httplib::Request& request, httplib::Response& response) {
-              authorize(request, response);
+            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
               store::Store store(options.db);
               auto body = api::pause(store, request.matches[1], false);
               // A runner waiting in the pause goes on by itself; without one, one is started.
@@ -284,36 +393,39 @@ void Server::Impl::routes() {
               reply(response, 200, body);
             }));
   http.Post(R"(/api/campaigns/([^/]+)/points/([^/]+)/retry)",
-            handle([this](const httplib::Request& request, httplib::Response& response) {
-              authorize(request, response);
+            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
               store::Store store(options.db);
               auto body = api::retry(store, request.matches[1], request.matches[2]);
               body["runner"] = start_runner(store, request.matches[1]);
               reply(response, 200, body);
             }));
   http.Get(R"(/api/campaigns/([^/]+)/surrogates)",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200,
                    surrogates->list(store, request.matches[1], request.get_param_value("objective")));
            }));
-  // A read: it needs no token (a POST only because a batch of points does not fit in a URL).
+  // A read: it needs no token but with token_for_reads (a POST only because a batch of points does not fit
+  // in a URL).
   http.Post(R"(/api/campaigns/([^/]+)/surrogates/([^/]+)/predict)",
-            handle([this](const httplib::Request& request, httplib::Response& response) {
+            handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
+              require_json(request);
               auto& store = reader();
               send(response, 200,
                    surrogates->predict(store, request.matches[1], request.matches[2], request.body),
                    "application/json");
             }));
   http.Get(R"(/api/campaigns/([^/]+)/scaling)",
-           handle([this](const httplib::Request& request, httplib::Response& response) {
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
              auto& store = reader();
              reply(response, 200, surrogates->scaling(store, request.matches[1]));
            }));
-  http.Get(R"(/vendor/(.+))", handle([this](const httplib::Request& request, httplib::Response& response) {
+  http.Get(R"(/vendor/(.+))",
+           handle(Access::page, [this](const httplib::Request& request, httplib::Response& response) {
              serve_file(options.vendor_dir, request.matches[1], request, response);
            }));
-  http.Get(R"(/(.*))", handle([this](const httplib::Request& request, httplib::Response& response) {
+  http.Get(R"(/(.*))",
+           handle(Access::page, [this](const httplib::Request& request, httplib::Response& response) {
              if (request.path.rfind("/api/", 0) == 0)
                throw ApiError(404, "no such endpoint: GET " + request.path, request.path);
              const std::string relative = request.matches[1];
@@ -324,10 +436,6 @@ void Server::Impl::routes() {
     if (response.has_header("Content-Type")) return;  // a handler's own reply
     std::string message = "HTTP status " + std::to_string(response.status);
     if (response.status == 400) message = "malformed request";
-    // httplib takes a POST's body by its length only (`curl -X POST` without -d sends none).
-    if (response.status == 400 && request.method == "POST" && !request.has_header("Content-Length") &&
-        !request.has_header("Transfer-Encoding"))
-      message = "malformed request: a POST needs a Content-Length (0 for no body; curl: -d '')";
     if (response.status == 404) message = "no such endpoint: " + request.method + " " + request.path;
     if (response.status == 413) message = "request body too large";
     if (response.status == 414) message = "request URI too long";
@@ -424,7 +532,7 @@ void Server::stop() {
 int Server::port() const { return impl_->port; }
 
 std::string Server::url() const {
-  return "http://" + impl_->options.bind + ":" + std::to_string(impl_->port);
+  return "http://" + host_form(impl_->options.bind) + ":" + std::to_string(impl_->port);
 }
 
 }  // namespace fsidoe::web

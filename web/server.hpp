@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "web/api.hpp"
 #include "web/runner.hpp"
@@ -34,11 +35,23 @@ struct ServerOptions {
   // Writing endpoints need "Authorization: Bearer TOKEN"; empty: the token file beside the store,
   // created on first start (web/token.hpp).
   std::string token{};
+  // Every /api/ endpoint needs the token, reads and the event stream too; the dashboard's own files (no
+  // data in them) stay open, so that the page loads and asks for the token.
+  bool token_for_reads = false;
+  // Host names a request may name besides the bound address and loopback's (localhost, 127.0.0.1, [::1]),
+  // with any port: the name of this machine behind a proxy or on the LAN. Any other Host is refused (421),
+  // so that a page whose name resolves to this server (DNS rebinding) cannot read from it.
+  std::vector<std::string> allow_hosts{};
   SolverCheck check_solver{};  // POST /api/campaigns: the solver settings check, if any
   // POST /api/campaigns and .../retry start `fsidoe run` for the campaign with this; `fsidoe` sets
   // /proc/self/exe, while a server without it (a library user, a test) starts none.
   RunnerCommand runner{};
 };
+
+// What to tell whoever binds to `options.bind` when it is not a loopback address (0.0.0.0, ::, a LAN
+// address): anyone who can reach it reads the store without the token (unless token_for_reads), and the
+// token travels in clear (plain HTTP). Empty for a loopback address.
+std::string exposure_warning(const ServerOptions& options);
 
 class Server {
  public:
@@ -52,7 +65,7 @@ class Server {
   void start();
   void stop();
   int port() const;
-  std::string url() const;
+  std::string url() const;  // http://ADDRESS:PORT, an IPv6 address in brackets
 
  private:
   struct Impl;  // keeps httplib out of this header: it is slow to compile

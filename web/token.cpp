@@ -43,31 +43,40 @@ std::string token_path(const std::string& db) { return db + ".token"; }
 
 std::string load_or_create_token(const std::string& db) {
   const std::string path = token_path(db);
-  // O_EXCL: of two servers starting at once, one creates the token and the other reads it.
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
-  if (fd < 0) {
-    if (errno == EEXIST) return read_token(path);
-    throw file_error("cannot create the token file", path);
-  }
+  if (::access(path.c_str(), F_OK) == 0) return read_token(path);
   unsigned char random[32];
   const int source = ::open("/dev/urandom", O_RDONLY | O_CLOEXEC);
   const bool got =
       source >= 0 && ::read(source, random, sizeof random) == static_cast<ssize_t>(sizeof random);
   if (source >= 0) ::close(source);
+  if (!got) throw std::runtime_error("cannot read /dev/urandom for a new token to " + path);
   std::string token;
   static const char* hex = "0123456789abcdef";
   for (unsigned char byte : random) {
     token += hex[byte >> 4];
     token += hex[byte & 15];
   }
+  // Written whole to a temporary file first and linked into place: the token file never exists empty or
+  // half written, so a second server starting at the same moment reads either no file or the whole
+  // token. link() fails with EEXIST where another was first: that one's token is everybody's.
+  std::string temporary = path + ".XXXXXX";
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);  // mode 0600
+  if (fd < 0) throw file_error("cannot create the token file", temporary);
   const std::string line = token + "\n";
-  const bool written = got && ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
-  ::close(fd);
-  if (!written) {
-    ::unlink(path.c_str());
-    throw std::runtime_error("cannot write a new token to " + path);
+  const bool written = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size());
+  const int closed = ::close(fd);
+  if (!written || closed != 0) {
+    const auto error = file_error("cannot write a new token to", temporary);
+    ::unlink(temporary.c_str());
+    throw error;
   }
-  return token;
+  const int linked = ::link(temporary.c_str(), path.c_str());
+  const int link_errno = errno;
+  ::unlink(temporary.c_str());
+  if (linked == 0) return token;
+  errno = link_errno;
+  if (errno == EEXIST) return read_token(path);
+  throw file_error("cannot create the token file", path);
 }
 
 bool bearer_matches(const std::string& authorization, const std::string& token) {

@@ -165,12 +165,14 @@ std::vector<campaign::Issue> solver_settings_issues(const campaign::Campaign& ca
 }
 
 // The server's options for a store: POST /api/campaigns validates the solver settings as `run` does.
-web::ServerOptions server_options(const std::string& db, const std::string& bind, int port,
+web::ServerOptions server_options(const std::string& db, const HttpOptions& http,
                                   const std::vector<std::string>& solver) {
   web::ServerOptions options;
   options.db = db;
-  options.bind = bind;
-  options.port = port;
+  options.bind = http.bind;
+  options.port = http.port;
+  options.allow_hosts = http.allow_hosts;
+  options.token_for_reads = http.token_for_reads;
   options.check_solver = [solver](const campaign::Campaign& campaign, const doe::DesignPoint& point) {
     return solver_settings_issues(campaign, point, solver);
   };
@@ -178,9 +180,12 @@ web::ServerOptions server_options(const std::string& db, const std::string& bind
   return options;
 }
 
-void print_serving(const web::Server& server, const std::string& db) {
-  std::cout << "serving " << server.url() << " (writing endpoints: Authorization: Bearer $(fsidoe token --db "
-            << db << "))" << std::endl;
+void print_serving(const web::Server& server, const web::ServerOptions& options) {
+  if (const auto warning = web::exposure_warning(options); !warning.empty())
+    std::cerr << "warning: " << warning << std::endl;
+  std::cout << "serving " << server.url() << " ("
+            << (options.token_for_reads ? "every endpoint" : "writing endpoints")
+            << ": Authorization: Bearer $(fsidoe token --db " << options.db << "))" << std::endl;
 }
 
 }  // namespace
@@ -225,10 +230,11 @@ int run(const RunOptions& options) {
     const auto executor = executors::make_executor(campaign.executor, "/proc/self/exe");
     std::optional<web::Server> server;
     if (options.serve) {
-      server.emplace(server_options(options.db, options.bind, options.port, solver));
+      const auto http = server_options(options.db, options.http, solver);
+      server.emplace(http);
       try {
         server->start();
-        print_serving(*server, options.db);
+        print_serving(*server, http);
       } catch (const std::runtime_error& e) {
         std::cerr << "warning: " << e.what() << "; running without the HTTP server\n";
         server.reset();
@@ -253,7 +259,7 @@ int run(const RunOptions& options) {
   }
 }
 
-int serve(const std::string& db, const std::string& bind, int port) {
+int serve(const std::string& db, const HttpOptions& http) {
   try {
     if (!fs::exists(db)) {
       std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
@@ -265,9 +271,10 @@ int serve(const std::string& db, const std::string& bind, int port) {
     sigaddset(&stop_signals, SIGINT);
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-    web::Server server(server_options(db, bind, port, solver_command("")));
+    const auto options = server_options(db, http, solver_command(""));
+    web::Server server(options);
     server.start();
-    print_serving(server, db);
+    print_serving(server, options);
     int received = 0;
     sigwait(&stop_signals, &received);
     return 0;

@@ -7,18 +7,25 @@
 
 namespace fsidoe::cli {
 
+// The HTTP server of `run` and `serve` (web::ServerOptions).
+struct HttpOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::vector<std::string> allow_hosts;  // --allow-host: Host names accepted besides the bound address
+  bool token_for_reads = false;          // --token-for-reads: the API's reads need the token too
+};
+
 struct RunOptions {
   std::string campaign_file;
   std::string db = "fsidoe.db";
   std::string solver;  // empty: fsi-solve beside fsidoe (or $FSIDOE_SOLVER)
   bool serve = true;   // the HTTP server while the campaign runs
-  std::string bind = "127.0.0.1";
-  int port = 8080;
+  HttpOptions http;
 };
 int run(const RunOptions& options);
 
 // Serves the store over HTTP until SIGINT or SIGTERM.
-int serve(const std::string& db, const std::string& bind, int port);
+int serve(const std::string& db, const HttpOptions& http);
 // Prints the bearer token of the store's writing endpoints (created beside the store if it has none).
 int token(const std::string& db);
 

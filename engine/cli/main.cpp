@@ -6,6 +6,23 @@
 #include "engine/cli/surrogate_command.hpp"
 #include "engine/executors/local/supervisor.hpp"
 
+namespace {
+
+// The HTTP server's options, the same for `run` and `serve`.
+void add_http_options(CLI::App& command, fsidoe::cli::HttpOptions& http) {
+  command.add_option("--port", http.port, "HTTP port")->capture_default_str();
+  command.add_option("--bind", http.bind, "HTTP address to listen on (beyond loopback: a warning)")
+      ->capture_default_str();
+  command
+      .add_option("--allow-host", http.allow_hosts,
+                  "a Host name requests may use besides the bound address (repeatable): any other is refused")
+      ->allow_extra_args(false);
+  command.add_flag("--token-for-reads", http.token_for_reads,
+                   "the REST API's reads and event stream need the token too (the dashboard asks for it)");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   // The supervisor of a solver run, started by the local executor: before anything else, to start fast.
   if (argc > 1 && std::string(argv[1]) == fsidoe::executors::kSuperviseArgument)
@@ -23,8 +40,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--solver", run.solver, "solver executable (default: fsi-solve beside fsidoe)");
   bool no_serve = false;
   run_cmd->add_flag("--no-serve", no_serve, "do not serve the store over HTTP while running");
-  run_cmd->add_option("--port", run.port, "HTTP port")->capture_default_str();
-  run_cmd->add_option("--bind", run.bind, "HTTP address to listen on")->capture_default_str();
+  add_http_options(*run_cmd, run.http);
   run_cmd->callback([&] {
     run.serve = !no_serve;
     exit_code = fsidoe::cli::run(run);
@@ -47,13 +63,11 @@ int main(int argc, char** argv) {
   status_cmd->add_flag("--json", as_json, "machine-readable output");
   status_cmd->callback([&] { exit_code = fsidoe::cli::status(db, campaign, as_json); });
 
-  std::string bind = "127.0.0.1";
-  int port = 8080;
+  fsidoe::cli::HttpOptions http;
   auto* serve_cmd = app.add_subcommand("serve", "serve an existing store over HTTP (REST) until Ctrl-C");
   serve_cmd->add_option("--db", db, db_help)->capture_default_str();
-  serve_cmd->add_option("--port", port, "HTTP port")->capture_default_str();
-  serve_cmd->add_option("--bind", bind, "address to listen on")->capture_default_str();
-  serve_cmd->callback([&] { exit_code = fsidoe::cli::serve(db, bind, port); });
+  add_http_options(*serve_cmd, http);
+  serve_cmd->callback([&] { exit_code = fsidoe::cli::serve(db, http); });
 
   auto* token_cmd =
       app.add_subcommand("token", "print the bearer token of the HTTP server's writing endpoints");

@@ -38,6 +38,24 @@ function token() {
   return sessionStorage.getItem(TOKEN_KEY) || '';
 }
 
+// The Authorization header when a token is set: reads send it too, for a server started with
+// --token-for-reads (same origin only: fetch sends it nowhere else).
+function authorization() {
+  return token() ? {Authorization: `Bearer ${token()}`} : {};
+}
+
+// A read refused for want of the token: the page asks for it, and reads again once it is given.
+let tokenWaiters = [];
+function askForToken(body) {
+  say('error',
+      `reading needs the token on this server (${body.error}): paste what \`fsidoe token\` prints ` +
+          'into the field at the top');
+  document.getElementById('token').focus();
+}
+function tokenGiven() {
+  return new Promise((resolve) => tokenWaiters.push(resolve));
+}
+
 function showTokenState() {
   const state = document.getElementById('token-state');
   state.textContent = token() ? 'token set' : 'no token';
@@ -57,7 +75,7 @@ async function write(path, what) {
     document.getElementById('token').focus();
     return null;
   }
-  const response = await fetch(path, {method: 'POST', headers: {Authorization: `Bearer ${token()}`}});
+  const response = await fetch(path, {method: 'POST', headers: authorization()});
   const body = await response.json();
   if (response.status === 401) {
     say('error',
@@ -103,8 +121,9 @@ async function retryPoint(id) {
 }
 
 async function getJson(path) {
-  const response = await fetch(path);
+  const response = await fetch(path, {headers: authorization()});
   const body = await response.json();
+  if (response.status === 401) askForToken(body);
   if (!response.ok) throw new Error(`${path}: ${body.error}`);
   return body;
 }
@@ -373,7 +392,7 @@ function scheduleSurrogate() {
 async function predict(base, objective, points) {
   const response = await fetch(`${base}/${encodeURIComponent(objective)}/predict`, {
     method: 'POST',
-    headers: {'Content-Type': 'application/json'},
+    headers: {...authorization(), 'Content-Type': 'application/json'},
     body: JSON.stringify({points}),
   });
   const prediction = await response.json();
@@ -596,6 +615,11 @@ document.getElementById('token-form').addEventListener('submit', (event) => {
   if (value) sessionStorage.setItem(TOKEN_KEY, value);
   input.value = '';
   showTokenState();
+  if (value) {
+    const waiting = tokenWaiters;
+    tokenWaiters = [];
+    for (const resume of waiting) resume();
+  }
 });
 document.getElementById('forget-token').addEventListener('click', () => {
   sessionStorage.removeItem(TOKEN_KEY);
@@ -642,25 +666,63 @@ function showInitialCampaignOnce() {
   return initialLook;
 }
 
+// The event stream, read with fetch rather than EventSource: EventSource cannot send an Authorization
+// header, which a server started with --token-for-reads needs on the stream too. As EventSource does, it
+// reconnects a second after a stream ends (the server ends each after a while) and resumes after the last
+// event it saw (Last-Event-ID).
+async function streamEvents(handlers) {
+  let lastId = null;
+  for (;;) {
+    try {
+      const headers = authorization();
+      if (lastId !== null) headers['Last-Event-ID'] = lastId;
+      const response = await fetch('/api/events', {headers, cache: 'no-store'});
+      if (response.status === 401) {
+        askForToken(await response.json());
+        handlers.error();
+        await tokenGiven();
+        continue;
+      }
+      if (!response.ok) throw new Error(`/api/events: ${response.status}`);
+      handlers.open();
+      const reader = response.body.pipeThrough(new TextDecoderStream()).getReader();
+      let buffer = '';
+      for (;;) {
+        const {value, done} = await reader.read();
+        if (done) break;
+        buffer += value;
+        for (let end = buffer.indexOf('\n\n'); end >= 0; end = buffer.indexOf('\n\n')) {
+          const block = buffer.slice(0, end);
+          buffer = buffer.slice(end + 2);
+          let kind = 'message';
+          let data = null;
+          for (const line of block.split('\n')) {
+            const colon = line.indexOf(':');
+            if (colon <= 0) continue;  // a comment (": keep-alive")
+            const field = line.slice(0, colon);
+            const text = line.slice(colon + 1).replace(/^ /, '');
+            if (field === 'id') lastId = text;
+            else if (field === 'event') kind = text;
+            else if (field === 'data') data = data === null ? text : `${data}\n${text}`;
+          }
+          if (data !== null) handlers.event(kind, data);
+        }
+      }
+    } catch (error) {
+      console.warn('event stream:', error);
+    }
+    handlers.error();
+    await new Promise((resolve) => setTimeout(resolve, 1000));
+  }
+}
+
 // Subscribes first and reads the snapshot once the stream is open: whatever changes after the snapshot
 // arrives as an event, and an event the snapshot already shows only causes a refresh.
 function subscribe() {
   const connection = document.getElementById('connection');
-  // The browser reconnects by itself and resumes with Last-Event-ID when the server ends a stream.
-  const events = new EventSource('/api/events');
   let opened = false;
-  events.onopen = () => {
-    connection.textContent = 'live';
-    connection.dataset.state = 'live';
-    if (!opened) showInitialCampaignOnce().catch(console.error);
-    opened = true;
-  };
-  events.onerror = () => {
-    connection.textContent = 'reconnecting';
-    connection.dataset.state = 'connecting';
-  };
-  const onEvent = (message) => {
-    const event = JSON.parse(message.data);
+  const onEvent = (data) => {
+    const event = JSON.parse(data);
     if (view.campaign === null)
       showInitialCampaignOnce().catch(console.error);
     else if (event.campaign === view.campaign)
@@ -670,8 +732,22 @@ function subscribe() {
     if (event.kind === 'point_state' && event.point === view.point && event.state === 'done')
       selectPoint(view.point).catch(console.error);
   };
-  for (const kind of ['point_state', 'progress', 'campaign_state', 'campaign_created'])
-    events.addEventListener(kind, onEvent);
+  const kinds = new Set(['point_state', 'progress', 'campaign_state', 'campaign_created']);
+  streamEvents({
+    open() {
+      connection.textContent = 'live';
+      connection.dataset.state = 'live';
+      if (!opened) showInitialCampaignOnce().catch(console.error);
+      opened = true;
+    },
+    error() {
+      connection.textContent = 'reconnecting';
+      connection.dataset.state = 'connecting';
+    },
+    event(kind, data) {
+      if (kinds.has(kind)) onEvent(data);
+    },
+  });
 }
 
 window.addEventListener('hashchange', () => {

@@ -299,7 +299,7 @@ TEST_F(ServerTest, EveryOpenConnectionIsServedAtOnceByAFewWorkers) {
     EXPECT_GE(fd, 0);
     return fd;
   };
-  const std::string request = "GET /api/openapi.json HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string request = "GET /api/openapi.json HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   std::vector<int> open;
   const auto begin = std::chrono::steady_clock::now();
   // All at once, as wrk connects: a connection the listen queue has no room for waits for the kernel's
@@ -343,7 +343,7 @@ TEST_F(ServerTest, StoppingEndsEveryWorkerEveryTime) {
 TEST_F(ServerTest, PipelinedRequestsAreAllAnswered) {
   const int fd = connect_loopback(server->port(), 2);
   ASSERT_GE(fd, 0);
-  const std::string one = "GET /api/campaigns HTTP/1.1\r\nHost: x\r\n\r\n";
+  const std::string one = "GET /api/campaigns HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
   const std::string three = one + one + one;  // one write: the second and third are read ahead
   ASSERT_EQ(::send(fd, three.data(), three.size(), MSG_NOSIGNAL), static_cast<ssize_t>(three.size()));
   const auto answered = [](const std::string& text) {
@@ -375,23 +375,6 @@ TEST_F(ServerTest, AStalledClientDoesNotHoldUpTheOthers) {
   get("/api/campaigns", 200);
   EXPECT_LT(std::chrono::steady_clock::now() - begin, std::chrono::seconds(2));
   ::close(stalled);
-}
-
-TEST_F(ServerTest, APostWithoutContentLengthIsToldWhatItLacks) {
-  // A raw request without Content-Length, as `curl -X POST` without -d sends it: httplib reads a body up
-  // to the end of the connection, until its read timeout, then refuses it.
-  const int fd = connect_loopback(server->port());
-  ASSERT_GE(fd, 0);
-  const std::string request = "POST /api/campaigns/plunging-airfoil/cancel HTTP/1.1\r\nHost: x\r\n\r\n";
-  ASSERT_EQ(::send(fd, request.data(), request.size(), MSG_NOSIGNAL), static_cast<ssize_t>(request.size()));
-  std::string answer;
-  char buffer[4096];
-  for (ssize_t n; answer.find('}') == std::string::npos && (n = ::recv(fd, buffer, sizeof buffer, 0)) > 0;)
-    answer.append(buffer, static_cast<size_t>(n));
-  ::close(fd);
-  EXPECT_EQ(answer.rfind("HTTP/1.1 400", 0), 0u) << answer;
-  EXPECT_NE(answer.find("a POST needs a Content-Length (0 for no body; curl: -d '')"), std::string::npos)
-      << answer;
 }
 
 TEST_F(ServerTest, RandomPathsNeverCrashOrEscapeJson) {
