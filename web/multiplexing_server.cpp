@@ -35,9 +35,15 @@ struct MultiplexingServer::Connection {
   bool closing = false;      // shut down by the sweep; the worker that sees it readable closes it
   bool peer_closed = false;  // the client has sent all it will (end of file)
   Clock::time_point idle_since{};
+  Clock::time_point last_received{};
   // When a request head began to arrive that is not whole yet: the sweep closes the connection once it has
   // taken longer than the read timeout (slowloris: a byte a second held a worker for ever).
   std::optional<Clock::time_point> head_since;
+  // The bytes of a request's body still to come: it is gathered here too, and httplib reads it from
+  // memory, so that no worker waits on a slow client. The sweep closes the connection once none has come
+  // for the read timeout.
+  std::size_t body_missing = 0;
+  bool continued = false;  // 100 Continue sent for the body being gathered
 };
 
 struct MultiplexingServer::Worker {
@@ -51,18 +57,21 @@ namespace {
 // Every worker answering one request for this long means handlers block (slow clients, very large
 // batches): one more worker, up to most_threads.
 constexpr auto kStuckAfter = std::chrono::milliseconds(200);
-// A worker beyond the base count leaves after this long without a request.
-constexpr auto kIdleExit = std::chrono::seconds(10);
+// A worker beyond the base count leaves after this long without a request (and its stack, its database
+// connection with it).
+constexpr auto kIdleExit = std::chrono::seconds(2);
 // How often the sweep looks for connections past their head deadline or idle for too long.
 constexpr auto kSweepEvery = std::chrono::milliseconds(100);
-// What one readiness reads at most while a request head is gathered.
+// What one readiness reads at most while a request head is gathered, and while a body is.
 constexpr std::size_t kReceiveChunk = 16 * 1024;
+constexpr std::size_t kBodyChunk = 1u << 20;
 // A connection's buffer larger than this is given back after its request (a large head or body start).
 constexpr std::size_t kKeptInput = 64 * 1024;
 // After a request or answer of more than this the allocator hands its free memory back to the system:
 // glibc keeps freed large buffers (a 32 MiB body, its copies) in its arenas, and a fuzz once left the
 // server at 250 MB from 13.5 MB idle.
 constexpr std::size_t kTrimAfter = 1u << 20;
+constexpr int kMapApartFrom = 256 * 1024;
 // Closing with unread input resets the connection, which can destroy an answer before its client reads
 // it: an answer that closes reads on for this long (or this much) first.
 constexpr auto kLinger = std::chrono::milliseconds(200);
@@ -71,6 +80,7 @@ constexpr std::size_t kLingerBytes = 1u << 20;
 // The worker a handler runs on, for release_current_worker.
 thread_local MultiplexingServer* current_server = nullptr;
 thread_local void* current_worker = nullptr;
+thread_local socket_t current_socket = INVALID_SOCKET;  // of the request being answered
 
 // Runs httplib's per-connection task in its accept loop: the task only registers the connection.
 class InlineQueue final : public httplib::TaskQueue {
@@ -247,6 +257,12 @@ MultiplexingServer::MultiplexingServer(int workers, int most_threads)
     throw std::runtime_error("web server: cannot create its epoll set: " + reason);
   }
   new_task_queue = [] { return new InlineQueue; };
+  // glibc raises its mmap threshold to the size of each large block freed (up to 32 MiB) and its trim
+  // threshold to twice that, and never trims the top of a thread's arena otherwise: after a fuzz each
+  // worker's arena kept 13-15 MB of freed request bodies, 150 MB in all. Fixed thresholds: blocks of 256 KiB
+  // and more (bodies, answers, buffers) are mapped apart and unmapped when freed.
+  ::mallopt(M_MMAP_THRESHOLD, kMapApartFrom);
+  ::mallopt(M_TRIM_THRESHOLD, kMapApartFrom);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (std::size_t i = 0; i < base_workers_; ++i) start_worker();
@@ -346,15 +362,21 @@ void MultiplexingServer::look_after_workers() {
           std::chrono::seconds(read_timeout_sec_) + std::chrono::microseconds(read_timeout_usec_);
       for (auto& [sock, connection] : connections_) {
         if (connection->busy || connection->closing) continue;
+        const char* late = nullptr;
         if (connection->head_since) {
           if (now - *connection->head_since < head_limit) continue;
-          const std::string answer = error_answer(
-              408, "the request head did not arrive within the read timeout of its first byte", "/");
-          // Without waiting: the client may read nothing at all.
-          [[maybe_unused]] const ssize_t sent =
-              ::send(sock, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
+          late = "the request head did not arrive within the read timeout of its first byte";
+        } else if (connection->body_missing > 0) {
+          if (now - connection->last_received < head_limit) continue;
+          late = "the request body stopped arriving for longer than the read timeout";
         } else if (now - connection->idle_since < idle_limit) {
           continue;
+        }
+        if (late) {
+          // Without waiting: the client may read nothing at all.
+          const std::string answer = error_answer(408, late, "/");
+          [[maybe_unused]] const ssize_t sent =
+              ::send(sock, answer.data(), answer.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
         }
         connection->closing = true;
         ::shutdown(sock, SHUT_RDWR);
@@ -387,16 +409,33 @@ void MultiplexingServer::serve(Connection& connection, const Worker& self) {
       break;  // its next bytes make the connection readable again
     }
     connection.head_since.reset();
+    const std::size_t request_size = head.size + static_cast<std::size_t>(head.body_length);
+    if (pending.size() < request_size) {
+      if (connection.peer_closed) return drop(connection);
+      connection.body_missing = request_size - pending.size();
+      // The client waits for this before it sends the body (httplib sends its own too: a client takes
+      // any number of 1xx answers).
+      if (head.expect_continue && !connection.continued) {
+        connection.continued = true;
+        if (!send_all(connection.sock, "HTTP/1.1 100 Continue\r\n\r\n", write_ms)) return drop(connection);
+      }
+      break;
+    }
+    connection.body_missing = 0;
+    connection.continued = false;
     // Before its blank line (the head's last two bytes): httplib sees a length and reads no body.
     if (head.lacks_length) connection.input.insert(connection.begin + head.size - 2, "Content-Length: 0\r\n");
     ConnectionStream stream(connection, read_ms, write_ms);
     const bool last = ++connection.requests >= keep_alive_max_count_;
     bool closed = false;
+    current_socket = connection.sock;
     const bool answered = process_request(stream, last || head.close, closed, nullptr);
+    current_socket = INVALID_SOCKET;
     connection.input.erase(0, connection.begin);
     connection.begin = 0;
     if (connection.input.capacity() > kKeptInput) connection.input.shrink_to_fit();
-    if (stream.traffic() > kTrimAfter) ::malloc_trim(0);  // the request's buffers are freed by now
+    // The request's buffers are freed by now.
+    if (request_size + stream.traffic() > kTrimAfter) ::malloc_trim(0);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (stopping_) closed = true;
@@ -414,12 +453,17 @@ bool MultiplexingServer::receive(Connection& connection) {
     connection.input.clear();
     connection.begin = 0;
   }
-  char chunk[kReceiveChunk];
-  const ssize_t n =
-      retry_interrupted([&] { return ::recv(connection.sock, chunk, sizeof chunk, MSG_DONTWAIT); });
-  if (n > 0) connection.input.append(chunk, static_cast<std::size_t>(n));
+  const std::size_t old_size = connection.input.size();
+  connection.input.resize(old_size + std::clamp(connection.body_missing, kReceiveChunk, kBodyChunk));
+  const ssize_t n = retry_interrupted([&] {
+    return ::recv(connection.sock, connection.input.data() + old_size, connection.input.size() - old_size,
+                  MSG_DONTWAIT);
+  });
+  const int error = errno;
+  connection.input.resize(old_size + static_cast<std::size_t>(std::max<ssize_t>(n, 0)));
+  if (n > 0) connection.last_received = Clock::now();
   if (n == 0) connection.peer_closed = true;
-  return n >= 0 || errno == EAGAIN || errno == EWOULDBLOCK;
+  return n >= 0 || error == EAGAIN || error == EWOULDBLOCK;
 }
 
 void MultiplexingServer::refuse(Connection& connection, const RequestHead& head, int write_ms) {
@@ -459,6 +503,12 @@ void MultiplexingServer::drop(Connection& connection) {
 void MultiplexingServer::release_current_worker() {
   if (current_server == nullptr) return;
   current_server->release(*static_cast<Worker*>(current_worker));
+}
+
+bool MultiplexingServer::current_client_gone() {
+  if (current_socket == INVALID_SOCKET) return false;
+  pollfd fd{current_socket, POLLRDHUP, 0};
+  return ::poll(&fd, 1, 0) > 0 && (fd.revents & (POLLRDHUP | POLLHUP | POLLERR)) != 0;
 }
 
 void MultiplexingServer::release(Worker& worker) {

@@ -36,6 +36,9 @@ class MultiplexingServer : public httplib::Server {
   // From a handler whose response lasts (an event stream): its thread leaves the pool once the response
   // has ended, and a new worker takes its place now. No effect outside a worker.
   static void release_current_worker();
+  // From a handler: whether its client has closed its end of the connection (or it failed), which a
+  // lasting response notices otherwise only when a write fails. False outside a worker.
+  static bool current_client_gone();
 
   struct Connection;
 

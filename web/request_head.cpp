@@ -60,8 +60,8 @@ RequestHead inspect_request_head(std::string_view input, std::uint64_t max_body)
   std::string method, target = "/";
   bool request_line = true;
   std::optional<std::uint64_t> length;
-  int transfer_encodings = 0;
-  bool keep_alive = false, close = false;
+  bool transfer_encoding = false;
+  bool keep_alive = false, close = false, expect_continue = false;
   bool http10 = false;
   const auto refuse = [&](int status, std::string error, std::string path) {
     head.verdict = RequestHead::Verdict::refused;
@@ -143,11 +143,9 @@ RequestHead inspect_request_head(std::string_view input, std::uint64_t max_body)
         return refuse(400, "two different Content-Length headers", "Content-Length");
       length = parsed;
     } else if (iequals(name, "Transfer-Encoding")) {
-      if (++transfer_encodings > 1)
-        return refuse(400, "more than one Transfer-Encoding header", "Transfer-Encoding");
-      if (!iequals(value, "chunked"))
-        return refuse(400, "Transfer-Encoding " + quoted(value) + ": this server reads only \"chunked\"",
-                      "Transfer-Encoding");
+      transfer_encoding = true;
+    } else if (iequals(name, "Expect")) {
+      expect_continue = iequals(value, "100-continue");
     } else if (iequals(name, "Connection")) {
       for (std::size_t begin = 0; begin <= value.size();) {
         const std::size_t comma = std::min(value.find(',', begin), value.size());
@@ -159,21 +157,26 @@ RequestHead inspect_request_head(std::string_view input, std::uint64_t max_body)
     }
   }
 
-  const bool chunked = transfer_encodings > 0;
-  if (chunked && length)
+  if (transfer_encoding && length)
     return refuse(400, "Transfer-Encoding together with Content-Length: one of them frames the body",
                   "Transfer-Encoding");
   // httplib reads a body for these only (DELETE by its length only): any other would be taken for the
   // connection's next request.
   const bool takes_body = method == "POST" || method == "PUT" || method == "PATCH";
-  if (chunked && !takes_body)
-    return refuse(400, "a " + method + " request carries no chunked body here", "Transfer-Encoding");
-  if (length && *length > 0 && !takes_body && method != "DELETE")
-    return refuse(400, "a " + method + " request carries no body", "Content-Length");
+  if ((transfer_encoding || (length && *length > 0)) && !takes_body && method != "DELETE")
+    return refuse(400, "a " + method + " request carries no body",
+                  transfer_encoding ? "Transfer-Encoding" : "Content-Length");
+  // httplib reads a chunked body without a limit (max_body counts only for Content-Length): a client could
+  // fill the memory. Every client of this API knows its body's length (RFC 7230 §3.3.3 allows the 411).
+  if (transfer_encoding)
+    return refuse(411, "send the body with a Content-Length: this server reads no Transfer-Encoding",
+                  "Transfer-Encoding");
   if (length && *length > max_body) return refuse(413, "request body too large", target);
   head.verdict = RequestHead::Verdict::complete;
   head.close = close || (http10 && !keep_alive);
-  head.lacks_length = takes_body && !length && !chunked;
+  head.lacks_length = takes_body && !length;
+  head.body_length = length.value_or(0);
+  head.expect_continue = expect_continue;
   return head;
 }
 

@@ -1,9 +1,9 @@
 // The framing of an HTTP/1.1 request head, checked before httplib parses it (web/multiplexing_server):
 // httplib takes the first of two Content-Length headers, reads "-1" as 2^64-1 and waits for that many
-// bytes, accepts Transfer-Encoding beside Content-Length, skips lines that end in a bare LF and
-// percent-decodes header values, so that a proxy in front and this server could each see a different
-// request in the same bytes (request smuggling). A head that frames its body in any but one plain way is
-// refused here, at once, and its connection closed.
+// bytes, accepts Transfer-Encoding beside Content-Length (and reads chunked bodies without a limit), skips
+// lines that end in a bare LF and percent-decodes header values, so that a proxy in front and this server
+// could each see a different request in the same bytes (request smuggling). A head that frames its body in
+// any way but by one plain Content-Length is refused here, at once, and its connection closed.
 #pragma once
 
 #include <cstdint>
@@ -25,9 +25,11 @@ struct RequestHead {
   // complete: a POST, PUT or PATCH with neither Content-Length nor Transfer-Encoding, whose body is empty
   // (RFC 7230 §3.3.3): httplib would read one up to the end of the connection.
   bool lacks_length = false;
-  int status = 0;     // refused: 400, 413, 414 or 431
-  std::string error;  // refused: what is wrong
-  std::string path;   // refused: where, a header's name or the request's target
+  std::uint64_t body_length = 0;  // complete: its Content-Length
+  bool expect_continue = false;   // complete: "Expect: 100-continue", the client waits to send the body
+  int status = 0;                 // refused: 400, 411, 413, 414 or 431
+  std::string error;              // refused: what is wrong
+  std::string path;               // refused: where, a header's name or the request's target
 };
 
 // The request heads the server reads at most, and a line of one (as httplib's limits).

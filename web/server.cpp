@@ -288,6 +288,8 @@ bool Server::Impl::pump(store::Store& store, EventCursor& cursor, httplib::DataS
     cursor.started = true;
     if (!write("retry: 1000\n\n")) return false;
   }
+  // A tab closed: the stream's thread is free at once, not at the next heartbeat's failed write.
+  if (MultiplexingServer::current_client_gone()) return false;
   const auto batch = store.events_after(cursor.after, 200);
   for (const auto& event : batch) {
     cursor.after = event.id;

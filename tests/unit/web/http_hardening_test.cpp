@@ -377,12 +377,6 @@ TEST_F(HardeningTest, AmbiguousFramingsAre400AndClose) {
        "Transfer-Encoding together with Content-Length: one of them frames the body"},
       {post + "Transfer-Encoding: chunked\r\nContent-Length: 5\r\n\r\n0\r\n\r\n",
        "Transfer-Encoding together with Content-Length: one of them frames the body"},
-      {post + "Transfer-Encoding: gzip, chunked\r\n\r\n0\r\n\r\n",
-       "Transfer-Encoding \"gzip, chunked\": this server reads only \"chunked\""},
-      {post + "Transfer-Encoding: chunked\r\nTransfer-Encoding: identity\r\n\r\n0\r\n\r\n",
-       "more than one Transfer-Encoding header"},
-      {post + "Transfer-Encoding: %63hunked\r\n\r\n0\r\n\r\n",
-       "Transfer-Encoding \"%63hunked\": this server reads only \"chunked\""},
       {post + "Content-Length : 5\r\n\r\n12345",
        "malformed request: header name \"Content-Length \" (no spaces before the colon)"},
       {post + "X-A: b\r\n Content-Length: 5\r\n\r\n12345",
@@ -392,7 +386,7 @@ TEST_F(HardeningTest, AmbiguousFramingsAre400AndClose) {
       {"GET /api/campaigns HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 5\r\n\r\n12345",
        "a GET request carries no body"},
       {"GET /api/campaigns HTTP/1.1\r\nHost: 127.0.0.1\r\nTransfer-Encoding: chunked\r\n\r\n0\r\n\r\n",
-       "a GET request carries no chunked body here"},
+       "a GET request carries no body"},
       {"GET /api/campaigns HTTP/1.1\r\nHost: 127.0.0.1\r\nX-A: \x01\r\n\r\n",
        "malformed request: a control character in header X-A"},
   };
@@ -412,18 +406,24 @@ TEST_F(HardeningTest, AmbiguousFramingsAre400AndClose) {
   EXPECT_EQ(same.status(), 401) << same.text;
 }
 
-TEST_F(HardeningTest, ChunkedBodiesAreRead) {
+// httplib reads chunked bodies without the body limit: a client streaming one would fill the memory.
+TEST_F(HardeningTest, ChunkedBodiesAre411LengthRequired) {
   start();
-  const std::string body = R"({"points": [{"St": 0.2, "h_s_star": 0.001}]})";
-  char size[16];
-  std::snprintf(size, sizeof size, "%zx", body.size());
-  const Answer a =
-      exchange(port,
-               "POST /api/campaigns/plunging-airfoil/surrogates/thrust/predict HTTP/1.1\r\nHost: "
-               "127.0.0.1\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n" +
-                   std::string(size) + "\r\n" + body + "\r\n0\r\n\r\n",
-               3);
-  EXPECT_EQ(a.status(), 409) << a.text;  // read whole, and nothing to fit yet
+  const std::string post =
+      "POST /api/campaigns/plunging-airfoil/surrogates/thrust/predict HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+      "Content-Type: application/json\r\n";
+  for (const std::string& coding :
+       std::vector<std::string>{"chunked", "gzip, chunked", "identity", "%63hunked"}) {
+    // A chunk of 2^63 bytes announced, and the first of them sent: never read.
+    const Answer a = exchange(
+        port, post + "Transfer-Encoding: " + coding + "\r\n\r\n7fffffffffffffff\r\n{\"points\"", 3, true);
+    EXPECT_EQ(a.status(), 411) << coding << ": " << a.text;
+    EXPECT_TRUE(a.closed) << coding;
+    EXPECT_LT(a.seconds, 1.0) << coding;
+    EXPECT_EQ(json::parse(a.body()),
+              json({{"error", "send the body with a Content-Length: this server reads no Transfer-Encoding"},
+                    {"path", "Transfer-Encoding"}}));
+  }
 }
 
 TEST_F(HardeningTest, ConnectionCloseAndHttp10CloseAfterTheAnswer) {
@@ -492,6 +492,61 @@ TEST_F(HardeningTest, DrippingHeadsAreClosedAtTheirDeadlineWhileOthersAreServed)
   EXPECT_LT(slowest_other, 0.5);
   std::cout << others << " other requests while 200 heads dripped: slowest " << slowest_other * 1000
             << " ms\n";
+}
+
+// A body that stops short is gathered by no worker: the others are served meanwhile, and it is closed (408)
+// once nothing has come for the read timeout. It held a worker for the read timeout, and ten of them every
+// thread the server may have.
+TEST_F(HardeningTest, BodiesThatStopShortHoldNoWorker) {
+  options.read_timeout_s = 1;
+  options.workers = 1;
+  options.threads = 4;
+  start();
+  std::vector<int> short_bodies;
+  for (int i = 0; i < 10; ++i) {
+    short_bodies.push_back(test::connect_loopback(port));
+    ASSERT_TRUE(
+        test::send_all(short_bodies.back(),
+                       "POST /api/campaigns/plunging-airfoil/surrogates/thrust/predict HTTP/1.1\r\nHost: "
+                       "127.0.0.1\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{"));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto begin = Clock::now();
+  for (int i = 0; i < 5; ++i) {
+    const Answer other = exchange(port, get_request("/api/campaigns"), 2);
+    EXPECT_EQ(other.status(), 200);
+    EXPECT_LT(other.seconds, 0.3) << "request " << i;
+  }
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - begin).count(), 0.5);
+  for (int fd : short_bodies) {
+    const Answer timed_out = test::receive(fd, 3, true);
+    EXPECT_EQ(timed_out.status(), 408) << timed_out.text;
+    EXPECT_TRUE(timed_out.closed);
+    EXPECT_LT(std::chrono::duration<double>(Clock::now() - begin).count(), 1.8);
+    EXPECT_EQ(json::parse(timed_out.body())["error"],
+              "the request body stopped arriving for longer than the read timeout");
+    ::close(fd);
+  }
+}
+
+// curl sends a body of more than 1 MiB only after "100 Continue" (or a second's wait).
+TEST_F(HardeningTest, ExpectContinueIsAnsweredBeforeTheBody) {
+  options.max_body_bytes = 4u << 20;
+  start();
+  const std::string body =
+      R"({"points": [{"St": 0.2, "h_s_star": 0.001})" + std::string(2u << 20, ' ') + "]}";
+  const int fd = test::connect_loopback(port);
+  ASSERT_TRUE(test::send_all(
+      fd,
+      "POST /api/campaigns/plunging-airfoil/surrogates/thrust/predict HTTP/1.1\r\nHost: "
+      "127.0.0.1\r\nContent-Type: application/json\r\nExpect: 100-continue\r\nContent-Length: " +
+          std::to_string(body.size()) + "\r\n\r\n"));
+  const Answer interim = test::receive(fd, 0.5);
+  EXPECT_EQ(interim.text.rfind("HTTP/1.1 100 Continue\r\n\r\n", 0), 0u) << interim.text;
+  ASSERT_TRUE(test::send_all(fd, body));
+  const Answer answer = test::receive(fd, 3);
+  EXPECT_EQ(answer.status(), 409) << answer.text;  // read whole; nothing fitted yet
+  ::close(fd);
 }
 
 TEST(RequestHead, IncompleteUntilTheBlankLineAndRefusedAtTheFirstWrongLine) {

@@ -12,26 +12,50 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 namespace fsidoe::test {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Whether `text` starting at `at` holds a whole answer; `end` is set past it.
-bool whole_answer(const std::string& text, std::size_t at, std::size_t& end) {
-  const auto head_end = text.find("\r\n\r\n", at);
-  if (head_end == std::string::npos) return false;
-  const std::string head = text.substr(at, head_end - at);
-  end = head_end + 4;
-  std::string lower = head;
-  for (auto& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const auto length = lower.find("\r\ncontent-length:");
-  if (length == std::string::npos) return true;  // a stream (chunked, event stream) or no body
-  const std::size_t size = std::strtoull(head.c_str() + length + 17, nullptr, 10);
-  if (text.size() - end < size) return false;
-  end += size;
-  return true;
+struct Whole {
+  int status;
+  std::size_t body, end;  // where its body begins, and where the answer ends
+};
+
+// The whole answers at the start of `text`, in order; an interim 100 Continue is skipped, and an answer
+// without Content-Length (a stream) is the last one.
+std::vector<Whole> whole_answers(const std::string& text, bool bodiless) {
+  std::vector<Whole> answers;
+  for (std::size_t at = 0; text.compare(at, 7, "HTTP/1.") == 0 && text.size() >= at + 12;) {
+    const auto head_end = text.find("\r\n\r\n", at);
+    if (head_end == std::string::npos) break;
+    const int status = std::atoi(text.substr(at + 9, 3).c_str());
+    std::string head = text.substr(at, head_end - at);
+    for (auto& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    std::size_t end = head_end + 4;
+    if (status == 100) {
+      at = end;
+      continue;
+    }
+    const auto length = bodiless ? std::string::npos : head.find("\r\ncontent-length:");
+    if (length == std::string::npos && bodiless) {
+      answers.push_back({status, end, end});
+      at = end;
+      continue;
+    }
+    if (length == std::string::npos) {
+      answers.push_back({status, end, end});
+      break;
+    }
+    const std::size_t body = end;
+    end += std::strtoull(head.c_str() + length + 17, nullptr, 10);
+    if (end > text.size()) break;
+    answers.push_back({status, body, end});
+    at = end;
+  }
+  return answers;
 }
 
 }  // namespace
@@ -77,32 +101,34 @@ bool send_all(int fd, const std::string& data) {
 }
 
 int Answer::status() const {
-  if (text.rfind("HTTP/1.", 0) != 0 || text.size() < 12) return 0;
-  return std::atoi(text.substr(9, 3).c_str());
+  const auto answers = whole_answers(text, bodiless);
+  return answers.empty() ? 0 : answers.front().status;
 }
 
 std::string Answer::body() const {
-  std::size_t end = 0;
-  if (!whole_answer(text, 0, end)) return "";
-  const auto head_end = text.find("\r\n\r\n") + 4;
-  return text.substr(head_end, end - head_end);
+  const auto answers = whole_answers(text, bodiless);
+  if (answers.empty()) return "";
+  return text.substr(answers.front().body, answers.front().end - answers.front().body);
 }
 
-int Answer::answers() const {
-  int count = 0;
-  for (std::size_t at = 0, end = 0; at < text.size() && whole_answer(text, at, end); at = end) ++count;
-  return count;
+int Answer::answers() const { return static_cast<int>(whole_answers(text, bodiless).size()); }
+
+std::vector<int> Answer::statuses() const {
+  std::vector<int> out;
+  for (const auto& answer : whole_answers(text, bodiless)) out.push_back(answer.status);
+  return out;
 }
 
-Answer receive(int fd, double timeout_s, bool until_closed) {
+Answer receive(int fd, double timeout_s, bool until_closed, bool bodiless, int answers) {
   Answer answer;
+  answer.bodiless = bodiless;
   const auto begin = Clock::now();
   const auto deadline =
       begin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
   char buffer[65536];
   for (;;) {
-    std::size_t end = 0;
-    answer.complete = answer.complete || whole_answer(answer.text, 0, end);
+    answer.complete =
+        answer.complete || static_cast<int>(whole_answers(answer.text, bodiless).size()) >= answers;
     if (answer.complete && !until_closed) break;
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
     if (left <= 0) break;
@@ -117,8 +143,8 @@ Answer receive(int fd, double timeout_s, bool until_closed) {
     }
     answer.text.append(buffer, static_cast<std::size_t>(n));
   }
-  std::size_t end = 0;
-  answer.complete = answer.complete || whole_answer(answer.text, 0, end);
+  answer.complete =
+      answer.complete || static_cast<int>(whole_answers(answer.text, bodiless).size()) >= answers;
   answer.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   return answer;
 }

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <string>
+#include <vector>
 
 namespace fsidoe::test {
 
@@ -17,19 +18,21 @@ std::string non_loopback_ipv4();
 bool send_all(int fd, const std::string& data);
 
 struct Answer {
-  std::string text;  // every byte received
+  bool bodiless = false;  // answers to HEAD: a Content-Length, and no body
+  std::string text;       // every byte received
   bool complete =
       false;            // a whole answer arrived (its head and Content-Length bytes, or the head of a stream)
   bool closed = false;  // the server closed (end of file or reset)
   double seconds = 0;   // until the answer was complete, or the connection closed, or the time ran out
   int status() const;   // of the first answer, 0 for none
   std::string body() const;  // of the first answer
-  int answers() const;       // how many answers the text holds (pipelined requests)
+  int answers() const;       // how many whole answers the text holds (pipelined; 100 Continue not counted)
+  std::vector<int> statuses() const;  // theirs, in order
 };
 
-// Reads from `fd` until an answer is complete (and, with `until_closed`, the connection closed) or
-// `timeout_s` has passed.
-Answer receive(int fd, double timeout_s, bool until_closed = false);
+// Reads from `fd` until `answers` answers are complete (and, with `until_closed`, the connection closed)
+// or `timeout_s` has passed; `bodiless` for the answers to HEAD requests.
+Answer receive(int fd, double timeout_s, bool until_closed = false, bool bodiless = false, int answers = 1);
 
 // One request on a fresh connection; the connection is closed afterwards.
 Answer exchange(int port, const std::string& request, double timeout_s, bool until_closed = false);

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -27,7 +28,8 @@ std::string read_text(const std::filesystem::path& path) {
 ServerProcess::ServerProcess(const std::vector<std::string>& arguments,
                              const std::filesystem::path& directory)
     : out_(directory / "serve.out"), err_(directory / "serve.err") {
-  std::vector<std::string> argv = {FSIDOE_EXECUTABLE, "serve"};
+  const char* other = std::getenv("FSIDOE_SERVE_EXECUTABLE");  // another build's, to compare
+  std::vector<std::string> argv = {other && *other ? other : FSIDOE_EXECUTABLE, "serve"};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
   std::vector<char*> c_argv;
   for (auto& a : argv) c_argv.push_back(a.data());
@@ -81,12 +83,20 @@ bool ServerProcess::alive() {
   return false;
 }
 
-long ServerProcess::resident_kib() const {
-  std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+namespace {
+
+// A number field of /proc/PID/status ("VmRSS:", "Threads:"), -1 when unreadable.
+long status_field(pid_t pid, const std::string& field) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(status, line);)
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
+    if (line.rfind(field, 0) == 0) return std::stol(line.substr(field.size()));
   return -1;
 }
+
+}  // namespace
+
+long ServerProcess::resident_kib() const { return status_field(pid_, "VmRSS:"); }
+long ServerProcess::threads() const { return status_field(pid_, "Threads:"); }
 
 int ServerProcess::stop(double timeout_s) {
   if (!alive()) return exit_code_;

@@ -12,7 +12,8 @@ namespace fsidoe::test {
 
 class ServerProcess {
  public:
-  // Starts FSIDOE_EXECUTABLE serve `arguments` with stdout and stderr in files of `directory`, and waits
+  // Starts FSIDOE_EXECUTABLE (or $FSIDOE_SERVE_EXECUTABLE, another build's) serve `arguments` with stdout and
+  // stderr in files of `directory`, and waits
   // (up to 20 s) for its "serving http://..." line; throws std::runtime_error with its output if none comes.
   ServerProcess(const std::vector<std::string>& arguments, const std::filesystem::path& directory);
   ~ServerProcess();  // SIGTERM, then SIGKILL if it has not ended within 5 s
@@ -26,6 +27,7 @@ class ServerProcess {
   std::string err() const;
   bool alive();               // still running (reaps it once it has ended)
   long resident_kib() const;  // VmRSS from /proc/PID/status, -1 when unreadable
+  long threads() const;       // Threads from /proc/PID/status, -1 when unreadable
   // SIGTERM and wait; the exit code, 128 + signal when killed, or -1 if it did not end within `timeout_s`.
   int stop(double timeout_s = 5);
 
