@@ -9,29 +9,30 @@ nlohmann::json openapi() {
   static const nlohmann::json document = nlohmann::json::parse(R"json({
   "openapi": "3.0.3",
   "info": {"title": "fsidoe", "version": "1",
-           "description": "Campaigns, their points and results, and a live event feed. JSON everywhere; every error is {\"error\": message, \"path\": where} with a 4xx status, path being a JSON pointer into the body, a query parameter (?state), a header (Last-Event-ID) or the URL path of an unknown resource."},
+           "description": "Campaigns, their points and results, and a live event feed. JSON everywhere; every error is {\"error\": message, \"path\": where} with a 4xx status, path being a JSON pointer into the body, a query parameter (?state), a header (Last-Event-ID) or the URL path of an unknown resource. Every request is checked first: a Host header that names another server is 421 (DNS rebinding; `--allow-host NAME` allows a name); a head that frames its body ambiguously (two lengths, Transfer-Encoding with Content-Length, a length that is no number) is 400, Transfer-Encoding 411, a head over 64 KiB 431, and the connection is closed; a head not whole within the read timeout of its first byte, or a body that stops for that long, is 408. A POST without Content-Length has an empty body. A server started with --token-for-reads wants the bearer token on every /api/ endpoint (401 without); the dashboard's files stay open."},
   "servers": [{"url": "/"}],
   "paths": {
     "/api/openapi.json": {"get": {"summary": "this document",
-      "responses": {"200": {"description": "OpenAPI 3 document", "content": {"application/json": {}}}}}},
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "OpenAPI 3 document", "content": {"application/json": {}}}}}},
     "/api/campaigns": {"get": {"summary": "every campaign with its counts per state",
-      "responses": {"200": {"description": "campaigns", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "campaigns", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaigns"],
         "properties": {"campaigns": {"type": "array", "items": {"$ref": "#/components/schemas/CampaignSummary"}}}}}}}}},
       "post": {"summary": "register a campaign (validated as fsidoe run validates it, solver settings included) and start fsidoe run for it",
         "description": "The runner is `fsidoe run SPEC --db STORE --no-serve` in a session of its own (it outlives the server), with the stored spec in runs/NAME/campaign.json and its output appended to runs/NAME/runner.log. None is started when no point is pending or running, when a runner already holds the campaign, or when the server was started without a runner command; runner.reason says which.",
         "security": [{"bearer": []}],
         "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "description": "a campaign file (campaigns/schema.json)"}}}},
-        "responses": {"201": {"description": "registered", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/CampaignPosted"}}}},
+        "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "201": {"description": "registered", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/CampaignPosted"}}}},
                       "200": {"description": "already registered with the same definition", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/CampaignPosted"}}}},
                       "400": {"description": "not JSON (path /) or invalid: every issue", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/ValidationError"}}}},
                       "401": {"$ref": "#/components/responses/Unauthorized"},
                       "409": {"description": "the name is taken by a different definition", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Conflict"}}}},
-                      "413": {"$ref": "#/components/responses/TooLarge"}}}},
+                      "413": {"$ref": "#/components/responses/TooLarge"},
+                      "415": {"$ref": "#/components/responses/NotJson"}}}},
     "/api/campaigns/{name}/cancel": {"post": {"summary": "cancel: pending points cancelled; a live runner stops its running solvers, otherwise they get SIGTERM (Slurm: scancel) here",
       "security": [{"bearer": []}],
       "parameters": [{"$ref": "#/components/parameters/name"}],
-      "responses": {"200": {"description": "cancelled", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "cancelled", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "state", "cancelled", "runner_alive", "terminated", "counts"],
         "properties": {"campaign": {"type": "string"}, "state": {"type": "string"}, "cancelled": {"type": "integer", "description": "points cancelled now"},
           "runner_alive": {"type": "boolean", "description": "a runner holds the campaign and stops its solvers itself"},
@@ -43,7 +44,7 @@ nlohmann::json openapi() {
     "/api/campaigns/{name}/pause": {"post": {"summary": "pause: no new point is launched until resume; running points run to their end (a paused campaign's runner waits)",
       "security": [{"bearer": []}],
       "parameters": [{"$ref": "#/components/parameters/name"}],
-      "responses": {"200": {"description": "paused (changed false: it was already)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/PauseChange"}}}},
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "paused (changed false: it was already)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/PauseChange"}}}},
                     "401": {"$ref": "#/components/responses/Unauthorized"},
                     "404": {"$ref": "#/components/responses/NotFound"},
                     "409": {"description": "the campaign is cancelled", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
@@ -51,7 +52,7 @@ nlohmann::json openapi() {
     "/api/campaigns/{name}/resume": {"post": {"summary": "resume a paused campaign: its waiting runner launches points again, or a runner is started as POST /api/campaigns starts one",
       "security": [{"bearer": []}],
       "parameters": [{"$ref": "#/components/parameters/name"}],
-      "responses": {"200": {"description": "active (changed false: it was not paused)", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "active (changed false: it was not paused)", "content": {"application/json": {"schema": {
         "allOf": [{"$ref": "#/components/schemas/PauseChange"},
                   {"type": "object", "required": ["runner"], "properties": {"runner": {"$ref": "#/components/schemas/Runner"}}}]}}}},
                     "401": {"$ref": "#/components/responses/Unauthorized"},
@@ -61,7 +62,7 @@ nlohmann::json openapi() {
     "/api/campaigns/{name}/points/{id}/retry": {"post": {"summary": "a failed, timed-out or cancelled point pending again (the campaign active again), and a runner started for it as POST /api/campaigns starts one",
       "security": [{"bearer": []}],
       "parameters": [{"$ref": "#/components/parameters/name"}, {"$ref": "#/components/parameters/id"}],
-      "responses": {"200": {"description": "pending again", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "pending again", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "campaign_state", "point", "state", "runner"],
         "properties": {"campaign": {"type": "string"}, "campaign_state": {"type": "string"}, "point": {"type": "string"},
           "state": {"$ref": "#/components/schemas/PointState"}, "runner": {"$ref": "#/components/schemas/Runner"}}}}}},
@@ -71,24 +72,24 @@ nlohmann::json openapi() {
                     "413": {"$ref": "#/components/responses/TooLarge"}}}},
     "/api/campaigns/{name}": {"get": {"summary": "one campaign: spec, counts, ETA",
       "parameters": [{"$ref": "#/components/parameters/name"}],
-      "responses": {"200": {"description": "the campaign", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Campaign"}}}},
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "the campaign", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Campaign"}}}},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
     "/api/campaigns/{name}/points": {"get": {"summary": "the campaign's points, optionally filtered",
       "parameters": [{"$ref": "#/components/parameters/name"},
         {"name": "state", "in": "query", "schema": {"$ref": "#/components/schemas/PointState"}},
         {"name": "role", "in": "query", "schema": {"type": "string", "enum": ["train", "test", "infill"]}}],
-      "responses": {"200": {"description": "points", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "points", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "points"],
         "properties": {"campaign": {"type": "string"}, "points": {"type": "array", "items": {"$ref": "#/components/schemas/Point"}}}}}}},
                     "400": {"$ref": "#/components/responses/BadRequest"},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
     "/api/campaigns/{name}/points/{id}": {"get": {"summary": "one point with every attempt and its result",
       "parameters": [{"$ref": "#/components/parameters/name"}, {"$ref": "#/components/parameters/id"}],
-      "responses": {"200": {"description": "the point", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/PointDetail"}}}},
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "the point", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/PointDetail"}}}},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
     "/api/campaigns/{name}/points/{id}/history": {"get": {"summary": "the solver's time histories (history.csv) as columns",
       "parameters": [{"$ref": "#/components/parameters/name"}, {"$ref": "#/components/parameters/id"}],
-      "responses": {"200": {"description": "columns by name (t, C_T, C_L, tip deflection, bending, twist, n_fsi); values that are not finite numbers are null",
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "columns by name (t, C_T, C_L, tip deflection, bending, twist, n_fsi); values that are not finite numbers are null",
         "content": {"application/json": {"schema": {"type": "object", "required": ["campaign", "point", "names", "rows", "columns"],
           "properties": {"campaign": {"type": "string"}, "point": {"type": "string"},
             "names": {"type": "array", "items": {"type": "string"}}, "rows": {"type": "integer"},
@@ -98,17 +99,17 @@ nlohmann::json openapi() {
       "description": "A surrogate is fitted (a new version in the store) when the done training points differ from those of the newest stored version; test points never train it.",
       "parameters": [{"$ref": "#/components/parameters/name"},
         {"name": "objective", "in": "query", "schema": {"type": "string"}, "description": "only this objective (404 if the campaign has none such)"}],
-      "responses": {"200": {"description": "surrogates", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "surrogates", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "surrogates"],
         "properties": {"campaign": {"type": "string"}, "surrogates": {"type": "array", "items": {"$ref": "#/components/schemas/Surrogate"}}}}}}},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
-    "/api/campaigns/{name}/surrogates/{objective}/predict": {"post": {"summary": "predict an objective at a batch of points (fits first if needed); no token needed",
+    "/api/campaigns/{name}/surrogates/{objective}/predict": {"post": {"summary": "predict an objective at a batch of points (fits first if needed); no token needed (but with --token-for-reads)",
       "parameters": [{"$ref": "#/components/parameters/name"}, {"name": "objective", "in": "path", "required": true, "schema": {"type": "string"}, "example": "thrust"}],
       "requestBody": {"required": true, "content": {"application/json": {"schema": {"type": "object", "required": ["points"], "additionalProperties": false,
         "properties": {"points": {"type": "array", "minItems": 1, "maxItems": 100000,
           "items": {"type": "object", "description": "every design variable by name, physical values", "additionalProperties": {"type": "number"}}}}},
         "example": {"points": [{"St": 0.2, "h_s_star": 0.001}]}}}},
-      "responses": {"200": {"description": "one value per point in each array, in request order", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "one value per point in each array, in request order", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "objective", "version", "points", "mean", "uncertainty", "members", "extrapolation"],
         "properties": {"campaign": {"type": "string"}, "objective": {"type": "string"}, "version": {"type": "integer"}, "points": {"type": "integer"},
           "mean": {"type": "array", "items": {"type": "number"}},
@@ -119,10 +120,11 @@ nlohmann::json openapi() {
                     "400": {"$ref": "#/components/responses/BadRequest"},
                     "404": {"$ref": "#/components/responses/NotFound"},
                     "409": {"description": "nothing to fit yet (no done training point, or too few for a member)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-                    "413": {"$ref": "#/components/responses/TooLarge"}}}},
+                    "413": {"$ref": "#/components/responses/TooLarge"},
+                    "415": {"$ref": "#/components/responses/NotJson"}}}},
     "/api/campaigns/{name}/scaling": {"get": {"summary": "the scaling-law fits over the done points: <C_T>/(Pi1 St) = a gamma_thrust^b and <N_FSI> = a gamma_FSI^b",
       "parameters": [{"$ref": "#/components/parameters/name"}],
-      "responses": {"200": {"description": "each law's fit (null with an error while too few points are done) and its points", "content": {"application/json": {"schema": {
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "each law's fit (null with an error while too few points are done) and its points", "content": {"application/json": {"schema": {
         "type": "object", "required": ["campaign", "thrust", "coupling"],
         "properties": {"campaign": {"type": "string"}, "thrust": {"$ref": "#/components/schemas/ScalingLaw"}, "coupling": {"$ref": "#/components/schemas/ScalingLaw"}}}}}},
                     "404": {"$ref": "#/components/responses/NotFound"}}}},
@@ -132,12 +134,12 @@ nlohmann::json openapi() {
         {"name": "Last-Event-ID", "in": "header", "schema": {"type": "integer", "minimum": 0}, "description": "resume after this event (takes precedence over after)"},
         {"name": "after", "in": "query", "schema": {"type": "integer", "minimum": 0}, "description": "resume after this event id (e.g. a campaign's last_event)"},
         {"name": "campaign", "in": "query", "schema": {"type": "string"}, "description": "only this campaign's events"}],
-      "responses": {"200": {"description": "an event stream", "content": {"text/event-stream": {"schema": {"type": "string"}}}},
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "an event stream", "content": {"text/event-stream": {"schema": {"type": "string"}}}},
                     "400": {"$ref": "#/components/responses/BadRequest"},
                     "404": {"$ref": "#/components/responses/NotFound"},
                     "503": {"description": "too many open event streams", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}}}},
     "/": {"get": {"summary": "the dashboard (index.html); other static files under /{file}, Plotly under /vendor/{file}",
-      "responses": {"200": {"description": "HTML", "content": {"text/html": {}}}}}}
+      "responses": {"421": {"$ref": "#/components/responses/Misdirected"}, "200": {"description": "HTML", "content": {"text/html": {}}}}}}
   },
   "components": {
     "securitySchemes": {"bearer": {"type": "http", "scheme": "bearer",
@@ -148,8 +150,10 @@ nlohmann::json openapi() {
     "responses": {
       "BadRequest": {"description": "bad input, naming where", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
       "NotFound": {"description": "unknown campaign, point or endpoint", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "Unauthorized": {"description": "no or a wrong bearer token (path Authorization)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
-      "TooLarge": {"description": "the request body is larger than the server takes (32 MiB by default)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}},
+      "Unauthorized": {"description": "no or a wrong bearer token (path Authorization): writing endpoints, and every /api/ endpoint of a server started with --token-for-reads", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "TooLarge": {"description": "the request body is larger than the server takes (32 MiB by default)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "Misdirected": {"description": "the Host header names another server (path Host)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}},
+      "NotJson": {"description": "the body is not sent as Content-Type: application/json (path Content-Type)", "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Error"}}}}},
     "schemas": {
       "Error": {"type": "object", "required": ["error", "path"],
         "properties": {"error": {"type": "string"}, "path": {"type": "string"}}},

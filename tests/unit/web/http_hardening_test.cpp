@@ -183,6 +183,18 @@ TEST_F(HardeningTest, JsonBodyEndpointsNeedApplicationJson) {
   EXPECT_FALSE(store::Store(db).find_campaign("second"));
 }
 
+TEST_F(HardeningTest, TheOpenApiDocumentListsTheNewRefusals) {
+  start();
+  const auto document = json::parse(exchange(port, get_request("/api/openapi.json"), 2).body());
+  for (const auto& [route, item] : document["paths"].items())
+    for (const auto& [method, operation] : item.items())
+      EXPECT_TRUE(operation["responses"].contains("421")) << method << " " << route;
+  EXPECT_TRUE(document["paths"]["/api/campaigns"]["post"]["responses"].contains("415"));
+  EXPECT_TRUE(
+      document["paths"]["/api/campaigns/{name}/surrogates/{objective}/predict"]["post"]["responses"].contains(
+          "415"));
+}
+
 // --- non-loopback binds, the token for reads ------------------------------------------------------------
 
 TEST(ExposureWarning, OnlyForAddressesBeyondLoopback) {
