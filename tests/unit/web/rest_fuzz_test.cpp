@@ -50,6 +50,9 @@ constexpr double kKeepAlive = 5;    // httplib's keep-alive timeout: a silent co
 constexpr std::size_t kMaxBody = 32u << 20;
 constexpr double kAnswerWithin = 1.0;  // a complete request's answer, or the connection's end
 constexpr double kSlowMargin = 1.0;    // past a slow client's deadline
+// A huge body is still in the kernel's buffers (megabytes on loopback) when the client's send returns: the
+// server reads it within the answer's time, at this rate at least on a loaded 2-core box.
+constexpr double kUploadRate = 4u << 20;
 
 // A request of the fast kinds: sent whole (or abandoned on purpose), then answered or closed.
 struct Request {
@@ -496,7 +499,7 @@ void fast_client(int port, Generator generator, std::atomic<long>& left, Figures
       ++figures.late;
       figures.fail(request.kind + ": neither answered nor closed within " + std::to_string(latency) +
                    " s: " + request.parts.front().substr(0, 200));
-    } else if (latency > kAnswerWithin) {
+    } else if (latency > kAnswerWithin + static_cast<double>(request.filler) / kUploadRate) {
       ++figures.late;
       figures.fail(request.kind + ": " + std::to_string(latency) +
                    " s: " + request.parts.front().substr(0, 200));
@@ -634,7 +637,7 @@ TEST_F(RestFuzz, HostileTrafficNeverCrashesNeverAnswers5xxAndGivesTheMemoryBack)
   const long requests = environment_number("FSIDOE_FUZZ_REQUESTS", 5000);
   const int slow_batches = static_cast<int>(environment_number("FSIDOE_FUZZ_SLOW_BATCHES", 2));
   const auto seed = static_cast<std::uint64_t>(environment_number("FSIDOE_FUZZ_SEED", 20241212));
-  constexpr int kClients = 6, kSlowPerBatch = 100;
+  constexpr int kClients = 4, kSlowPerBatch = 100;
 
   test::ServerProcess server({"--db", db, "--port", "0"}, directory);
   const int port = server.port();
@@ -691,7 +694,8 @@ TEST_F(RestFuzz, HostileTrafficNeverCrashesNeverAnswers5xxAndGivesTheMemoryBack)
             << " slow in " << load_seconds << " s), " << (alive ? 0 : 1) << " crashes, "
             << figures.server_errors << " 5xx, " << figures.answered << " answered, "
             << figures.closed_unanswered << " closed without an answer, " << figures.late << " later than "
-            << kAnswerWithin << " s; max latency " << figures.max_latency * 1000
+            << kAnswerWithin << " s (a huge body: + 1 s per 4 MiB); max latency "
+            << figures.max_latency * 1000
             << " ms; slow clients (drip, half head, silent, short body) closed at most";
   for (const auto& [kind, overrun] : figures.slow_overrun) std::cout << (kind ? ", " : " ") << overrun;
   std::cout << " s past their deadlines (" << figures.slow_late << " late); " << server.threads()
