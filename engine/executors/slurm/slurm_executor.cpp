@@ -119,8 +119,11 @@ std::string job_script(const LaunchSpec& spec) {
     << "srun --mpi=pmix --ntasks=" << spec.ranks << " --kill-on-bad-exit=1";
   for (const auto& word : spec.command) s << " " << shell_quote(word);
   s << "\ncode=$?\n"
-    << "printf 'exit %d\\n' \"$code\" > " << shell_quote(exit_file + ".tmp") << " && mv -f "
-    << shell_quote(exit_file + ".tmp") << " " << shell_quote(exit_file) << "\n";
+    // Durable as io::write_atomically: the record and then its directory reach the disk (coreutils' sync
+    // of a file or directory is its fsync).
+    << "printf 'exit %d\\n' \"$code\" > " << shell_quote(exit_file + ".tmp") << " && sync "
+    << shell_quote(exit_file + ".tmp") << " && mv -f " << shell_quote(exit_file + ".tmp") << " "
+    << shell_quote(exit_file) << " && sync " << shell_quote(f.directory.string()) << "\n";
   return s.str();
 }
 

@@ -97,7 +97,7 @@ TEST(SlurmClassify, BatchEndingsMapToTheLocalOutcomes) {
   EXPECT_EQ(scheduler::classify(*job_ending("TIMEOUT"), true, false, true).outcome, Outcome::cancelled);
 }
 
-TEST(SlurmScript, RunsTheSolverUnderSrunAndRecordsItsExitAtomically) {
+TEST(SlurmScript, RunsTheSolverUnderSrunAndRecordsItsExitAtomicallyAndDurably) {
   const fs::path dir = "/runs/c/p0001";
   const auto script = job_script(spec_in(dir, 2));
   EXPECT_NE(script.find("# job name: camp-0123abcd\n"), std::string::npos) << script;
@@ -105,8 +105,9 @@ TEST(SlurmScript, RunsTheSolverUnderSrunAndRecordsItsExitAtomically) {
                         "'/runs/c/p0001/point.json' '--out' '/runs/c/p0001'\n"),
             std::string::npos)
       << script;
-  EXPECT_NE(script.find("printf 'exit %d\\n' \"$code\" > '/runs/c/p0001/attempt-1.exit.tmp' && mv -f "
-                        "'/runs/c/p0001/attempt-1.exit.tmp' '/runs/c/p0001/attempt-1.exit'\n"),
+  EXPECT_NE(script.find("printf 'exit %d\\n' \"$code\" > '/runs/c/p0001/attempt-1.exit.tmp' && sync "
+                        "'/runs/c/p0001/attempt-1.exit.tmp' && mv -f '/runs/c/p0001/attempt-1.exit.tmp' "
+                        "'/runs/c/p0001/attempt-1.exit' && sync '/runs/c/p0001'\n"),
             std::string::npos)
       << script;
 }
