@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "solver/structure/corotational_beam.hpp"
 #include "solver/structure/interface_map.hpp"
@@ -35,14 +36,26 @@ TEST(CorotationalBeam, MatchesTheLinearBeamAtSmallLoads) {
 }
 
 // Bisshopp & Drucker (Q. Appl. Math. 3, 1945): cantilever under a tip load of fixed direction,
-// P L² / EI = 1: vertical tip deflection 0.3017 L, horizontal tip displacement 0.0566 L.
+// P L² / EI = 1: vertical tip deflection v = 0.30172 L, horizontal tip displacement u = 0.05643 L, tip
+// angle 0.46135 rad (the elliptic-integral solution; 0.0566, an older rounding, is 3e-4 off).
 TEST(CorotationalBeam, ReproducesTheElasticaUnderALargeTipLoad) {
   const BeamSection s = slender(20);
   const CorotationalBeam beam(s);
   const Eigen::VectorXd u = solve_static(beam, beam.tip_load({0.0, 1.0}));
   const Eigen::Vector2d tip = beam.point_displacement(1.0, u);
-  EXPECT_NEAR(tip.y(), 0.3017, 5e-4);
-  EXPECT_NEAR(-tip.x(), 0.0566, 5e-4);
+  // 20 elements are 2e-5 off on each (measured 0.30174, 0.05641, 0.46136): 1e-4, which the rounding
+  // 0.0566 misses.
+  EXPECT_NEAR(tip.y(), 0.30172, 1e-4);
+  EXPECT_NEAR(-tip.x(), 0.05643, 1e-4);
+  // The tip's slope from its last hundredth of length: the bending moment, hence the curvature, vanishes
+  // at the loaded tip, so that chord is the tangent there to 1e-5.
+  const double X = 0.99;
+  const Eigen::Vector2d before = Eigen::Vector2d(X, 0) + beam.point_displacement(X, u);
+  const Eigen::Vector2d end = Eigen::Vector2d(1, 0) + tip;
+  const double angle = std::atan2(end.y() - before.y(), end.x() - before.x());
+  std::printf("elastica, 20 elements: v/L %.5f (0.30172), u/L %.5f (0.05643), tip angle %.5f rad (0.46135)\n",
+              tip.y(), -tip.x(), angle);
+  EXPECT_NEAR(angle, 0.46135, 1e-4);
   // The linear beam overestimates it (L³ P / 3 EI = 0.333) and does not shorten.
   const LinearBeam linear(s);
   EXPECT_GT(linear.point_displacement(1.0, solve_static(linear, linear.tip_load({0.0, 1.0}))).y(), 0.33);
