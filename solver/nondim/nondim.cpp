@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace fsidoe::nondim {
 namespace {
@@ -31,12 +33,81 @@ std::pair<std::string, double> pick(const ParameterValues& given, const Paramete
   return {present.front(), given.at(present.front())};
 }
 
-double positive(const std::string& name, double value) {
-  if (!std::isfinite(value) || value <= 0) throw ParameterError(name, "must be a finite number > 0");
-  return value;
+// The ranges and their reasons. The reference study (water tunnel, steel plates in water at 0.1 m/s, c = 90
+// mm) sits well inside each: Re 9000, rho_star 7.8, h_s_star 0.56e-3 to 4.23e-3, h_a_star 0.194, St 0.05 to
+// 0.45, E_star 2.1e10, Pi1 0.31 to 132.
+const std::vector<AdmissibleRange>& ranges() {
+  static const std::vector<AdmissibleRange> table = {
+      {"Re", 1, 1e6, false,
+       "from creeping flow (which ns2d resolves) to 1e6, where a plate's boundary layer turns turbulent "
+       "(transition near Re_x = 5e5): neither the laminar Blasius friction of panel2d nor 2D laminar "
+       "Navier-Stokes holds beyond"},
+      {"rho_star", 1e-3, 1e5, false,
+       "a mass ratio rho_s / rho_f: from foams in water (~0.01) to dense metals in air (~2e4); beyond, the "
+       "plate or the fluid carries no inertia worth coupling"},
+      {"h_s_star", 1e-6, 0.1, false,
+       "a thickness well below the chord: a thin plate (Euler-Bernoulli, loads on the camber line) up to "
+       "10 % of the chord, and no thinner than a micron on a metre"},
+      {"h_a_star", 1e-4, 2, false,
+       "a plunge amplitude in chords: thrust goes with h_a^2 and vanishes below 1e-4; beyond 2 chords the "
+       "plate plunges mostly through its own wake, outside the plunging-plate studies (0.02 to 0.6)"},
+      {"St", 1e-4, 1, false,
+       "f h_a / U: the plate crosses the stream at 2 pi St U, an effective incidence of 81 degrees at St = "
+       "1, "
+       "far past attached flow; swimmers and flyers cruise at 0.1 to 0.2"},
+      {"k", 1e-3, 100, false,
+       "pi f c / U: below 1e-3 a cycle spans thousands of chords of travel (and as many wake vortices), "
+       "above "
+       "100 it spans 0.03 chord, 15 times Garrick's highest tabulated k"},
+      {"Pi1", 1e-6, 1e9, false,
+       "E* h_s*^3 / (12 (1 - nu^2)): below 1e-6 the plate has no bending stiffness against the fluid (a "
+       "membrane, which needs tension the beam lacks); above 1e9 it deflects less than round-off"},
+      {"E_star", 1, 1e15, false,
+       "E / (rho_f U^2): from soft elastomers in a fast stream (~10) to diamond in slow air (~1e14)"},
+      {"nu", 0, 0.5, true, "Poisson's ratio of an isotropic, compressible solid"},
+  };
+  return table;
+}
+
+std::string number(double value) {
+  std::ostringstream s;
+  s << value;
+  return s.str();
+}
+
+std::string interval(const AdmissibleRange& r) {
+  return "[" + number(r.min) + ", " + number(r.max) + (r.max_open ? ")" : "]");
+}
+
+bool admissible(const AdmissibleRange& r, double value) {
+  return std::isfinite(value) && value >= r.min && (r.max_open ? value < r.max : value <= r.max);
+}
+
+// A derived value (k from St, Pi1 from E_star, ...) out of its range is the given parameter's fault.
+void check_derived(const std::string& given, const std::string& derived, double value,
+                   const std::string& how) {
+  const AdmissibleRange& r = admissible_range(derived);
+  if (!admissible(r, value))
+    throw ParameterError(given, "gives " + derived + " = " + how + " = " + number(value) +
+                                    ", outside its admissible range " + interval(r) + ": " + r.reason);
 }
 
 }  // namespace
+
+const std::vector<AdmissibleRange>& admissible_ranges() { return ranges(); }
+
+const AdmissibleRange& admissible_range(const std::string& name) {
+  for (const auto& r : ranges())
+    if (r.name == name) return r;
+  throw std::out_of_range("no admissible range for parameter \"" + name + "\"");
+}
+
+void check_admissible(const std::string& name, double value) {
+  const AdmissibleRange& r = admissible_range(name);
+  if (!admissible(r, value))
+    throw ParameterError(name,
+                         number(value) + " is outside its admissible range " + interval(r) + ": " + r.reason);
+}
 
 std::vector<std::string> known_cases() { return {"plunging_airfoil"}; }
 
@@ -58,27 +129,34 @@ Scaling plunging_airfoil(const ParameterValues& given, const PlungingAirfoilGeom
   }
   const auto& groups = plunging_airfoil_groups();
   Scaling s;
-  s.Re = positive("Re", pick(given, groups[0]).second);
-  s.rho_star = positive("rho_star", pick(given, groups[1]).second);
-  s.h_s_star = positive("h_s_star", pick(given, groups[2]).second);
-  s.h_a_star = positive("h_a_star", pick(given, groups[3]).second);
-  const auto [frequency_name, frequency] = pick(given, groups[4]);
-  positive(frequency_name, frequency);
+  const auto given_value = [&](const ParameterGroup& group) {
+    const auto picked = pick(given, group);
+    check_admissible(picked.first, picked.second);
+    return picked;
+  };
+  s.Re = given_value(groups[0]).second;
+  s.rho_star = given_value(groups[1]).second;
+  s.h_s_star = given_value(groups[2]).second;
+  s.h_a_star = given_value(groups[3]).second;
+  const auto [frequency_name, frequency] = given_value(groups[4]);
   // St = f h_a / U and k = π f c / U, hence k = π St / h_a*.
   s.St = frequency_name == "St" ? frequency : frequency * s.h_a_star / kPi;
   s.k = frequency_name == "k" ? frequency : kPi * frequency / s.h_a_star;
-  const auto [nu_name, nu] = pick(given, groups[6]);
-  if (!std::isfinite(nu) || nu < 0 || nu >= 0.5) throw ParameterError(nu_name, "must be in [0, 0.5)");
-  s.nu = nu;
+  if (frequency_name == "St")
+    check_derived("St", "k", s.k, "pi St / h_a_star");
+  else
+    check_derived("k", "St", s.St, "k h_a_star / pi");
+  s.nu = given_value(groups[6]).second;
   const double plate_factor = 12.0 * (1.0 - s.nu * s.nu);
-  const auto [stiffness_name, stiffness] = pick(given, groups[5]);
-  positive(stiffness_name, stiffness);
+  const auto [stiffness_name, stiffness] = given_value(groups[5]);
   if (stiffness_name == "Pi1") {
     s.Pi1 = stiffness;
     s.E_star = s.Pi1 * plate_factor / std::pow(s.h_s_star, 3);
+    check_derived("Pi1", "E_star", s.E_star, "12 (1 - nu^2) Pi1 / h_s_star^3");
   } else {
     s.E_star = stiffness;
     s.Pi1 = s.E_star * std::pow(s.h_s_star, 3) / plate_factor;
+    check_derived("E_star", "Pi1", s.Pi1, "E_star h_s_star^3 / (12 (1 - nu^2))");
   }
   s.Pi0 = s.rho_star * s.h_s_star * std::pow(s.k / kPi, 2);
   // (2π f_n)² = (k₁L)⁴ D / (m L⁴); in units of ρ_f, U, c: D = Π1, m = ρ* h_s*, 2π f = 2k.

@@ -58,6 +58,23 @@ struct Scaling {
 // every scaling parameter. Throws ParameterError naming the parameter that is missing, doubled or invalid.
 Scaling plunging_airfoil(const ParameterValues& given, const PlungingAirfoilGeometry& geometry = {});
 
+// The admissible values of one physical parameter, min <= value <= max (< max where max_open), and why.
+struct AdmissibleRange {
+  std::string name;
+  double min = 0, max = 0;
+  bool max_open = false;
+  std::string reason;
+};
+
+// The one table of admissible ranges, shared by the campaign's validation (its fixed values and the
+// bounds of its variables) and the point file's (fsi-solve --check): every parameter of every case.
+const std::vector<AdmissibleRange>& admissible_ranges();
+// Throws std::out_of_range for a name that is not in the table.
+const AdmissibleRange& admissible_range(const std::string& name);
+// Throws ParameterError(name, "<value> is outside its admissible range [min, max]: <reason>") unless
+// `value` is finite and within the range.
+void check_admissible(const std::string& name, double value);
+
 // Dispatch on the case name; throws ParameterError("case", ...) for an unknown case.
 Scaling compute(const std::string& case_name, const ParameterValues& given);
 

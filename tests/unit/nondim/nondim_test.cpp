@@ -3,12 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 using fsidoe::nondim::ParameterError;
 using fsidoe::nondim::plunging_airfoil;
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 fsidoe::nondim::ParameterValues reference_point() {
   return {{"Re", 9000}, {"rho_star", 7.8}, {"h_s_star", 1.41e-3}, {"h_a_star", 0.194},
@@ -16,22 +16,64 @@ fsidoe::nondim::ParameterValues reference_point() {
 }
 }  // namespace
 
-TEST(Nondim, DerivesFrequencyStiffnessAndShapeFactors) {
-  const auto s = plunging_airfoil(reference_point());
-  EXPECT_NEAR(s.k, kPi * 0.25 / 0.194, 1e-12);
-  EXPECT_NEAR(s.Pi1, 2.1e10 * std::pow(1.41e-3, 3) / (12 * (1 - 0.09)), 1e-9);
-  EXPECT_NEAR(s.Pi0, 7.8 * 1.41e-3 * std::pow(s.k / kPi, 2), 1e-14);
-  EXPECT_NEAR(s.gamma_fsi, std::pow(s.St * s.k, 2) / (s.Pi0 * s.Pi1), 1e-14);
-  EXPECT_NEAR(s.N_ei, 0.194 * std::pow(s.k / kPi, 2) / (2.1e10 * 1.41e-3 * 1.41e-3), 1e-18);
+// A point chosen so that every number can be worked out by hand: k/π = 1, Π1 = 1, no Poisson effect.
+fsidoe::nondim::ParameterValues hand_point() {
+  return {{"Re", 1000}, {"rho_star", 10}, {"h_s_star", 0.01}, {"h_a_star", 0.25},
+          {"St", 0.25}, {"nu", 0},        {"E_star", 1.2e7}};
 }
 
-TEST(Nondim, NaturalFrequencyIsTheCantileverOne) {
-  // (2π f_n)² = (k₁L)⁴ D / (m L⁴), elastic length 0.9 c, m = ρ* h_s*, D = Π1, 2π f = 2k.
-  const auto s = plunging_airfoil(reference_point());
-  const double L = 0.9;
-  const double omega_n = 1.875104 * 1.875104 / (L * L) * std::sqrt(s.Pi1 / (7.8 * 1.41e-3));
-  EXPECT_NEAR(s.f_n_over_f, omega_n / (2 * s.k), 1e-5 * s.f_n_over_f);
-  EXPECT_NEAR(s.gamma_thrust, s.St * s.k / (s.Pi0 * (s.f_n_over_f * s.f_n_over_f - 1)), 1e-12);
+TEST(Nondim, HandComputedPoint) {
+  const auto s = plunging_airfoil(hand_point());
+  // k = π St / h_a* = π 0.25 / 0.25 = π.
+  EXPECT_NEAR(s.k, 3.14159265358979, 1e-13);
+  // Π0 = ρ* h_s* (k/π)² = 10 · 0.01 · 1² = 0.1.
+  EXPECT_NEAR(s.Pi0, 0.1, 1e-15);
+  // Π1 = E* h_s*³ / (12 (1 − ν²)) = 1.2e7 · 1e-6 / 12 = 1.
+  EXPECT_NEAR(s.Pi1, 1.0, 1e-14);
+  // ω_n = (k₁L)² / L² · √(Π1 / (ρ* h_s*)) with k₁L = 1.8751041, L = 0.9:
+  //     = 3.5160153 / 0.81 · √10 = 4.3407596 · 3.1622777 = 13.726687; f_n/f = ω_n / 2k = 2.1846701.
+  EXPECT_NEAR(s.f_n_over_f, 2.1846701, 1e-7);
+  // γ_fsi = (St k / Π0)(St k / Π1) = (0.7853982 / 0.1)(0.7853982 / 1) = 6.1685028.
+  EXPECT_NEAR(s.gamma_fsi, 6.1685028, 1e-7);
+  // γ_thrust = St k / (Π0 ((f_n/f)² − 1)) = 0.7853982 / (0.1 · (4.7727835 − 1)) = 2.0817473.
+  EXPECT_NEAR(s.gamma_thrust, 2.0817473, 1e-7);
+  // N_ei = h_a* (k/π)² / (E* h_s*²) = 0.25 · 1 / (1.2e7 · 1e-4) = 0.25 / 1200 = 2.0833333e-4.
+  EXPECT_NEAR(s.N_ei, 2.0833333e-4, 1e-11);
+  // <C_T> = 10^2.26 Π1 St γ_thrust^1.28 = 181.97009 · 1 · 0.25 · 2.5561589 = 116.28611.
+  const auto ct = fsidoe::nondim::apriori_thrust(s);
+  ASSERT_TRUE(ct.has_value());
+  EXPECT_NEAR(*ct, 116.28611, 1e-4);
+}
+
+TEST(Nondim, PoissonRatioEntersThePlateStiffness) {
+  auto p = hand_point();
+  p["nu"] = 0.3;
+  // Π1 = 1.2e7 · 1e-6 / (12 · (1 − 0.09)) = 12 / 10.92 = 1.0989011.
+  EXPECT_NEAR(plunging_airfoil(p).Pi1, 1.0989011, 1e-7);
+}
+
+TEST(Nondim, StiffnessOfTheWaterTunnelPlates) {
+  // The reference study's three steel plates (E* = E / (ρ_f U²) = 2.1e11 Pa / (1000 kg/m³ · (0.1 m/s)²)
+  // = 2.1e10) have Π1 = 0.31, 4.9 and 132 for h_s* = 0.56e-3, 1.41e-3 and 4.23e-3: the study's beam,
+  // E* h_s*³ / 12, has no 1 − ν², hence ν = 0 here. Within half a unit of the last digit published.
+  auto p = reference_point();
+  p["nu"] = 0;
+  for (const auto& [h_s, published, digit] :
+       {std::tuple{0.56e-3, 0.31, 0.01}, std::tuple{1.41e-3, 4.9, 0.1}, std::tuple{4.23e-3, 132.0, 1.0}}) {
+    p["h_s_star"] = h_s;
+    EXPECT_NEAR(plunging_airfoil(p).Pi1, published, digit / 2) << "h_s* = " << h_s;
+  }
+}
+
+TEST(Nondim, ResonanceTurnsTheThrustScalingNegative) {
+  // Softer plate: E* = 1.2e6 gives Π1 = 0.1, ω_n = 4.3407596 · √1 = 4.3407596, f_n/f = 0.6908533 < 1, so
+  // γ_thrust = 0.7853982 / (0.1 · (0.4772783 − 1)) = −15.025170 and the published law does not apply.
+  auto p = hand_point();
+  p["E_star"] = 1.2e6;
+  const auto s = plunging_airfoil(p);
+  EXPECT_NEAR(s.f_n_over_f, 0.6908533, 1e-7);
+  EXPECT_NEAR(s.gamma_thrust, -15.025170, 1e-5);
+  EXPECT_FALSE(fsidoe::nondim::apriori_thrust(s).has_value());
 }
 
 TEST(Nondim, AlternativesGiveTheSamePoint) {
@@ -67,7 +109,14 @@ TEST(Nondim, MissingDoubledAndInvalidParametersAreNamed) {
   }
   auto negative = reference_point();
   negative["Re"] = -1;
-  EXPECT_THROW(plunging_airfoil(negative), ParameterError);
+  try {
+    plunging_airfoil(negative);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "Re");
+    EXPECT_EQ(std::string(e.what()).rfind("Re: -1 is outside its admissible range [1, 1e+06]: ", 0), 0u)
+        << e.what();
+  }
   auto unknown = reference_point();
   unknown["Ma"] = 0.1;
   try {
@@ -78,9 +127,54 @@ TEST(Nondim, MissingDoubledAndInvalidParametersAreNamed) {
   }
 }
 
-TEST(Nondim, AprioriThrustFollowsThePublishedLaw) {
-  const auto s = plunging_airfoil(reference_point());
-  const auto ct = fsidoe::nondim::apriori_thrust(s);
-  ASSERT_TRUE(ct.has_value());
-  EXPECT_NEAR(*ct, std::pow(10, 2.26) * s.Pi1 * s.St * std::pow(s.gamma_thrust, 1.28), 1e-12);
+// Absurd but finite values once crashed the solver (a massless plate: "panel 4 has no length"), retried as
+// crashes: each is refused with the range and the reason.
+TEST(Nondim, ParametersOutsideTheirAdmissibleRangesAreRefused) {
+  const auto error_for = [](const std::string& name, double value) {
+    auto p = reference_point();
+    p[name] = value;
+    try {
+      plunging_airfoil(p);
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.parameter(), name);
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto& rho = fsidoe::nondim::admissible_range("rho_star");
+  EXPECT_EQ(error_for("rho_star", 1e-300),
+            "rho_star: 1e-300 is outside its admissible range [0.001, 100000]: " + rho.reason);
+  EXPECT_EQ(error_for("h_s_star", 1e300)
+                .rfind("h_s_star: 1e+300 is outside its admissible range [1e-06, 0.1]: ", 0),
+            0u);
+  EXPECT_EQ(
+      error_for("h_a_star", 1e300).rfind("h_a_star: 1e+300 is outside its admissible range [0.0001, 2]: ", 0),
+      0u);
+  EXPECT_EQ(error_for("St", 5).rfind("St: 5 is outside its admissible range [0.0001, 1]: ", 0), 0u);
+  EXPECT_EQ(error_for("nu", 0.5).rfind("nu: 0.5 is outside its admissible range [0, 0.5): ", 0), 0u);
+  // Derived values are checked too, and blamed on the given parameter: St 1e-4 on h_a* 0.194 is k = 1.6e-3,
+  // within [1e-3, 100], but on h_a* 1 it is k = 3.1e-4.
+  EXPECT_EQ(error_for("St", 1e-4), "no error");
+  auto slow = reference_point();
+  slow["St"] = 1e-4;
+  slow["h_a_star"] = 1;
+  try {
+    plunging_airfoil(slow);
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.parameter(), "St");
+    EXPECT_EQ(
+        std::string(e.what()).rfind("St: gives k = pi St / h_a_star = 0.000314159, outside its admissible "
+                                    "range [0.001, 100]: ",
+                                    0),
+        0u)
+        << e.what();
+  }
+  // E* = 1 on h_s* = 1e-3 is Π1 = 1e-9 / 10.92 = 9.2e-11, below 1e-6.
+  EXPECT_EQ(error_for("E_star", 1).rfind("E_star: gives Pi1 = E_star h_s_star^3 / (12 (1 - nu^2)) = ", 0),
+            0u);
+  // Every parameter of the case has a range, with a reason.
+  for (const auto& group : fsidoe::nondim::case_parameters("plunging_airfoil"))
+    for (const auto& name : group.names)
+      EXPECT_FALSE(fsidoe::nondim::admissible_range(name).reason.empty()) << name;
 }
