@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "solver/io/json_reader.hpp"
 #include "solver/nondim/nondim.hpp"
 
 namespace fsidoe::campaign {
@@ -150,6 +151,15 @@ class Checker {
     return static_cast<int>(v);
   }
 
+  // Within the parameter's admissible range (solver/nondim's table), or reported at `path`.
+  void admissible(const std::string& parameter, double value, const std::string& path) {
+    try {
+      nondim::check_admissible(parameter, value);
+    } catch (const nondim::ParameterError& e) {
+      fail(path, std::string(e.what()).substr(parameter.size() + 2));
+    }
+  }
+
   std::optional<double> positive(const json& object, const std::string& key, const std::string& path,
                                  bool required) {
     auto v = number(object, key, path, required);
@@ -216,7 +226,10 @@ void check_parameters(Checker& c, const json& doc, Campaign& campaign) {
           c.fail(path, "not a parameter of case " + campaign.case_name + did_you_mean(name, parameter_names));
           continue;
         }
-        if (auto v = c.number_at(value, path)) campaign.fixed.emplace_back(name, *v);
+        if (auto v = c.number_at(value, path)) {
+          campaign.fixed.emplace_back(name, *v);
+          c.admissible(name, *v, path);
+        }
         given[name] = path;
       }
     }
@@ -233,6 +246,9 @@ void check_parameters(Checker& c, const json& doc, Campaign& campaign) {
       continue;
     }
     given[name] = path;
+    const std::string bounds = "/variables/" + std::to_string(i);
+    c.admissible(name, campaign.variables[i].min, bounds + "/min");
+    c.admissible(name, campaign.variables[i].max, bounds + "/max");
   }
   for (const auto& group : groups) {
     std::vector<std::string> present;
@@ -586,16 +602,13 @@ Campaign load(const std::string& path) {
   text << in.rdbuf();
   json doc;
   try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    // Report the position as line:column, which is what an editor shows.
-    const std::string s = text.str();
-    const size_t offset = std::min(e.byte == 0 ? 0 : e.byte - 1, s.size());
-    const size_t line = 1 + std::count(s.begin(), s.begin() + offset, '\n');
-    const size_t line_start = s.rfind('\n', offset == 0 ? 0 : offset - 1);
-    const size_t column = offset - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
-    throw ValidationError(
-        "", "malformed JSON at line " + std::to_string(line) + ", column " + std::to_string(column));
+    doc = io::parse_json_text(text.str());
+  } catch (const io::JsonTextError& e) {
+    // The position as line:column, which is what an editor shows; a number too large for a double at
+    // its JSON path too.
+    const std::string where = "line " + std::to_string(e.line()) + ", column " + std::to_string(e.column());
+    if (!e.path().empty()) throw ValidationError(e.path(), std::string(e.what()) + " (at " + where + ")");
+    throw ValidationError("", "malformed JSON at " + where);
   }
   return parse(doc);
 }

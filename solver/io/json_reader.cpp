@@ -1,6 +1,8 @@
 #include "solver/io/json_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace fsidoe::io {
 namespace {
@@ -10,7 +12,112 @@ const nlohmann::json& empty_object() {
   return empty;
 }
 
+// Follows a SAX parse to know the JSON pointer of the value being read when the parser gives up.
+class PathTracker {
+ public:
+  using json = nlohmann::json;
+
+  bool null() { return value(); }
+  bool boolean(bool) { return value(); }
+  bool number_integer(json::number_integer_t) { return value(); }
+  bool number_unsigned(json::number_unsigned_t) { return value(); }
+  bool number_float(json::number_float_t, const json::string_t&) { return value(); }
+  bool string(json::string_t&) { return value(); }
+  bool binary(json::binary_t&) { return value(); }
+  bool start_object(std::size_t) {
+    enter();
+    levels_.push_back({true, "", -1});
+    return true;
+  }
+  bool key(json::string_t& key) {
+    levels_.back().key = key;
+    return true;
+  }
+  bool end_object() { return leave(); }
+  bool start_array(std::size_t) {
+    enter();
+    levels_.push_back({false, "", -1});
+    return true;
+  }
+  bool end_array() { return leave(); }
+  bool parse_error(std::size_t position, const std::string& token, const nlohmann::json::exception& e) {
+    // A syntax error at the character where the parser stopped, a number that overflows at its first digit.
+    const bool overflow = dynamic_cast<const nlohmann::json::out_of_range*>(&e) != nullptr;
+    offset_ = position == 0 ? 0 : position - (overflow ? std::min(token.size(), position) : 1);
+    message_ = e.what();
+    // The number is the next element of an array; a syntax error is at no value.
+    if (overflow) {
+      enter();
+      path_ = current_path();
+    }
+    return false;
+  }
+
+  std::size_t offset() const { return offset_; }
+  const std::string& message() const { return message_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  struct Level {
+    bool object;
+    std::string key;
+    long index;
+  };
+  // Arrays count their elements as they start.
+  void enter() {
+    if (!levels_.empty() && !levels_.back().object) ++levels_.back().index;
+  }
+  bool value() {
+    enter();
+    return true;
+  }
+  bool leave() {
+    levels_.pop_back();
+    return true;
+  }
+  std::string current_path() const {
+    std::string path;
+    for (const auto& level : levels_)
+      path = child_path(path, level.object ? level.key : std::to_string(std::max(level.index, 0L)));
+    return path;
+  }
+
+  std::vector<Level> levels_;
+  std::size_t offset_ = 0;
+  std::string message_, path_;
+};
+
+// nlohmann's messages start with "[json.exception.parse_error.101] parse error at line 1, column 2: ";
+// the line and column are given separately.
+std::string plain_message(const std::string& what) {
+  const auto colon = what.find(": ");
+  if (what.rfind("[json.exception.parse_error", 0) == 0 && colon != std::string::npos)
+    return what.substr(colon + 2);
+  const auto bracket = what.find("] ");
+  return bracket == std::string::npos ? what : what.substr(bracket + 2);
+}
+
 }  // namespace
+
+JsonTextError::JsonTextError(std::size_t line, std::size_t column, std::string path,
+                             const std::string& message)
+    : std::runtime_error(message), line_(line), column_(column), path_(std::move(path)) {}
+
+nlohmann::json parse_json_text(const std::string& text) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception&) {
+    // Parse again to learn where: the DOM parser's exceptions name no JSON path.
+  }
+  PathTracker tracker;
+  nlohmann::json::sax_parse(text, &tracker);
+  const std::size_t offset = std::min(tracker.offset(), text.size());
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + offset, '\n'));
+  const std::size_t line_start = text.rfind('\n', offset == 0 ? 0 : offset - 1);
+  const std::size_t column = offset - (line_start == std::string::npos ? 0 : line_start + 1) + 1;
+  throw JsonTextError(line, column, tracker.path(), plain_message(tracker.message()));
+}
 
 std::string child_path(const std::string& path, const std::string& key) {
   std::string escaped;

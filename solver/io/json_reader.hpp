@@ -23,6 +23,24 @@ class ConfigError : public std::runtime_error {
   std::string path_;
 };
 
+// JSON text that does not parse: where (line and column from 1; for a number that overflows, also the
+// JSON pointer of its value, "" for a syntax error) and what is wrong.
+class JsonTextError : public std::runtime_error {
+ public:
+  JsonTextError(std::size_t line, std::size_t column, std::string path, const std::string& message);
+  std::size_t line() const { return line_; }
+  std::size_t column() const { return column_; }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::size_t line_, column_;
+  std::string path_;
+};
+
+// Parses JSON text; throws JsonTextError. A number beyond the range of a double (1e999, which the
+// grammar allows and nlohmann refuses) is such an error too, at the path of its value.
+nlohmann::json parse_json_text(const std::string& text);
+
 // JSON pointer of `key` inside the object at `path` (RFC 6901 escaping).
 std::string child_path(const std::string& path, const std::string& key);
 

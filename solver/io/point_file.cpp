@@ -1,5 +1,6 @@
 #include "solver/io/point_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -111,6 +112,24 @@ void check_ns2d_domain(const Ns2dConfig& n, double h_a_star) {
   }
 }
 
+std::string gigabytes(double bytes) {
+  std::ostringstream s;
+  s.precision(3);
+  s << bytes / 1e9 << " GB";
+  return s.str();
+}
+
+// Every size at once: the estimate's largest part names the setting to lower.
+void check_memory(const PointSpec& spec) {
+  const MemoryEstimate estimate = estimate_memory(spec);
+  if (estimate.total() <= kMemoryLimitBytes) return;
+  const MemoryEstimate::Part& largest = estimate.largest();
+  throw ConfigError(largest.path, "the point would need about " + gigabytes(estimate.total()) +
+                                      " of memory, above the limit of " + gigabytes(kMemoryLimitBytes) +
+                                      " (2 GiB); the largest part is " + largest.what + ", " +
+                                      gigabytes(largest.bytes));
+}
+
 StructureConfig parse_structure(JsonObjectReader reader) {
   StructureConfig s;
   s.model = reader.choice("model", "beam", {"beam", "corotational"}) == "beam"
@@ -173,15 +192,18 @@ PointSpec parse_point(const nlohmann::json& document) {
   spec.fluid.panel2d.Re = spec.scaling.Re;
   if (spec.fluid.model == "ns2d") check_ns2d_domain(spec.fluid.ns2d, spec.scaling.h_a_star);
   root.reject_unknown_keys();
+  check_memory(spec);
   return spec;
 }
 
 PointSpec parse_point_text(const std::string& text) {
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError("/", std::string("not valid JSON: ") + e.what());
+    document = parse_json_text(text);
+  } catch (const JsonTextError& e) {
+    throw ConfigError(e.path().empty() ? "/" : e.path(), "not valid JSON at line " +
+                                                             std::to_string(e.line()) + ", column " +
+                                                             std::to_string(e.column()) + ": " + e.what());
   }
   return parse_point(document);
 }
@@ -195,8 +217,72 @@ PointSpec read_point_file(const std::string& path) {
 }
 
 int ns2d_cells(const Ns2dConfig& n, int axis) {
-  const double length = axis == 0 ? n.x_max - n.x_min : n.y_max - n.y_min;
-  return static_cast<int>(std::lround(length * n.cells_per_chord));
+  const double lo = axis == 0 ? n.x_min : n.y_min, hi = axis == 0 ? n.x_max : n.y_max;
+  const double h = 1.0 / n.cells_per_chord;
+  if (!n.stretched) return static_cast<int>(std::lround((hi - lo) / h));
+  const double box_lo = axis == 0 ? n.box_x_min : n.box_y_min, box_hi = axis == 0 ? n.box_x_max : n.box_y_max;
+  // As the grid does (fluid/ns2d/grid.cpp): widths growing by the ratio until they cover the distance.
+  const auto growing = [&](double distance) {
+    int cells = 0;
+    for (double sum = 0, w = h; sum < distance * (1 - 1e-12); ++cells) sum += (w *= n.stretch_ratio);
+    return cells;
+  };
+  return static_cast<int>(std::lround((box_hi - box_lo) / h)) + growing(box_lo - lo) + growing(hi - box_hi);
+}
+
+double MemoryEstimate::total() const {
+  double sum = 0;
+  for (const Part& p : parts) sum += p.bytes;
+  return sum;
+}
+
+const MemoryEstimate::Part& MemoryEstimate::largest() const {
+  return *std::max_element(parts.begin(), parts.end(),
+                           [](const Part& a, const Part& b) { return a.bytes < b.bytes; });
+}
+
+// Each part's bytes per unit, from what the code allocates, fitted to the peak RSS (getrusage's ru_maxrss)
+// of fsi-solve on points where one part dominates (Release build, Open MPI singleton, this repository's
+// first measurement in the comments; tests/unit/cases/fsi_solve_test.cpp checks the total against the
+// measured peak within a factor of 1.5).
+MemoryEstimate estimate_memory(const PointSpec& spec) {
+  MemoryEstimate e;
+  const double steps = static_cast<double>(spec.time.cycles) * spec.time.steps_per_cycle;
+  const double panels = spec.fluid.panels();
+  if (spec.fluid.model == "panel2d") {
+    // The executable, MPI, the C++ runtime: 14.7 MB for 4 panels and 4 steps.
+    e.parts.push_back({"/", "the process", 14.7e6});
+    // The solve's dense system: the bound vortices' influence on 2 n targets (16 n² bytes), the (n + 1)²
+    // matrix and its LU factors (8 n² each), and their temporaries. Measured: 39.3 MB above the process
+    // for 1000 panels, 160 MB for 2000.
+    e.parts.push_back({"/fluid/panels", "the panels' influence matrices", 40.0 * panels * panels});
+    // One vortex shed per step and never dropped (position, circulation, velocity, the step's convected
+    // copy, its near sets and the velocity exchange), and the history's row, in memory and as text.
+    // Measured: 1.8 MB more for 6000 steps than for 2000 (4 panels), 450 B a step.
+    e.parts.push_back({"/time", "the wake and the history, a vortex and a row a step", 450.0 * steps});
+  } else {
+    // PETSc and its libraries: 42.7 MB for 12 288 cells, once the cells' share is taken off.
+    e.parts.push_back({"/", "the process", 42.7e6});
+    const double cells = static_cast<double>(ns2d_cells(spec.fluid.ns2d, 0)) * ns2d_cells(spec.fluid.ns2d, 1);
+    // PETSc's matrices (gradient, divergence, Laplacian, convection, momentum and Poisson), BoomerAMG's
+    // hierarchy and some twenty vectors of the fields, the step's saved state and work space. Measured:
+    // 1370 B a cell (12 288, 49 152 and 196 608 cells: 59.6, 110 and 311 MB).
+    e.parts.push_back({"/fluid/cells_per_chord", "the grid's matrices and fields", 1370.0 * cells});
+    // The history's row, in memory and as text.
+    e.parts.push_back({"/time", "the history, a row a step", 150.0 * steps});
+  }
+  // IQN-ILS keeps a column of V and of W per iteration of the reused steps and of its own, at most as
+  // many as the interface has values (4 per fluid node of the plate); the filtered QR copies V and forms
+  // Q. The bound is what the settings allow: a step seldom needs more than a few tens of iterations.
+  if (spec.coupling.method == coupling::CouplingConfig::Method::iqn_ils) {
+    const double interface = 4.0 * (panels + 1);
+    const double columns =
+        std::min(interface, static_cast<double>(spec.coupling.max_iterations) * (spec.coupling.reuse + 1));
+    e.parts.push_back({"/coupling/max_iterations", "IQN-ILS's differences", 4 * 8.0 * interface * columns});
+  }
+  // The beam: sparse matrices and a sparse factorization, under a kilobyte an element.
+  e.parts.push_back({"/structure/elements", "the beam", 1000.0 * spec.structure.elements});
+  return e;
 }
 
 }  // namespace fsidoe::io

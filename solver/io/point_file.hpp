@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "solver/coupling/config/coupling_config.hpp"
 #include "solver/fluid/panel2d/panel2d.hpp"
@@ -78,8 +79,27 @@ struct PointSpec {
   nondim::Scaling scaling;  // resolved from the parameters by nondim
 };
 
-// Cells of an unstretched ns2d domain along x (axis 0) or y (axis 1).
+// Cells of an ns2d domain along x (axis 0) or y (axis 1), the stretched cells outside a box included.
 int ns2d_cells(const Ns2dConfig& config, int axis);
+
+// The peak memory a point needs on one rank, by its parts (bytes), from a model of what each part
+// allocates fitted to the measured peak RSS of fsi-solve (see point_file.cpp). Every size of a point is
+// bounded by it: parse_point refuses a point whose total exceeds kMemoryLimitBytes.
+struct MemoryEstimate {
+  struct Part {
+    std::string path;  // the setting that sizes it
+    std::string what;
+    double bytes = 0;
+  };
+  std::vector<Part> parts;
+  double total() const;
+  const Part& largest() const;
+};
+MemoryEstimate estimate_memory(const PointSpec& spec);
+// Several solvers share a workstation (the executor's slots) and a cluster node's memory is shared by
+// its ranks: a point of more than 2 GiB is far beyond what the studies this solver serves need (the
+// water-tunnel reference, 40 panels and 800 steps, takes 40 MB), a mistake in its sizes more likely.
+constexpr double kMemoryLimitBytes = 2.0 * 1024 * 1024 * 1024;
 
 // Throws ConfigError.
 PointSpec parse_point(const nlohmann::json& document);

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 namespace fsidoe::io {
 namespace {
 
@@ -107,7 +109,16 @@ TEST(PointFile, ErrorsNameTheJsonPath) {
   EXPECT_EQ(error_with("/parameters/St", nullptr), "/parameters/St: missing (give St or k)");
   EXPECT_EQ(error_with("/parameters/k", 4.0),
             "/parameters/k: given together with St (give only one of St or k)");
-  EXPECT_EQ(error_with("/parameters/Re", -1), "/parameters/Re: must be a finite number > 0");
+  EXPECT_EQ(error_with("/parameters/Re", -1),
+            "/parameters/Re: -1 is outside its admissible range [1, 1e+06]: " +
+                nondim::admissible_range("Re").reason);
+  // Absurd but finite values once crashed the solver ("panel 4 has no length"), retried as crashes.
+  for (const auto& [name, value] : {std::pair{"rho_star", 1e-300}, std::pair{"h_s_star", 1e300},
+                                    std::pair{"h_a_star", 1e300}, std::pair{"E_star", 1e300}})
+    EXPECT_EQ(error_with(std::string("/parameters/") + name, value)
+                  .rfind(std::string("/parameters/") + name + ": ", 0),
+              0u)
+        << name;
   EXPECT_EQ(error_with("/parameters/Mach", 0.1),
             "/parameters/Mach: not a parameter of case plunging_airfoil");
   EXPECT_EQ(error_with("/extra", 1), "/extra: unknown key");
@@ -211,6 +222,64 @@ TEST(PointFile, Ns2dErrorsNameTheJsonPath) {
   EXPECT_EQ(ns2d_error({{"convection", "upwind"}}),
             "/fluid/convection: expected one of \"central\", \"quick\"");
   EXPECT_EQ(ns2d_error({{"petsc_options", 3}}), "/fluid/petsc_options: expected a non-empty string");
+}
+
+// nlohmann refuses a number beyond a double (1e999, valid JSON): the error names its path and line.
+TEST(PointFile, NumbersBeyondADoubleAreErrorsAtTheirPath) {
+  std::string text = valid_point().dump(2);
+  const std::string st = "\"St\": 0.25";
+  ASSERT_NE(text.find(st), std::string::npos);
+  text.replace(text.find(st), st.size(), "\"St\": 1e999");
+  try {
+    parse_point_text(text);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "/parameters/St");
+    EXPECT_EQ(std::string(e.what()),
+              "/parameters/St: not valid JSON at line 10, column 11: number overflow parsing '1e999'");
+  }
+  try {
+    parse_point_text(R"({"fluid": {"model": "panel2d", "panels": [1, -1e400]}})");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/fluid/panels/1: not valid JSON at line 1, column 46: number overflow parsing '-1e400'");
+  }
+  try {
+    parse_point_text("{\n  \"campaign\": \"x\",\n  \"point\" 3}");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.path(), "/");
+    EXPECT_EQ(std::string(e.what()).rfind("/: not valid JSON at line 3, column 11: syntax error", 0), 0u)
+        << e.what();
+  }
+}
+
+// Every size is bounded by the memory it needs: the estimate and the limit are in the message, at the
+// setting of the largest part.
+TEST(PointFile, PointsNeedingMoreMemoryThanTheLimitAreRefused) {
+  EXPECT_NEAR(estimate_memory(parse_point(valid_point())).total(),
+              14.7e6 + 40.0 * 40 * 40 + 450.0 * 800 + 40e3, 1.0);
+  EXPECT_EQ(
+      error_with("/fluid/panels", 10000),
+      "/fluid/panels: the point would need about 4.02 GB of memory, above the limit of 2.15 GB (2 GiB); the "
+      "largest part is the panels' influence matrices, 4 GB");
+  EXPECT_EQ(error_with("/fluid/panels", 7000), "no error");  // 1.98 GB
+  EXPECT_EQ(
+      error_with("/time", {{"cycles", 1000}, {"steps_per_cycle", 100000}}),
+      "/time: the point would need about 45 GB of memory, above the limit of 2.15 GB (2 GiB); the largest "
+      "part is the wake and the history, a vortex and a row a step, 45 GB");
+  nlohmann::json fine = valid_point();
+  fine["fluid"] = {{"model", "ns2d"}, {"cells_per_chord", 256}};
+  EXPECT_EQ(
+      error_of(fine),
+      "/fluid/cells_per_chord: the point would need about 4.35 GB of memory, above the limit of 2.15 GB "
+      "(2 GiB); the largest part is the grid's matrices and fields, 4.31 GB");
+  nlohmann::json iqn = valid_point();
+  iqn["fluid"]["panels"] = 5000;
+  iqn["coupling"] = {{"method", "iqn-ils"}, {"max_iterations", 1000}};
+  EXPECT_EQ(error_of(iqn).rfind("/coupling/max_iterations: the point would need about ", 0), 0u)
+      << error_of(iqn);
 }
 
 }  // namespace

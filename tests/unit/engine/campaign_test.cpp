@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "solver/nondim/nondim.hpp"
 #include "tests/unit/engine/campaign_fixture.hpp"
 
 using fsidoe::campaign::parse;
@@ -114,7 +115,52 @@ TEST(Campaign, MissingAndDoubledParametersAreErrors) {
 TEST(Campaign, PhysicalRangeIsCheckedOverTheWholeBox) {
   auto doc = reference_campaign();
   doc["fixed"]["nu"] = 0.7;
-  EXPECT_TRUE(reports(doc, "/fixed/nu: must be in [0, 0.5)"));
+  EXPECT_TRUE(reports(doc, "/fixed/nu: 0.7 is outside its admissible range [0, 0.5): " +
+                               fsidoe::nondim::admissible_range("nu").reason));
+  // Derived values over the box's corners: St 0.4 on h_a* 0.01 is k = 126, above 100.
+  auto fast = reference_campaign();
+  fast["fixed"]["h_a_star"] = 0.01;
+  const auto lines = problems(fast);
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(
+      lines[0].rfind("/variables/0: gives k = pi St / h_a_star = 125.664, outside its admissible range", 0),
+      0u)
+      << lines[0];
+}
+
+// Absurd but schema-valid values once reached the solver and were retried as crashes.
+TEST(Campaign, FixedValuesAndVariableBoundsOutsideTheAdmissibleRangesAreErrors) {
+  const auto& range = [](const char* name) { return fsidoe::nondim::admissible_range(name); };
+  auto doc = reference_campaign();
+  doc["fixed"]["rho_star"] = 1e-300;
+  doc["fixed"]["h_a_star"] = 1e300;
+  doc["variables"][0]["max"] = 5;
+  doc["variables"][1]["min"] = 1e-9;
+  EXPECT_TRUE(reports(doc, "/fixed/rho_star: 1e-300 is outside its admissible range [0.001, 100000]: " +
+                               range("rho_star").reason));
+  EXPECT_TRUE(reports(doc, "/fixed/h_a_star: 1e+300 is outside its admissible range [0.0001, 2]: " +
+                               range("h_a_star").reason));
+  EXPECT_TRUE(
+      reports(doc, "/variables/0/max: 5 is outside its admissible range [0.0001, 1]: " + range("St").reason));
+  EXPECT_TRUE(reports(doc, "/variables/1/min: 1e-09 is outside its admissible range [1e-06, 0.1]: " +
+                               range("h_s_star").reason));
+}
+
+TEST(Campaign, NumbersBeyondADoubleAreErrorsAtTheirPathAndLine) {
+  const std::string path = testing::TempDir() + "/overflow.json";
+  std::string text = reference_campaign().dump(2);
+  const std::string re = "\"Re\": 9000";
+  ASSERT_NE(text.find(re), std::string::npos);
+  text.replace(text.find(re), re.size(), "\"Re\": 1e999");
+  std::ofstream(path) << text;
+  try {
+    fsidoe::campaign::load(path);
+    FAIL();
+  } catch (const ValidationError& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    EXPECT_EQ(e.issues()[0].to_string(),
+              "/fixed/Re: number overflow parsing '1e999' (at line 23, column 11)");
+  }
 }
 
 TEST(Campaign, ConstraintsNameKnownParameters) {
