@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -20,10 +22,13 @@
 
 namespace {
 
-// Set by SIGTERM (the engine's walltime stop); the run finishes its step and writes a checkpoint.
-volatile std::sig_atomic_t stop_signal = 0;
+// Set by SIGTERM (the engine's walltime stop and its cancel): the run abandons or finishes its step and
+// writes a checkpoint, or its watchdog ends it (cases/stop_watchdog.hpp). Read from the watchdog's thread
+// too: a lock-free atomic, which a signal handler may set.
+std::atomic<bool> stop_signal{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
 
-extern "C" void on_sigterm(int) { stop_signal = 1; }
+extern "C" void on_sigterm(int) { stop_signal = true; }
 
 #ifndef FSIDOE_WITH_NS2D
 // Replaces this process by fsi-solve-ns2d with the same arguments (before MPI_Init: under mpirun every
@@ -88,7 +93,8 @@ int main(int argc, char** argv) {
     request.point_file = point_file;
     request.out_dir = out_dir;
     request.version = FSIDOE_GIT_DESCRIBE;
-    request.stop_requested = [] { return stop_signal != 0; };
+    request.stop_requested = [] { return stop_signal.load(); };
+    request.stop_grace = std::chrono::milliseconds(500);
 #ifdef FSIDOE_WITH_NS2D
     request.make_ns2d_fluid = [&petsc](const fsidoe::io::PointSpec& spec, MPI_Comm comm) {
       if (!petsc) petsc.emplace();

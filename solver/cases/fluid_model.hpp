@@ -15,6 +15,13 @@ class DivergenceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A requested stop (SIGTERM) seen between two coupling iterations: the step is abandoned, the state of
+// the last accepted step stands.
+class StepInterrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class FluidModel {
  public:
   virtual ~FluidModel() = default;

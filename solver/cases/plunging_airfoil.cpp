@@ -142,6 +142,8 @@ coupling::StepIterations PlungingAirfoil::iterate(double t, Eigen::VectorXd& x, 
   try {
     iterations = coupling::iterate_step(*acceleration_, *convergence_, spec_.coupling.max_iterations, x,
                                         [&](const Eigen::VectorXd& xi) {
+                                          if (stop_requested_ && stop_requested_())
+                                            throw StepInterrupted("stop requested " + where(t));
                                           ++fsi_iterations_;
                                           return coupled_operator(xi, t, loads);
                                         });
@@ -159,8 +161,12 @@ const io::HistoryRow& PlungingAirfoil::advance() {
   fluid::Loads loads;
   coupling::StepIterations iterations;
   last_retry_reason_.clear();
+  const long iterations_before = fsi_iterations_;
   try {
     iterations = iterate(t, x, loads);
+  } catch (const StepInterrupted&) {
+    fsi_iterations_ = iterations_before;  // the abandoned step's iterations are not in the saved state
+    throw;
   } catch (const DivergenceError& e) {
     // Differences reused from earlier steps can aim a trial iterate far off when the flow changes fast
     // (the start at fine grids): the fluid fails on it. Once more without them; a second failure stands.
@@ -168,7 +174,14 @@ const io::HistoryRow& PlungingAirfoil::advance() {
     last_retry_reason_ = e.what();
     ++retried_steps_;
     restart_acceleration();
-    iterations = iterate(t, x, loads);
+    try {
+      iterations = iterate(t, x, loads);
+    } catch (const StepInterrupted&) {
+      // The acceleration has dropped the earlier steps' differences: a resumed run goes on without them.
+      fsi_iterations_ = iterations_before;
+      --retried_steps_;
+      throw;
+    }
   }
   last_residual_ = iterations.residual;
   if (!iterations.converged) {

@@ -6,6 +6,7 @@
 // Dirichlet–Neumann coupling each step on the displacements and velocities of the fluid nodes of the plate.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -41,7 +42,12 @@ class PlungingAirfoil {
   bool finished() const { return step() >= steps_; }
   double dt() const { return dt_; }
 
-  // One coupled time step; throws DivergenceError.
+  // Asked before every coupling iteration (on every rank, as often: it may be collective); true
+  // abandons the step with StepInterrupted.
+  void set_stop_check(std::function<bool()> stop_requested) { stop_requested_ = std::move(stop_requested); }
+
+  // One coupled time step; throws DivergenceError, or StepInterrupted (the state stays that of the step
+  // before, which save() then writes).
   const io::HistoryRow& advance();
   double last_residual() const { return last_residual_; }
   long fsi_iterations() const { return fsi_iterations_; }
@@ -90,6 +96,7 @@ class PlungingAirfoil {
   int retried_steps_ = 0;
   std::string last_retry_reason_;
   double last_residual_ = 0;
+  std::function<bool()> stop_requested_;
 };
 
 }  // namespace fsidoe::cases

@@ -2,10 +2,12 @@
 
 #include <chrono>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "solver/cases/panel2d_fluid.hpp"
 #include "solver/cases/plunging_airfoil.hpp"
+#include "solver/cases/stop_watchdog.hpp"
 #include "solver/coupling/config/coupling_config.hpp"
 #include "solver/io/binary_io.hpp"
 #include "solver/io/checkpoint.hpp"
@@ -122,8 +124,33 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
     return earlier_wall_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
 
+  // Every rank asks, every rank learns whether any has seen the stop: all take the same way out.
+  const auto stop_seen = [&] {
+    int stop = request.stop_requested && request.stop_requested() ? 1 : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, request.comm);
+    return stop != 0;
+  };
+  airfoil.set_stop_check(stop_seen);
+  std::optional<StopWatchdog> watchdog;
+  if (request.stop_requested && request.stop_grace.count() > 0)
+    watchdog.emplace(request.stop_requested, request.stop_grace, kStopped);
+  const auto write_checkpoint = [&](const std::string& why) {
+    if (watchdog) watchdog->finishing();
+    // Every rank: a distributed fluid gathers its fields collectively.
+    std::ostringstream state;
+    io::binary::write(state, wall_s());
+    airfoil.save(state);
+    if (rank == 0) {
+      io::write_checkpoint(checkpoint_path, hash, state.str());
+      io::write_atomically(request.out_dir + "/history.csv", io::history_csv(airfoil.history()));
+      errors << why << ": checkpoint written\n";
+    }
+    return kStopped;
+  };
+
   io::ProgressReporter reporter(progress, airfoil.steps());
   while (!airfoil.finished()) {
+    if (watchdog) watchdog->set_step(airfoil.step() + 1);
     try {
       const io::HistoryRow& row = airfoil.advance();
       if (rank == 0 && !airfoil.last_retry_reason().empty())
@@ -131,7 +158,13 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
                << " iterated again without the IQN-ILS differences of earlier steps ("
                << airfoil.last_retry_reason() << ")\n";
       if (rank == 0) reporter.report(row.t, airfoil.step(), row.n_fsi, airfoil.last_residual());
+    } catch (const StepInterrupted&) {
+      std::ostringstream why;
+      why << "stopped during step " << airfoil.step() + 1 << " of " << airfoil.steps()
+          << " (its coupling iterations abandoned) at step " << airfoil.step();
+      return write_checkpoint(why.str());
     } catch (const DivergenceError& e) {
+      if (watchdog) watchdog->finishing();
       if (rank == 0) {
         errors << "diverged: " << e.what() << "\n";
         nlohmann::json result = base_result(context, airfoil, wall_s());
@@ -141,23 +174,14 @@ int run_point(const RunRequest& request, std::ostream& progress, std::ostream& e
       }
       return kDiverged;
     }
-    int stop = request.stop_requested && request.stop_requested() ? 1 : 0;
-    MPI_Allreduce(MPI_IN_PLACE, &stop, 1, MPI_INT, MPI_MAX, request.comm);
-    if (stop && !airfoil.finished()) {
-      // Every rank: a distributed fluid gathers its fields collectively.
-      std::ostringstream state;
-      io::binary::write(state, wall_s());
-      airfoil.save(state);
-      if (rank == 0) {
-        io::write_checkpoint(checkpoint_path, hash, state.str());
-        io::write_atomically(request.out_dir + "/history.csv", io::history_csv(airfoil.history()));
-        errors << "stopped at step " << airfoil.step() << " of " << airfoil.steps()
-               << ": checkpoint written\n";
-      }
-      return kStopped;
+    if (stop_seen() && !airfoil.finished()) {
+      std::ostringstream why;
+      why << "stopped at step " << airfoil.step() << " of " << airfoil.steps();
+      return write_checkpoint(why.str());
     }
   }
 
+  if (watchdog) watchdog->finishing();
   if (rank == 0) {
     const Objectives o = airfoil.objectives();
     nlohmann::json result = base_result(context, airfoil, wall_s());

@@ -5,6 +5,7 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <ostream>
@@ -22,9 +23,13 @@ struct RunRequest {
   std::string out_dir;
   std::string version;  // goes into result.json
   MPI_Comm comm = MPI_COMM_WORLD;
-  // Polled after every step on every rank; the run stops (checkpoint, exit code 4) as soon as any
-  // rank has seen it true.
+  // Polled after every step and before every coupling iteration, on every rank; the run stops
+  // (checkpoint of the last accepted step, exit code 4) as soon as any rank has seen it true.
   std::function<bool()> stop_requested;
+  // With a grace > 0, a StopWatchdog (cases/stop_watchdog.hpp) also polls stop_requested, from a thread of
+  // its own, and ends the process this long after a stop that the run has not honoured (a fluid solve
+  // that cannot be interrupted): exit code 4 without a checkpoint. fsi-solve: 500 ms.
+  std::chrono::milliseconds stop_grace{0};
   // The Navier–Stokes fluid for the points that ask for it (make_ns2d_fluid in cases/ns2d_fluid.hpp).
   // Only fsi-solve-ns2d links it: PETSc and its ~100 libraries cost a panel2d point's start 0.05 s of
   // dynamic linking, several times its whole run.

@@ -3,15 +3,20 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
+#include <utility>
 
+#include "solver/io/point_file.hpp"
 #include "solver/nondim/nondim.hpp"
 
 extern char** environ;
@@ -23,6 +28,7 @@ namespace fs = std::filesystem;
 struct Finished {
   int exit_code = -1;
   std::string out, err;
+  double peak_rss_bytes = 0;  // getrusage's ru_maxrss of the process
 };
 
 std::string slurp(const fs::path& path) {
@@ -73,8 +79,10 @@ class Child {
     while (read_line(line)) f.out += line;
     close(out_);
     int status = 0;
-    waitpid(pid_, &status, 0);
+    rusage usage{};
+    wait4(pid_, &status, 0, &usage);
     f.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    f.peak_rss_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss);
     f.err = slurp(err_file_);
     return f;
   }
@@ -174,6 +182,25 @@ TEST_F(FsiSolve, InvalidPointFileExitsWithTwoAndNamesThePath) {
   const Finished broken = run({(dir_ / "broken.json").string(), "--out", (dir_ / "out").string()});
   EXPECT_EQ(broken.exit_code, 2);
   EXPECT_EQ(broken.err.rfind("/: not valid JSON", 0), 0u) << broken.err;
+
+  // Absurd values once crashed the solver (exit 1, "Panel2d::solve: panel 4 has no length") and were
+  // retried as crashes: `--check` and the run refuse them with exit 2.
+  nlohmann::json massless = point();
+  massless["parameters"]["rho_star"] = 1e-300;
+  const fs::path massless_file = write_point(massless, "massless.json");
+  const Finished checked = run({"--check", massless_file.string()});
+  EXPECT_EQ(checked.exit_code, 2);
+  EXPECT_EQ(
+      checked.err.rfind("/parameters/rho_star: 1e-300 is outside its admissible range [0.001, 100000]: ", 0),
+      0u)
+      << checked.err;
+  EXPECT_EQ(run({massless_file.string(), "--out", (dir_ / "out").string()}).exit_code, 2);
+  std::string text = point().dump();
+  text.replace(text.find("\"St\":0.25"), 9, "\"St\":1e999");
+  std::ofstream(dir_ / "overflow.json") << text;
+  const Finished overflow = run({"--check", (dir_ / "overflow.json").string()});
+  EXPECT_EQ(overflow.exit_code, 2);
+  EXPECT_EQ(overflow.err.rfind("/parameters/St: not valid JSON at line 1, column ", 0), 0u) << overflow.err;
 }
 
 TEST_F(FsiSolve, ShortRunWritesResultHistoryAndProgress) {
@@ -311,6 +338,93 @@ TEST_F(FsiSolve, SigtermWritesACheckpointAndTheResumedRunEqualsAnUninterruptedOn
   EXPECT_EQ(result(out)["objectives"], result(dir_ / "whole")["objectives"]);
   EXPECT_EQ(result(out)["cost"]["fsi_iterations"], result(dir_ / "whole")["cost"]["fsi_iterations"]);
   EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+}
+
+// A coupling iteration that takes seconds (here ns2d's fluid sub-steps at a CFL number of 5e-4, ~1500 of
+// them; a dense LU of thousands of panels is another) cannot be interrupted: the watchdog ends the run
+// half a second after SIGTERM, without a checkpoint.
+TEST_F(FsiSolve, SigtermDuringALongFluidSolveEndsTheRunWithinASecond) {
+  nlohmann::json p = ns2d_point();
+  p["fluid"]["cfl"] = 5e-4;
+  const fs::path out = dir_ / "out";
+  Child child({FSI_SOLVE, write_point(p).string(), "--out", out.string()}, dir_ / "err.txt");
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // well into the first step's first solve
+  const auto signalled = std::chrono::steady_clock::now();
+  child.signal(SIGTERM);
+  const Finished stopped = child.wait();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  std::printf("SIGTERM during a long ns2d solve: exit %d after %.3f s\n", stopped.exit_code, seconds);
+  EXPECT_EQ(stopped.exit_code, 4) << stopped.err;
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(
+      stopped.err,
+      "stopped by SIGTERM during step 1, whose fluid solve could not be interrupted within 500 ms: no "
+      "checkpoint written for it (exit code 4; a new attempt resumes from an earlier checkpoint.bin, if "
+      "any, or starts afresh)\n");
+  EXPECT_FALSE(fs::exists(out / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "result.json"));
+}
+
+// Steps of 20 000 cheap coupling iterations (~1 s each): the stop is seen between two of them, the step is
+// abandoned, the last accepted step is checkpointed, and the resumed run equals an uninterrupted one.
+TEST_F(FsiSolve, SigtermBetweenCouplingIterationsCheckpointsTheStepBefore) {
+  nlohmann::json p = point();
+  p["coupling"] = {{"method", "constant"},
+                   {"omega0", 0.5},
+                   {"tolerance", 1e-300},
+                   {"max_iterations", 20000},
+                   {"on_max_iterations", "continue"}};
+  p["time"] = {{"cycles", 1}, {"steps_per_cycle", 4}, {"average_last_cycles", 1}};
+  const fs::path file = write_point(p);
+  const Finished whole = run({file.string(), "--out", (dir_ / "whole").string()});
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+
+  const fs::path out = dir_ / "stopped";
+  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
+  std::string line;
+  ASSERT_TRUE(child.read_line(line));  // the progress line of step 1: the stop comes inside step 2
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const auto signalled = std::chrono::steady_clock::now();
+  child.signal(SIGTERM);
+  const Finished stopped = child.wait();
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - signalled).count();
+  std::printf("SIGTERM between coupling iterations: exit %d after %.3f s\n", stopped.exit_code, seconds);
+  EXPECT_EQ(stopped.exit_code, 4) << stopped.err;
+  EXPECT_LT(seconds, 1.0);
+  EXPECT_EQ(stopped.err,
+            "stopped during step 2 of 4 (its coupling iterations abandoned) at step 1: checkpoint written\n");
+  ASSERT_TRUE(fs::exists(out / "checkpoint.bin"));
+
+  const Finished resumed = run({file.string(), "--out", out.string()});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(resumed.err.rfind("resuming from checkpoint at step 1\n", 0), 0u) << resumed.err;
+  EXPECT_EQ(slurp(out / "history.csv"), slurp(dir_ / "whole" / "history.csv"));
+  EXPECT_EQ(result(out)["objectives"], result(dir_ / "whole")["objectives"]);
+  EXPECT_EQ(result(out)["cost"]["fsi_iterations"], result(dir_ / "whole")["cost"]["fsi_iterations"]);
+}
+
+// The estimate that bounds a point's sizes (io::estimate_memory) against the measured peak RSS, where
+// the panels' matrices (1000 panels) or the grid (256 x 192 cells) dominate: within a factor of 1.5 (the
+// fit is within 2 % on these; a stiff plate keeps the coupling to a few iterations).
+TEST_F(FsiSolve, MemoryEstimateMatchesTheMeasuredPeak) {
+  nlohmann::json panels = point();
+  panels["fluid"]["panels"] = 1000;
+  panels["parameters"]["E_star"] = 1e14;
+  panels["coupling"] = {{"method", "aitken"}};
+  panels["time"] = {{"cycles", 1}, {"steps_per_cycle", 4}, {"average_last_cycles", 1}};
+  nlohmann::json grid = panels;
+  grid["fluid"] = {{"model", "ns2d"}, {"cells_per_chord", 32}, {"panels", 20}, {"dt", 1}};
+  grid["parameters"]["h_a_star"] = 0.01;
+  for (const auto& [name, p] : {std::pair{"panel2d", panels}, std::pair{"ns2d", grid}}) {
+    const double estimate = fsidoe::io::estimate_memory(fsidoe::io::parse_point(p)).total();
+    const Finished f =
+        run({write_point(p, std::string(name) + ".json").string(), "--out", (dir_ / name).string()});
+    ASSERT_EQ(f.exit_code, 0) << f.err;
+    std::printf("%s: estimated %.1f MB, measured peak RSS %.1f MB\n", name, estimate / 1e6,
+                f.peak_rss_bytes / 1e6);
+    EXPECT_LT(estimate / f.peak_rss_bytes, 1.5) << name;
+    EXPECT_GT(estimate / f.peak_rss_bytes, 1 / 1.5) << name;
+  }
 }
 
 TEST_F(FsiSolve, Ns2dSigtermCheckpointsAndTheResumedRunEqualsAnUninterruptedOne) {
