@@ -2,6 +2,8 @@
 // fsi-solve runs panel2d points and hands ns2d points to fsi-solve-ns2d (FSIDOE_WITH_NS2D), which links
 // PETSc.
 #include <mpi.h>
+#include <pthread.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -45,6 +47,10 @@ int run_as_ns2d_solver(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // First of all: a stop may come at any moment. A parent that spawns fsi-solve with SIGTERM blocked
+  // closes the gap before main (a blocked signal waits, across execve too): it is unblocked below, once
+  // the handler is there and this process knows it stays fsi-solve.
+  std::signal(SIGTERM, on_sigterm);
   CLI::App app{"fsi-solve: partitioned FSI of one design point (plunging flexible airfoil)"};
   std::string point_file, out_dir;
   app.add_option("point", point_file, "point file (JSON)")->required();
@@ -71,8 +77,10 @@ int main(int argc, char** argv) {
   if (fsidoe::cases::wants_ns2d(point_file)) return run_as_ns2d_solver(argv);
 #endif
 
-  // Before MPI_Init (which takes a while) and again after it, in case the MPI library replaced it.
-  std::signal(SIGTERM, on_sigterm);
+  sigset_t term;
+  sigemptyset(&term);
+  sigaddset(&term, SIGTERM);
+  pthread_sigmask(SIG_UNBLOCK, &term, nullptr);
   // Started without mpirun (one rank), Open MPI's singleton start-up launches a helper daemon: 0.12 s
   // and a burst of CPU per solver start, against 0.02 s isolated. fsi-solve never spawns processes, so
   // it needs no daemon; a user's own setting wins, and under mpirun or srun the setting is not used.
@@ -82,6 +90,7 @@ int main(int argc, char** argv) {
   // sysfs gives hwloc the same topology.
   ::setenv("HWLOC_COMPONENTS", "-x86", /*overwrite=*/0);
   MPI_Init(&argc, &argv);
+  // Again after MPI_Init (which takes a while), in case the MPI library replaced the handler.
   std::signal(SIGTERM, on_sigterm);
   int code = fsidoe::cases::kInvalidInput;
   {

@@ -1,10 +1,6 @@
 // fsi-solve end to end, through the executable: the process contract of docs/architecture.md.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/resource.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -18,80 +14,15 @@
 
 #include "solver/io/point_file.hpp"
 #include "solver/nondim/nondim.hpp"
-
-extern char** environ;
+#include "tests/unit/cases/child_process.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Finished {
-  int exit_code = -1;
-  std::string out, err;
-  double peak_rss_bytes = 0;  // getrusage's ru_maxrss of the process
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// A child process with stdout on a pipe and stderr in a file.
-class Child {
- public:
-  explicit Child(const std::vector<std::string>& args, const fs::path& err_file) {
-    int fds[2];
-    if (pipe(fds) != 0) throw std::runtime_error("pipe");
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
-    posix_spawn_file_actions_addclose(&actions, fds[0]);
-    posix_spawn_file_actions_addopen(&actions, 2, err_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ) != 0)
-      throw std::runtime_error("spawn " + args[0]);
-    posix_spawn_file_actions_destroy(&actions);
-    close(fds[1]);
-    out_ = fds[0];
-    err_file_ = err_file;
-  }
-
-  // Reads stdout up to and including the next newline; false at end of file.
-  bool read_line(std::string& line) {
-    line.clear();
-    char c;
-    while (read(out_, &c, 1) == 1) {
-      line += c;
-      if (c == '\n') return true;
-    }
-    return false;
-  }
-
-  void signal(int sig) { kill(pid_, sig); }
-
-  Finished wait() {
-    Finished f;
-    std::string line;
-    while (read_line(line)) f.out += line;
-    close(out_);
-    int status = 0;
-    rusage usage{};
-    wait4(pid_, &status, 0, &usage);
-    f.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    f.peak_rss_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss);
-    f.err = slurp(err_file_);
-    return f;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  fs::path err_file_;
-};
+using fsidoe::testing::Child;
+using fsidoe::testing::Finished;
+using fsidoe::testing::slurp;
 
 class FsiSolve : public ::testing::Test {
  protected:
