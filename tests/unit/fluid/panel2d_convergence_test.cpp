@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "solver/fluid/panel2d/panel2d.hpp"
 #include "tests/unit/fluid/plate_motion.hpp"
@@ -51,13 +52,21 @@ TEST(Panel2dConvergence, ThrustMatchesGarrickWithinOnePercentOnFinerGrids) {
   }
 }
 
-TEST(Panel2dConvergence, ReportsTheWaterTunnelAmplitudeWithTwiceTheSteps) {
+TEST(Panel2dConvergence, BoundsTheWaterTunnelAmplitudeWithTwiceTheSteps) {
+  // Measured departures from Garrick (200 steps per cycle, 40 panels), in per cent; bound: within one
+  // percentage point of them.
+  const std::map<double, double> measured = {{0.5, 0.49},  {0.75, 1.98}, {1.0, 3.38}, {1.25, 4.74},
+                                             {1.5, 5.98},  {2.0, 8.08},  {2.5, 9.64}, {3.0, 10.85},
+                                             {4.0, 13.01}, {5.0, 15.52}, {6.5, 14.62}};
   std::printf("Garrick, h_a/c = 0.194, 200 steps/cycle:  k   departure\n");
+  int checked = 0;
   for (const auto& row : garrick_rows()) {
     if (row.h_a != 0.194 || row.k < 0.5) continue;
     const double thrust = mean_plunge_thrust(inviscid(40), row.h_a, row.k, 200, 6, 2);
-    std::printf("                                       %5.2f  %+.2f %%\n", row.k,
-                100 * (thrust / row.thrust - 1));
-    EXPECT_NEAR(thrust / row.thrust, 1.0, 0.3) << "k = " << row.k;
+    const double departure = 100 * (thrust / row.thrust - 1);
+    std::printf("                                       %5.2f  %+.2f %%\n", row.k, departure);
+    EXPECT_NEAR(departure, measured.at(row.k), 1.0) << "k = " << row.k;
+    ++checked;
   }
+  EXPECT_EQ(checked, 11);
 }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -177,19 +178,27 @@ TEST(Panel2d, PrescribedWakeMatchesGarrickAndMovesWithTheFreeStream) {
   }
 }
 
-TEST(Panel2d, ReportsTheDepartureFromGarrickAtTheWaterTunnelAmplitude) {
-  // The free wake rolls up at h_a/c = 0.194 and Garrick's planar wake no longer holds: report only.
+TEST(Panel2d, BoundsTheDepartureFromGarrickAtTheWaterTunnelAmplitude) {
+  // The free wake rolls up at h_a/c = 0.194 and Garrick's planar wake no longer holds: the thrust departs
+  // from his by a share that grows with k. Measured (100 steps per cycle, 40 panels), in per cent:
+  const std::map<double, double> measured = {{0.5, -0.81}, {0.75, 0.41}, {1.0, 1.71}, {1.25, 2.98},
+                                             {1.5, 4.16},  {2.0, 6.11},  {2.5, 7.55}, {3.0, 8.58},
+                                             {4.0, 10.12}, {5.0, 12.12}, {6.5, 13.82}};
+  // Bound: within one percentage point of that (a change of the wake's roll-up or of the loads shows).
   std::printf("Garrick, h_a/c = 0.194:  k      C_T        Garrick    departure\n");
   double previous = 0;
+  int checked = 0;
   for (const auto& row : garrick_rows()) {
     if (row.h_a != 0.194 || row.k < 0.5 || row.k > 6.5) continue;
     const double thrust = mean_plunge_thrust(inviscid(), row.h_a, row.k, 100, 6, 2);
-    std::printf("                      %5.2f  %.4e  %.4e  %+.2f %%\n", row.k, thrust, row.thrust,
-                100 * (thrust / row.thrust - 1));
-    EXPECT_NEAR(thrust / row.thrust, 1.0, 0.3) << "k = " << row.k;
+    const double departure = 100 * (thrust / row.thrust - 1);
+    std::printf("                      %5.2f  %.4e  %.4e  %+.2f %%\n", row.k, thrust, row.thrust, departure);
+    EXPECT_NEAR(departure, measured.at(row.k), 1.0) << "k = " << row.k;
     EXPECT_GT(thrust, previous) << "thrust rises with k";
     previous = thrust;
+    ++checked;
   }
+  EXPECT_EQ(checked, 11);
 }
 
 TEST(Panel2d, KelvinTheoremHoldsToRoundOff) {
