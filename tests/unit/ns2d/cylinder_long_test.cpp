@@ -1,8 +1,10 @@
 // Flow past a circular cylinder at Re = 100 in a stretched free stream with the immersed boundary
 // (bench/ns2d/cylinder_flow.hpp, the bench's set-up: D/h = 20, 30 D x 30 D, markers 0.3 h inside the
-// surface): the Strouhal number within 0.16-0.17 and the mean drag within 1.3-1.4 (Liu, Zheng & Sung
-// 1998: 0.165, 1.35), and a saturated lift oscillation. Measured: St 0.1695, C_D 1.383, C_L amplitude
-// 0.328 (with the markers on the surface C_D was 1.428: the regularized kernel thickens the body).
+// surface): the Strouhal number within 0.16-0.17 and the mean drag within 1.33-1.47, the published
+// spread (Liu, Zheng & Sung 1998: 0.165, 1.35; Lai & Peskin 2000: 0.165, 1.447) with 0.02 to spare, and
+// a saturated lift oscillation. Measured: St 0.1695, C_D 1.383, C_L amplitude 0.328 (with the markers on
+// the surface C_D was 1.428: the regularized kernel thickens the body). The default suite has a coarse,
+// short variant (cylinder_short_test.cpp).
 // Long (3.5 min on 2 quiet cores): registered with -DFSIDOE_LONG_TESTS=ON only.
 #include <gtest/gtest.h>
 
@@ -24,8 +26,8 @@ TEST(Ns2dCylinder, StrouhalAndDragAtReynolds100) {
   EXPECT_GE(f.cycles, 3);
   EXPECT_GE(f.strouhal, 0.16);
   EXPECT_LE(f.strouhal, 0.17);
-  EXPECT_GE(f.mean_drag, 1.3);
-  EXPECT_LE(f.mean_drag, 1.4);
+  EXPECT_GE(f.mean_drag, 1.33);
+  EXPECT_LE(f.mean_drag, 1.47);
   EXPECT_NEAR(f.lift_amplitude, f.first_cycle_lift_amplitude, 0.02 * f.lift_amplitude);
 }
 
