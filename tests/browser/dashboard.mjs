@@ -52,10 +52,8 @@ writeFileSync(campaignFile, JSON.stringify({
   design: {method: 'fccd', training_points: TRAINING, test_points: TEST, seed: 1},
   solver: quickSolver(1, 40),
   objectives: ['thrust', 'bending_deg', 'twist_deg', 'n_fsi'],
-  // Retries: fsi-solve was seen to crash (SIGSEGV) on about one point in thirty, not reproducibly; the
-  // scheduler's retry of crashed attempts is what makes such a campaign complete. The crashes are
-  // reported at the end, with the attempts' stderr.
-  executor: {backend: 'local', slots: 1, retries: 3},
+  // No retries: a crashed attempt of the real solver fails the test (checked at the end, with its stderr).
+  executor: {backend: 'local', slots: 1, retries: 0},
 }));
 // Three variables: the 15 FCCD points (vertices, face centres, centre), two at a time.
 const THREE = {
@@ -66,7 +64,7 @@ const THREE = {
   design: {method: 'fccd', training_points: 15, test_points: 0, seed: 1},
   solver: quickSolver(1, 20),
   objectives: ['thrust', 'n_fsi'],
-  executor: {backend: 'local', slots: 2, retries: 3},
+  executor: {backend: 'local', slots: 2, retries: 0},
 };
 // Nine points of 0.2-1.3 s each, one at a time: some still pending when the page cancels them, after it
 // has paused and resumed the campaign.
@@ -78,7 +76,7 @@ const CANCEL = {
   design: {method: 'fccd', training_points: 9, test_points: 0, seed: 1},
   solver: quickSolver(20, 100),
   objectives: ['thrust', 'n_fsi'],
-  executor: {backend: 'local', slots: 1, retries: 3},
+  executor: {backend: 'local', slots: 1, retries: 0},
 };
 
 const children = [];
@@ -352,15 +350,17 @@ try {
   await page.screenshot({path: join(directory, 'slices.png'), fullPage: true});
   if (!(await page.evaluate(() => window.notReloaded === true))) throw new Error('the page reloaded');
 
-  // Crashed attempts are retried, so they cannot fail the test: they are reported here instead.
+  // Any crashed attempt of the real solver fails the test.
+  const crashes = [];
   for (const name of ['browser-quick', 'browser-three', 'browser-cancel']) {
     const {points} = await (await fetch(`${url}/api/campaigns/${name}/points`)).json();
-    for (const p of points.filter((q) => q.attempts > 1)) {
+    for (const p of points.filter((q) => q.attempts > 0)) {
       const detail = await (await fetch(`${url}/api/campaigns/${name}/points/${p.id}`)).json();
       for (const a of detail.attempts.filter((x) => x.outcome === 'crashed'))
-        console.log(`crashed: ${name}/${p.id} attempt ${a.number}: ${a.message}\n${a.stderr_tail}`);
+        crashes.push(`${name}/${p.id} attempt ${a.number}: ${a.message}\n${a.stderr_tail}`);
     }
   }
+  if (crashes.length > 0) throw new Error(`crashed attempts of fsi-solve:\n${crashes.join('\n')}`);
   if (pageErrors.length > 0) throw new Error(`errors in the page: ${pageErrors.join('; ')}`);
   console.log(
       `dashboard test passed in ${((Date.now() - started) / 1000).toFixed(1)} s; screenshots: ${directory}`);

@@ -24,14 +24,16 @@ class Ns2dCampaign : public EngineTest {
 }  // namespace
 
 TEST_F(Ns2dCampaign, RunsEndToEndWithSaneObjectives) {
-  const json c = shipped();
+  json c = shipped();
   ASSERT_EQ(c["solver"]["fluid"]["model"], "ns2d");
+  c["executor"]["retries"] = 0;  // a crash of the real solver fails the test
   write_campaign(c);
   const auto out = fsidoe(
       {"run", campaign_file_.string(), "--db", db_.string(), "--solver", FSI_SOLVE, "--no-serve"}, 240);
   ASSERT_EQ(out.code, 0) << out.out << out.err;
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM points"), "5");
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), "5");
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM attempts"), "5") << "one attempt per point";
   EXPECT_EQ(scalar("PRAGMA integrity_check"), "ok");
 
   std::map<double, double> thrust_by_st;

@@ -10,7 +10,9 @@ namespace {
 
 class RealSolver : public EngineTest {
  protected:
-  // The reference campaign on a coarse, short run: 9 FCCD points, one cycle of 40 steps each.
+  // The reference campaign on a coarse, short run: 9 FCCD points, one cycle of 40 steps each. No
+  // retries: a crash of the real solver must fail the test, not be absorbed; and a timeout far above a
+  // point's seconds (two ranks on a loaded 2-core box took 30 s), so that only a crash or a hang fails it.
   static json quick_campaign(int ranks, int slots) {
     return campaign({{"design", {{"training_points", 9}, {"test_points", 0}}},
                      {"solver",
@@ -18,8 +20,9 @@ class RealSolver : public EngineTest {
                        {"structure", {{"model", "beam"}, {"elements", 10}}},
                        {"coupling", {{"method", "iqn-ils"}, {"tolerance", 1e-6}, {"max_iterations", 100}}},
                        {"time", {{"cycles", 1}, {"steps_per_cycle", 40}, {"average_last_cycles", 1}}},
-                       {"ranks", ranks}}},
-                     {"executor", {{"slots", slots}}}});
+                       {"ranks", ranks},
+                       {"timeout_s", 240}}},
+                     {"executor", {{"slots", slots}, {"retries", 0}}}});
   }
   Output run_real(const fs::path& db) {
     return fsidoe({"run", campaign_file_.string(), "--db", db.string(), "--solver", FSI_SOLVE, "--no-serve"},
@@ -42,6 +45,7 @@ TEST_F(RealSolver, CampaignCompletesAndTwoRanksGiveTheOneRankResults) {
   const auto one = run_real(db_);
   ASSERT_EQ(one.code, 0) << one.out << one.err;
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM results"), "9");
+  EXPECT_EQ(scalar("SELECT COUNT(*) FROM attempts"), "9") << "one attempt per point";
   EXPECT_EQ(scalar("PRAGMA integrity_check"), "ok");
   for (int i = 1; i <= 9; ++i) {
     const auto dir = point_dir(label(i));
@@ -64,6 +68,14 @@ TEST_F(RealSolver, CampaignCompletesAndTwoRanksGiveTheOneRankResults) {
   write_campaign(quick_campaign(2, 2));
   const auto two = run_real(two_ranks_db);
   ASSERT_EQ(two.code, 0) << two.out << two.err;
+  // One attempt per point: no point directory holds a second attempt's files.
+  for (const auto& point : fs::directory_iterator(dir_ / "two-ranks/runs/t"))
+    for (const auto& file :
+         point.is_directory() ? fs::directory_iterator(point.path()) : fs::directory_iterator())
+      EXPECT_NE(file.path().filename().string().rfind("attempt-", 0) == 0 &&
+                    file.path().filename().string().rfind("attempt-1.", 0) != 0,
+                true)
+          << file.path();
   const auto point = json::parse(read_text(dir_ / "two-ranks/runs/t/p0001/result.json"));
   EXPECT_EQ(point["cost"]["ranks"], 2);
   for (const auto& [id, values] : objectives(two_ranks_db))

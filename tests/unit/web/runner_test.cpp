@@ -72,7 +72,8 @@ class RunnerTest : public ::testing::Test {
     c["solver"]["coupling"] = {{"method", "iqn-ils"}, {"tolerance", 1e-6}, {"max_iterations", 200}};
     c["solver"]["time"] = {
         {"cycles", cycles}, {"steps_per_cycle", cycles > 1 ? 200 : 20}, {"average_last_cycles", 1}};
-    c["executor"] = {{"backend", "local"}, {"slots", 1}, {"retries", 1}};
+    // No retries: a crash of the real solver must fail the test, not be absorbed.
+    c["executor"] = {{"backend", "local"}, {"slots", 1}, {"retries", 0}};
     c["objectives"] = {"thrust", "n_fsi"};
     return c;
   }
