@@ -46,6 +46,34 @@ int run_as_ns2d_solver(char** argv) {
 }
 #endif
 
+// Open MPI's isolated singletons all take the same job id, so every one started without mpirun shares the
+// session directory TMPDIR/ompi.HOST.UID/jf.0 and removes it at MPI_Finalize: a solver starting while
+// another ends can find it gone (exit 1, "A call to mkdir was unable to create the desired directory";
+// about one start in a hundred with four solvers starting at once). A singleton gets a base of its own,
+// removed after MPI_Finalize; under mpirun or srun (whose ranks must find the launcher's) and where the
+// user chose a base nothing changes.
+class PrivateSingletonSessionBase {
+ public:
+  PrivateSingletonSessionBase() {
+    for (const char* launched :
+         {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "OMPI_MCA_orte_tmpdir_base"})
+      if (std::getenv(launched)) return;
+    std::string pattern = (std::filesystem::temp_directory_path() / "fsi-solve-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) return;  // Open MPI's shared default then
+    base_ = pattern;
+    ::setenv("OMPI_MCA_orte_tmpdir_base", base_.c_str(), /*overwrite=*/1);
+  }
+  ~PrivateSingletonSessionBase() {
+    std::error_code ignored;
+    if (!base_.empty()) std::filesystem::remove_all(base_, ignored);
+  }
+  PrivateSingletonSessionBase(const PrivateSingletonSessionBase&) = delete;
+  PrivateSingletonSessionBase& operator=(const PrivateSingletonSessionBase&) = delete;
+
+ private:
+  std::filesystem::path base_;
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -91,6 +119,7 @@ int main(int argc, char** argv) {
   // 0.03-0.17 s per start here, mostly waiting for each core in turn (the solvers run niced). Linux's
   // sysfs gives hwloc the same topology.
   ::setenv("HWLOC_COMPONENTS", "-x86", /*overwrite=*/0);
+  const PrivateSingletonSessionBase session_base;  // outlives MPI_Finalize
   MPI_Init(&argc, &argv);
   // Again after MPI_Init (which takes a while), in case the MPI library replaced the handler.
   std::signal(SIGTERM, on_sigterm);

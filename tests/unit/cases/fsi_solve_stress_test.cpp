@@ -4,8 +4,10 @@
 // 4 stopped), never crash. They start with SIGTERM blocked, which fsi-solve unblocks once its handler is
 // in place: started without, a SIGTERM before main ends the process by the signal (exit 143 here in 25
 // of 300 runs), whatever fsi-solve does. The browser test once saw a SIGSEGV in about one point in thirty;
-// retries hid it. Two runs at a time (the 2-core CI box); about 20 s there. Label "stress"; in a build with
-// FSIDOE_SANITIZE (ASan/UBSan) also "sanitize", where a sanitizer's report fails the run (exit 1).
+// retries hid it. Four runs at a time (solvers starting while others end: Open MPI's shared singleton
+// session directory failed about one start in a hundred so); about 20 s on the 2-core CI box. Label "stress";
+// in a build with FSIDOE_SANITIZE (ASan/UBSan) also "sanitize", where a sanitizer's report fails the run
+// (exit 1).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
@@ -30,7 +32,7 @@ using fsidoe::testing::Child;
 using fsidoe::testing::Finished;
 
 constexpr int kRuns = 300;
-constexpr int kParallel = 2;
+constexpr int kParallel = 4;
 
 nlohmann::json random_point(std::mt19937& random, int index) {
   const auto pick = [&](std::initializer_list<const char*> names) {
