@@ -52,13 +52,11 @@ const std::vector<AdmissibleRange>& ranges() {
        "a plunge amplitude in chords: thrust goes with h_a^2 and vanishes below 1e-4; beyond 2 chords the "
        "plate plunges mostly through its own wake, outside the plunging-plate studies (0.02 to 0.6)"},
       {"St", 1e-4, 1, false,
-       "f h_a / U: the plate crosses the stream at 2 pi St U, an effective incidence of 81 degrees at St = "
-       "1, "
-       "far past attached flow; swimmers and flyers cruise at 0.1 to 0.2"},
+       "f h_a / U: the plate crosses the stream at 2 pi St U, an effective incidence of 81 degrees at "
+       "St = 1, far past attached flow; swimmers and flyers cruise at 0.1 to 0.2"},
       {"k", 1e-3, 100, false,
        "pi f c / U: below 1e-3 a cycle spans thousands of chords of travel (and as many wake vortices), "
-       "above "
-       "100 it spans 0.03 chord, 15 times Garrick's highest tabulated k"},
+       "above 100 it spans 0.03 chord, 15 times Garrick's highest tabulated k"},
       {"Pi1", 1e-6, 1e9, false,
        "E* h_s*^3 / (12 (1 - nu^2)): below 1e-6 the plate has no bending stiffness against the fluid (a "
        "membrane, which needs tension the beam lacks); above 1e9 it deflects less than round-off"},
