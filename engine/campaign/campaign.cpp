@@ -151,8 +151,11 @@ class Checker {
     return static_cast<int>(v);
   }
 
-  // Within the parameter's admissible range (solver/nondim's table), or reported at `path`.
+  // Within the parameter's admissible range (solver/nondim's table), or reported at `path`: once, a value
+  // already refused there (a log bound <= 0) is not refused again.
   void admissible(const std::string& parameter, double value, const std::string& path) {
+    if (std::any_of(issues.begin(), issues.end(), [&](const Issue& issue) { return issue.path == path; }))
+      return;
     try {
       nondim::check_admissible(parameter, value);
     } catch (const nondim::ParameterError& e) {
