@@ -313,8 +313,9 @@ TEST_F(FsiSolve, SigtermBetweenCouplingIterationsCheckpointsTheStepBefore) {
   const fs::path out = dir_ / "stopped";
   Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
   std::string line;
-  ASSERT_TRUE(child.read_line(line));  // the progress line of step 1: the stop comes inside step 2
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The progress line of step 1: the stop comes inside step 2, at once (its 20 000 iterations take about
+  // 0.3 s on an idle core; a fixed wait would have to guess that).
+  ASSERT_TRUE(child.read_line(line));
   const auto signalled = std::chrono::steady_clock::now();
   child.signal(SIGTERM);
   const Finished stopped = child.wait();
