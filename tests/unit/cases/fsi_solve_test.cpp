@@ -303,7 +303,7 @@ TEST_F(FsiSolve, SigtermBetweenCouplingIterationsCheckpointsTheStepBefore) {
   p["coupling"] = {{"method", "constant"},
                    {"omega0", 0.5},
                    {"tolerance", 1e-300},
-                   {"max_iterations", 20000},
+                   {"max_iterations", 40000},
                    {"on_max_iterations", "continue"}};
   p["time"] = {{"cycles", 1}, {"steps_per_cycle", 4}, {"average_last_cycles", 1}};
   const fs::path file = write_point(p);
@@ -313,9 +313,11 @@ TEST_F(FsiSolve, SigtermBetweenCouplingIterationsCheckpointsTheStepBefore) {
   const fs::path out = dir_ / "stopped";
   Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
   std::string line;
-  // The progress line of step 1: the stop comes inside step 2, at once (its 20 000 iterations take about
-  // 0.3 s on an idle core; a fixed wait would have to guess that).
+  // The progress line of step 1, then the stop 0.15 s into step 2, whose 40 000 iterations take about 0.6 s
+  // on an idle core (longer on a loaded one): at once, it could come before step 2 begins (a stop between
+  // steps, the other path).
   ASSERT_TRUE(child.read_line(line));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const auto signalled = std::chrono::steady_clock::now();
   child.signal(SIGTERM);
   const Finished stopped = child.wait();
