@@ -14,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/analysis/campaign_surrogates.hpp"
 #include "engine/campaign/campaign.hpp"
 #include "engine/campaign/solver_check.hpp"
 #include "engine/cli/progress.hpp"
@@ -140,6 +141,21 @@ void print_serving(const web::Server& server, const web::ServerOptions& options)
             << ": Authorization: Bearer $(fsidoe token --db " << options.db << "))" << std::endl;
 }
 
+// The analysis once the campaign's training is done, whether or not a server runs: a new surrogate
+// version per objective when the done training points changed, the stored one reused when not. It warns
+// rather than fails: the points are done and stored either way.
+void fit_surrogates(store::Store& store, const std::string& db, const store::CampaignRow& row) {
+  try {
+    if (!analysis::CampaignSurrogates::training_done(store, row.id)) return;
+    analysis::CampaignSurrogates surrogates(db);
+    for (const auto& s : surrogates.fit_if_needed(store, row.name))
+      if (!s.surrogate)
+        std::cerr << "warning: no surrogate of \"" << s.objective << "\": " << s.error << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "warning: fitting the surrogates of \"" << row.name << "\": " << e.what() << "\n";
+  }
+}
+
 }  // namespace
 
 int run(const RunOptions& options) {
@@ -200,6 +216,7 @@ int run(const RunOptions& options) {
     scheduler::Scheduler scheduler(store, campaign, row, *executor, scheduler_options, progress.observer());
     const auto counts = scheduler.run();
     progress.finish(counts);
+    fit_surrogates(store, options.db, row);
     std::cout << "store: " << fs::absolute(options.db).string()
               << "  point files: " << runs.campaign(campaign.name).string() << "\n";
     return counts.done == counts.total() ? 0 : 1;
