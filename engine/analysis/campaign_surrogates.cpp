@@ -169,9 +169,11 @@ std::shared_ptr<const SurrogateVersion> CampaignSurrogates::fit(store::Store& re
     auto summary = summary_of(ensemble, training, fit_s);
     const double created_at = store::now_seconds();
     store::Store writer(db_);
-    const int version =
-        writer.add_surrogate(k.row.id, objective, ensemble.to_json().dump(), summary, created_at);
-    model = version_of(objective, version, created_at, std::move(summary), std::move(ensemble));
+    auto [row, stored] =
+        writer.add_surrogate_once(k.row.id, objective, ensemble.to_json().dump(), summary, created_at);
+    // Not stored: another process stored a fit of these points meanwhile, and that version is the one.
+    model = version_of(objective, row.version, row.created_at, std::move(row.summary),
+                       stored ? std::move(ensemble) : sg::Ensemble::from_json(json::parse(row.model)));
   }
   std::lock_guard<std::mutex> lock(cache_mutex_);
   models_[{k.row.id, objective}] = model;

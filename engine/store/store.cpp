@@ -552,6 +552,13 @@ CampaignState Store::campaign_state(Id campaign_id) {
 int Store::add_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
                          const json& summary, double created_at) {
   Transaction t(db_);
+  const int version = insert_surrogate(campaign_id, objective, model, summary, created_at);
+  t.commit();
+  return version;
+}
+
+int Store::insert_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
+                            const json& summary, double created_at) {
   auto next = db_.prepare(
       "SELECT COALESCE(MAX(version), 0) + 1 FROM surrogates WHERE campaign_id = ? AND objective = ?");
   next.bind(1, campaign_id).bind(2, objective);
@@ -569,8 +576,19 @@ int Store::add_surrogate(Id campaign_id, const std::string& objective, const std
       .run();
   insert_event(campaign_id, std::nullopt, EventKind::surrogate_version,
                {{"objective", objective}, {"version", version}, {"points", summary.value("points", json())}});
-  t.commit();
   return version;
+}
+
+std::pair<SurrogateRow, bool> Store::add_surrogate_once(Id campaign_id, const std::string& objective,
+                                                        const std::string& model, const json& summary,
+                                                        double created_at) {
+  Transaction t(db_);
+  if (auto newest = latest_surrogate(campaign_id, objective);
+      newest && newest->summary.value("training", json()) == summary.value("training", json::array()))
+    return {std::move(*newest), false};  // rolled back: nothing was written
+  const int version = insert_surrogate(campaign_id, objective, model, summary, created_at);
+  t.commit();
+  return {SurrogateRow{version, model, summary, created_at}, true};
 }
 
 std::optional<SurrogateRow> Store::latest_surrogate(Id campaign_id, const std::string& objective) {

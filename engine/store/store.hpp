@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/campaign/campaign.hpp"
@@ -167,6 +168,13 @@ class Store {
   // surrogate_version event in the same transaction; returns the version.
   int add_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
                     const nlohmann::json& summary, double created_at);
+  // add_surrogate unless the newest version was fitted on the same training points (summary "training"),
+  // in one transaction: two processes fitting the same points at once (a server and `fsidoe run`) store one
+  // version. Returns the version that holds them (the one given, numbered, or the stored one) and whether
+  // this call stored it.
+  std::pair<SurrogateRow, bool> add_surrogate_once(Id campaign_id, const std::string& objective,
+                                                   const std::string& model, const nlohmann::json& summary,
+                                                   double created_at);
   std::optional<SurrogateRow> latest_surrogate(Id campaign_id, const std::string& objective);
   std::vector<SurrogateRow> surrogates(Id campaign_id, const std::string& objective);  // oldest first
 
@@ -182,6 +190,9 @@ class Store {
   bool set_paused(Id campaign_id, bool paused);
   void insert_event(std::optional<Id> campaign_id, std::optional<Id> point_id, EventKind kind,
                     const nlohmann::json& payload);
+  // The next version and its event, inside the caller's transaction.
+  int insert_surrogate(Id campaign_id, const std::string& objective, const std::string& model,
+                       const nlohmann::json& summary, double created_at);
   PointRow read_point(Statement& s);
   AttemptRow read_attempt(Statement& s, int first_column);
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "engine/store/schema.hpp"
@@ -365,4 +366,28 @@ TEST_F(StoreTest, SurrogateVersionsAreNumberedPerObjectiveWithTheirEvent) {
   EXPECT_EQ(events.back().kind, store::EventKind::surrogate_version);
   EXPECT_EQ(events.back().payload["objective"], "n_fsi");
   EXPECT_EQ(events.back().payload["version"], 1);
+}
+
+TEST_F(StoreTest, ASurrogateFittedOnTheNewestVersionsTrainingPointsIsNotStoredAgain) {
+  store::Store s(path);
+  const auto c = s.register_campaign(campaign, design);
+  const nlohmann::json two = {{"training", {"p0001", "p0002"}}, {"points", 2}};
+  const auto [first, stored] = s.add_surrogate_once(c.id, "thrust", "{\"m\": 1}", two, 10.0);
+  EXPECT_TRUE(stored);
+  EXPECT_EQ(first.version, 1);
+  // A second fit of the same points (another process's, at the same time) gets the stored version back.
+  const auto [again, stored_again] = s.add_surrogate_once(c.id, "thrust", "{\"m\": 2}", two, 20.0);
+  EXPECT_FALSE(stored_again);
+  EXPECT_EQ(again.version, 1);
+  EXPECT_EQ(again.model, "{\"m\": 1}");
+  EXPECT_EQ(again.created_at, 10.0);
+  EXPECT_EQ(s.surrogates(c.id, "thrust").size(), 1u);
+  const auto events = s.events_after(0, 100);
+  EXPECT_EQ(std::count_if(events.begin(), events.end(),
+                          [](const auto& e) { return e.kind == store::EventKind::surrogate_version; }),
+            1);
+  // Other points, or another objective: a new version.
+  const nlohmann::json three = {{"training", {"p0001", "p0002", "p0003"}}, {"points", 3}};
+  EXPECT_EQ(s.add_surrogate_once(c.id, "thrust", "{\"m\": 3}", three, 30.0).first.version, 2);
+  EXPECT_EQ(s.add_surrogate_once(c.id, "n_fsi", "{\"m\": 4}", two, 40.0).first.version, 1);
 }
