@@ -1,0 +1,148 @@
+#include "engine/analysis/validation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "surrogates/ensemble.hpp"
+
+namespace fsidoe::analysis {
+namespace {
+
+using nlohmann::json;
+
+json optional_number(const std::optional<double>& value) { return value ? json(*value) : json(); }
+
+struct TestPoint {
+  std::string label;
+  json scaled, objectives;
+};
+
+std::vector<TestPoint> done_test_points(store::Store& reader, store::Id campaign_id) {
+  std::vector<TestPoint> out;
+  for (const auto& p : reader.points(campaign_id)) {
+    if (p.role != store::Role::test || p.state != store::PointState::done) continue;
+    if (const auto result = reader.result(p.id)) out.push_back({p.label, p.scaled, result->objectives});
+  }
+  return out;
+}
+
+ObjectiveValidation validate_objective(store::Store& reader, const KnownCampaign& k,
+                                       const SurrogateVersion& version,
+                                       const std::vector<TestPoint>& test_points) {
+  ObjectiveValidation v;
+  v.objective = version.objective;
+  v.version = version.version;
+  v.training = version.training;
+  v.members = version.members;
+  v.ensemble_press = version.ensemble_press;
+
+  // The range of the very points the version was fitted on (points may have finished since).
+  const std::set<std::string> fitted_on(version.training.begin(), version.training.end());
+  bool first = true;
+  for (const auto& row : reader.training_results(k.row.id)) {
+    if (!fitted_on.count(row.label)) continue;
+    const double y = row.objectives.at(v.objective).get<double>();
+    v.training_min = first ? y : std::min(v.training_min, y);
+    v.training_max = first ? y : std::max(v.training_max, y);
+    first = false;
+  }
+  const double range = v.training_max - v.training_min;
+
+  const auto& variables = k.campaign.variables;
+  std::vector<const TestPoint*> with_value;
+  for (const auto& p : test_points)
+    if (const auto it = p.objectives.find(v.objective); it != p.objectives.end() && it->is_number())
+      with_value.push_back(&p);
+  if (with_value.empty()) return v;
+
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(with_value.size()),
+                    static_cast<Eigen::Index>(variables.size()));
+  for (std::size_t i = 0; i < with_value.size(); ++i)
+    for (std::size_t j = 0; j < variables.size(); ++j)
+      X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
+          with_value[i]->scaled.at(variables[j].name).get<double>();
+  const auto prediction = version.ensemble->predict(X);  // one call: the members' predictions come with it
+  const auto names = version.ensemble->names();
+
+  for (std::size_t i = 0; i < with_value.size(); ++i) {
+    const auto row = static_cast<Eigen::Index>(i);
+    TestPointError e;
+    e.label = with_value[i]->label;
+    e.scaled = with_value[i]->scaled;
+    e.computed = with_value[i]->objectives.at(v.objective).get<double>();
+    e.predicted = prediction.mean[row];
+    e.uncertainty = prediction.uncertainty[row];
+    e.absolute_error = std::abs(e.predicted - e.computed);
+    if (e.computed != 0) e.percent_of_value = e.absolute_error / std::abs(e.computed) * 100;
+    e.percent_of_range = e.absolute_error / range * 100;
+    for (std::size_t m = 0; m < names.size(); ++m)
+      e.members.push_back({names[m], prediction.members(row, static_cast<Eigen::Index>(m))});
+    v.worst_absolute_error = std::max(v.worst_absolute_error.value_or(0), e.absolute_error);
+    v.worst_percent_of_range = std::max(v.worst_percent_of_range.value_or(0), e.percent_of_range);
+    v.test_points.push_back(std::move(e));
+  }
+  return v;
+}
+
+}  // namespace
+
+Validation validate(store::Store& reader, const std::string& campaign, CampaignSurrogates& surrogates) {
+  const auto k = surrogates.campaign(reader, campaign);
+  const auto fitted = surrogates.fit_if_needed(reader, campaign);
+  const auto test_points = done_test_points(reader, k->row.id);
+  Validation out;
+  out.campaign = campaign;
+  for (const auto& entry : fitted) {
+    if (!entry.surrogate) {
+      ObjectiveValidation v;
+      v.objective = entry.objective;
+      v.error = entry.error;
+      out.objectives.push_back(std::move(v));
+      continue;
+    }
+    out.objectives.push_back(validate_objective(reader, *k, *entry.surrogate, test_points));
+  }
+  return out;
+}
+
+json to_json(const TestPointError& p) {
+  json members = json::object();
+  for (const auto& m : p.members) members[m.name] = m.predicted;
+  return {{"label", p.label},
+          {"scaled", p.scaled},
+          {"computed", p.computed},
+          {"predicted", p.predicted},
+          {"uncertainty", p.uncertainty},
+          {"absolute_error", p.absolute_error},
+          {"percent_of_value", optional_number(p.percent_of_value)},
+          {"percent_of_range", p.percent_of_range},
+          {"members", members}};
+}
+
+json to_json(const ObjectiveValidation& v) {
+  if (!v.error.empty()) return {{"objective", v.objective}, {"error", v.error}};
+  json members = json::array();
+  for (const auto& m : v.members)
+    members.push_back({{"name", m.name}, {"press", m.press}, {"weight", m.weight}});
+  json test_points = json::array();
+  for (const auto& p : v.test_points) test_points.push_back(to_json(p));
+  return {{"objective", v.objective},
+          {"version", v.version},
+          {"training", v.training},
+          {"training_range", {{"min", v.training_min}, {"max", v.training_max}}},
+          {"members", members},
+          {"ensemble_press", optional_number(v.ensemble_press)},
+          {"test_points", test_points},
+          {"worst",
+           {{"absolute_error", optional_number(v.worst_absolute_error)},
+            {"percent_of_range", optional_number(v.worst_percent_of_range)}}}};
+}
+
+json to_json(const Validation& validation) {
+  json objectives = json::array();
+  for (const auto& v : validation.objectives) objectives.push_back(to_json(v));
+  return {{"campaign", validation.campaign}, {"objectives", objectives}};
+}
+
+}  // namespace fsidoe::analysis
