@@ -10,3 +10,4 @@ fsidoe_unit_test(engine_run_lock_test SOURCES run_lock_test.cpp LIBS fsidoe_engi
 fsidoe_unit_test(engine_atomic_file_test SOURCES atomic_file_test.cpp LIBS fsidoe_atomic_file)
 fsidoe_unit_test(engine_enums_test SOURCES enums_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_spawn_test SOURCES spawn_test.cpp LIBS fsidoe_engine)
+fsidoe_unit_test(engine_validation_test SOURCES validation_test.cpp LIBS fsidoe_analysis fsidoe_surrogates)
