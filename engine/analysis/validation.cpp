@@ -39,13 +39,23 @@ ObjectiveValidation validate_objective(store::Store& reader, const KnownCampaign
 
   // The range of the very points the version was fitted on (points may have finished since).
   const std::set<std::string> fitted_on(version.training.begin(), version.training.end());
-  bool first = true;
+  const auto& ensemble = *version.ensemble;
+  std::vector<Eigen::VectorXd> residuals;
+  for (std::size_t m = 0; m < ensemble.size(); ++m) residuals.push_back(ensemble.member(m).loo_residuals());
   for (const auto& row : reader.training_results(k.row.id)) {
     if (!fitted_on.count(row.label)) continue;
     const double y = row.objectives.at(v.objective).get<double>();
-    v.training_min = first ? y : std::min(v.training_min, y);
-    v.training_max = first ? y : std::max(v.training_max, y);
-    first = false;
+    // The rows come in id order, as the version's training labels and its members' residuals do.
+    const auto i = static_cast<Eigen::Index>(v.training_points.size());
+    TrainingPointLoo loo{row.label, y, 0, {}};
+    for (std::size_t m = 0; m < ensemble.size(); ++m) {
+      const double predicted = y - residuals[m][i];
+      loo.members.push_back({ensemble.member(m).name(), predicted});
+      loo.predicted += ensemble.weights()[static_cast<Eigen::Index>(m)] * predicted;
+    }
+    v.training_points.push_back(std::move(loo));
+    v.training_min = i == 0 ? y : std::min(v.training_min, y);
+    v.training_max = i == 0 ? y : std::max(v.training_max, y);
   }
   const double range = v.training_max - v.training_min;
 
@@ -62,8 +72,8 @@ ObjectiveValidation validate_objective(store::Store& reader, const KnownCampaign
     for (std::size_t j = 0; j < variables.size(); ++j)
       X(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) =
           with_value[i]->scaled.at(variables[j].name).get<double>();
-  const auto prediction = version.ensemble->predict(X);  // one call: the members' predictions come with it
-  const auto names = version.ensemble->names();
+  const auto prediction = ensemble.predict(X);  // one call: the members' predictions come with it
+  const auto names = ensemble.names();
 
   for (std::size_t i = 0; i < with_value.size(); ++i) {
     const auto row = static_cast<Eigen::Index>(i);
@@ -120,6 +130,12 @@ json to_json(const TestPointError& p) {
           {"members", members}};
 }
 
+json to_json(const TrainingPointLoo& p) {
+  json members = json::object();
+  for (const auto& m : p.members) members[m.name] = m.predicted;
+  return {{"label", p.label}, {"computed", p.computed}, {"predicted", p.predicted}, {"members", members}};
+}
+
 json to_json(const ObjectiveValidation& v) {
   if (!v.error.empty()) return {{"objective", v.objective}, {"error", v.error}};
   json members = json::array();
@@ -127,6 +143,8 @@ json to_json(const ObjectiveValidation& v) {
     members.push_back({{"name", m.name}, {"press", m.press}, {"weight", m.weight}});
   json test_points = json::array();
   for (const auto& p : v.test_points) test_points.push_back(to_json(p));
+  json training_points = json::array();
+  for (const auto& p : v.training_points) training_points.push_back(to_json(p));
   return {{"objective", v.objective},
           {"version", v.version},
           {"training", v.training},
@@ -134,6 +152,7 @@ json to_json(const ObjectiveValidation& v) {
           {"members", members},
           {"ensemble_press", optional_number(v.ensemble_press)},
           {"test_points", test_points},
+          {"training_points", training_points},
           {"worst",
            {{"absolute_error", optional_number(v.worst_absolute_error)},
             {"percent_of_range", optional_number(v.worst_percent_of_range)}}}};

@@ -36,6 +36,17 @@ struct TestPointError {
   std::vector<MemberPrediction> members;  // in the ensemble's member order
 };
 
+// A training point's leave-one-out predictions: what the predicted-vs-computed plot shows beside the test
+// points. The members' come from their own PRESS residuals (y - e_i); the ensemble's combines them with the
+// weights of the full fit held fixed (its whole-procedure PRESS refits the weights too, and is not kept
+// per point).
+struct TrainingPointLoo {
+  std::string label;
+  double computed = 0;
+  double predicted = 0;                   // sum over members of weight * their leave-one-out prediction
+  std::vector<MemberPrediction> members;  // in the ensemble's member order
+};
+
 // An objective's validation, or why it has none yet (error set, the rest empty).
 struct ObjectiveValidation {
   std::string objective;
@@ -43,9 +54,10 @@ struct ObjectiveValidation {
   int version = 0;  // the surrogate version validated
   std::vector<std::string> training;
   double training_min = 0, training_max = 0;
-  std::vector<MemberSummary> members;       // RMS PRESS (standardized outputs) and weight
-  std::optional<double> ensemble_press;     // none above the ensemble's point limit for it
-  std::vector<TestPointError> test_points;  // the done test points with this objective, in id order
+  std::vector<MemberSummary> members;             // RMS PRESS (standardized outputs) and weight
+  std::optional<double> ensemble_press;           // none above the ensemble's point limit for it
+  std::vector<TestPointError> test_points;        // the done test points with this objective, in id order
+  std::vector<TrainingPointLoo> training_points;  // in the version's training order
   // The largest errors over the test points; none without one.
   std::optional<double> worst_absolute_error, worst_percent_of_range;
 };
@@ -61,6 +73,7 @@ struct Validation {
 Validation validate(store::Store& reader, const std::string& campaign, CampaignSurrogates& surrogates);
 
 nlohmann::json to_json(const TestPointError& point);
+nlohmann::json to_json(const TrainingPointLoo& point);
 nlohmann::json to_json(const ObjectiveValidation& objective);
 nlohmann::json to_json(const Validation& validation);
 

@@ -199,6 +199,7 @@ TEST_F(AnalysisValidation, PressAndTestErrorsMatchAHandComputation) {
 
   // PRS's RMS PRESS by brute force: refit without each point, over the outputs' population std.
   double squares = 0;
+  std::vector<double> prs_loo;
   for (Eigen::Index i = 0; i < train.y.size(); ++i) {
     Eigen::MatrixXd X(train.X.rows() - 1, 2);
     Eigen::VectorXd y(train.y.size() - 1);
@@ -206,12 +207,25 @@ TEST_F(AnalysisValidation, PressAndTestErrorsMatchAHandComputation) {
       if (r != i) X.row(k) = train.X.row(r), y[k++] = train.y[r];
     sg::Prs prs;
     prs.fit(X, y, box());
-    squares += std::pow(train.y[i] - prs(train.X.row(i).transpose()), 2);
+    prs_loo.push_back(prs(train.X.row(i).transpose()));
+    squares += std::pow(train.y[i] - prs_loo.back(), 2);
   }
   const double prs_press = std::sqrt(squares / static_cast<double>(train.y.size())) / population_std(train.y);
   ASSERT_EQ(bending.members[0].name, "PRS");
   EXPECT_NEAR(bending.members[0].press, prs_press, 1e-9 * prs_press);
   EXPECT_GT(prs_press, 1e-3);
+  // The training points' leave-one-out predictions: PRS's are those refits', the ensemble's their
+  // weighted sum with the full fit's weights.
+  ASSERT_EQ(bending.training_points.size(), 10u);
+  for (std::size_t i = 0; i < 10; ++i) {
+    const auto& p = bending.training_points[i];
+    EXPECT_EQ(p.label, training[i].label);
+    EXPECT_EQ(p.computed, train.y[static_cast<Eigen::Index>(i)]);
+    EXPECT_NEAR(p.members[0].predicted, prs_loo[i], 1e-9);
+    EXPECT_DOUBLE_EQ(p.predicted, bending.members[0].weight * p.members[0].predicted +
+                                      bending.members[1].weight * p.members[1].predicted);
+  }
+  for (const auto& p : thrust.training_points) EXPECT_NEAR(p.predicted, p.computed, 1e-10);
 
   // The ensemble's errors from its own prediction, with both relative errors' definitions.
   const auto model = surrogates->surrogate(*store, "plunging-airfoil", "bending_deg");
@@ -256,6 +270,13 @@ TEST_F(AnalysisValidation, PressAndTestErrorsMatchAHandComputation) {
   EXPECT_EQ(j["objectives"][1]["training_range"],
             json({{"min", train.y.minCoeff()}, {"max", train.y.maxCoeff()}}));
   EXPECT_EQ(j["objectives"][1]["test_points"][1]["members"]["KRG"], predicted.members(1, 1));
+  EXPECT_EQ(j["objectives"][1]["training_points"][0],
+            json({{"label", training[0].label},
+                  {"computed", train.y[0]},
+                  {"predicted", bending.training_points[0].predicted},
+                  {"members",
+                   {{"PRS", bending.training_points[0].members[0].predicted},
+                    {"KRG", bending.training_points[0].members[1].predicted}}}}));
 
   // A second validation reuses the stored versions: nothing is refitted.
   EXPECT_EQ(objective(analysis::validate(*store, "plunging-airfoil", *surrogates), "bending_deg").version, 1);
