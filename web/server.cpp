@@ -429,6 +429,11 @@ void Server::Impl::routes() {
              auto& store = reader();
              reply(response, 200, surrogates->scaling(store, request.matches[1]));
            }));
+  http.Get(R"(/api/campaigns/([^/]+)/validation)",
+           handle(Access::read, [this](const httplib::Request& request, httplib::Response& response) {
+             auto& store = reader();
+             reply(response, 200, surrogates->validation(store, request.matches[1]));
+           }));
   http.Get(R"(/vendor/(.+))",
            handle(Access::page, [this](const httplib::Request& request, httplib::Response& response) {
              serve_file(options.vendor_dir, request.matches[1], request, response);

@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 
+#include "engine/analysis/validation.hpp"
 #include "surrogates/ensemble.hpp"
 #include "surrogates/power_law.hpp"
 #include "web/prediction_request.hpp"
@@ -124,6 +125,10 @@ std::string SurrogateService::predict(store::Store& reader, const std::string& n
     append_numbers(out, prediction.members.col(static_cast<Eigen::Index>(i)));
   }
   return out + "}}";
+}
+
+json SurrogateService::validation(store::Store& reader, const std::string& name) {
+  return mapped([&] { return analysis::to_json(analysis::validate(reader, name, analysis_)); });
 }
 
 json SurrogateService::scaling(store::Store& reader, const std::string& name) {

@@ -261,7 +261,7 @@ TEST_F(HardeningTest, WithTokenForReadsEveryApiReadNeedsItAndThePageStaysOpen) {
   for (const std::string& path : std::vector<std::string>{
            "/api/openapi.json", "/api/campaigns", base, base + "/points", base + "/points?state=done",
            base + "/points/p0001", base + "/points/p0001/history", base + "/surrogates", base + "/scaling",
-           "/api/events", "/api/events?after=0"}) {
+           base + "/validation", "/api/events", "/api/events?after=0"}) {
     const Answer refused = exchange(port, get_request(path), 2);
     EXPECT_EQ(refused.status(), 401) << path;
     EXPECT_EQ(json::parse(refused.body())["path"], "Authorization") << path;

@@ -52,6 +52,45 @@ int connect_loopback(int port, int receive_timeout_s = 0) {
   return fd;
 }
 
+// A schema of the OpenAPI document with its $refs followed.
+json resolve_schema(const json& document, json schema) {
+  while (schema.contains("$ref"))
+    schema = document.at(json::json_pointer(schema["$ref"].get<std::string>().substr(1)));
+  return schema;
+}
+
+// A body against its schema, all the way down: types, nullable, required members, properties,
+// additionalProperties, items and allOf.
+void expect_conforms(const json& document, const json& declared_schema, const json& value,
+                     const std::string& where) {
+  const auto schema = resolve_schema(document, declared_schema);
+  for (const auto& part : schema.value("allOf", json::array())) expect_conforms(document, part, value, where);
+  if (value.is_null()) {
+    EXPECT_TRUE(schema.value("nullable", false) || !schema.contains("type")) << where << " is null";
+    return;
+  }
+  const std::string type = schema.value("type", "");
+  const bool typed = type.empty() || (type == "object" && value.is_object()) ||
+                     (type == "array" && value.is_array()) || (type == "string" && value.is_string()) ||
+                     (type == "integer" && value.is_number_integer()) ||
+                     (type == "number" && value.is_number()) || (type == "boolean" && value.is_boolean());
+  EXPECT_TRUE(typed) << where << " is not of type " << type << ": " << value.dump();
+  if (value.is_object()) {
+    for (const auto& key : schema.value("required", json::array()))
+      EXPECT_TRUE(value.contains(key)) << where << " lacks " << key;
+    const auto properties = schema.value("properties", json::object());
+    for (const auto& [key, member] : value.items()) {
+      if (properties.contains(key))
+        expect_conforms(document, properties[key], member, where + "/" + key);
+      else if (schema.contains("additionalProperties") && schema["additionalProperties"].is_object())
+        expect_conforms(document, schema["additionalProperties"], member, where + "/" + key);
+    }
+  }
+  if (value.is_array() && schema.contains("items"))
+    for (std::size_t i = 0; i < std::min<std::size_t>(value.size(), 3); ++i)
+      expect_conforms(document, schema["items"], value[i], where + "/" + std::to_string(i));
+}
+
 }  // namespace
 
 class ServerTest : public ::testing::Test {
@@ -510,43 +549,7 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
   finish_p0001();
   const auto document = get("/api/openapi.json", 200);
   EXPECT_EQ(document["openapi"].get<std::string>().rfind("3.", 0), 0u);
-  const auto resolve = [&](json schema) {
-    while (schema.contains("$ref"))
-      schema = document.at(json::json_pointer(schema["$ref"].get<std::string>().substr(1)));
-    return schema;
-  };
-  // The body against its schema, all the way down: types, nullable, required members, properties,
-  // additionalProperties, items and allOf.
-  std::function<void(const json&, const json&, const std::string&)> conforms =
-      [&](const json& declared_schema, const json& value, const std::string& where) {
-        const auto schema = resolve(declared_schema);
-        for (const auto& part : schema.value("allOf", json::array())) conforms(part, value, where);
-        if (value.is_null()) {
-          EXPECT_TRUE(schema.value("nullable", false) || !schema.contains("type")) << where << " is null";
-          return;
-        }
-        const std::string type = schema.value("type", "");
-        const bool typed = type.empty() || (type == "object" && value.is_object()) ||
-                           (type == "array" && value.is_array()) || (type == "string" && value.is_string()) ||
-                           (type == "integer" && value.is_number_integer()) ||
-                           (type == "number" && value.is_number()) ||
-                           (type == "boolean" && value.is_boolean());
-        EXPECT_TRUE(typed) << where << " is not of type " << type << ": " << value.dump();
-        if (value.is_object()) {
-          for (const auto& key : schema.value("required", json::array()))
-            EXPECT_TRUE(value.contains(key)) << where << " lacks " << key;
-          const auto properties = schema.value("properties", json::object());
-          for (const auto& [key, member] : value.items()) {
-            if (properties.contains(key))
-              conforms(properties[key], member, where + "/" + key);
-            else if (schema.contains("additionalProperties") && schema["additionalProperties"].is_object())
-              conforms(schema["additionalProperties"], member, where + "/" + key);
-          }
-        }
-        if (value.is_array() && schema.contains("items"))
-          for (std::size_t i = 0; i < std::min<std::size_t>(value.size(), 3); ++i)
-            conforms(schema["items"], value[i], where + "/" + std::to_string(i));
-      };
+  const auto resolve = [&](const json& schema) { return resolve_schema(document, schema); };
   const auto check = [&](const json& operation, const std::string& path, const httplib::Result& response) {
     ASSERT_TRUE(response) << path;
     const std::string status = std::to_string(response->status);
@@ -555,8 +558,8 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
     const std::string type = response->get_header_value("Content-Type");
     ASSERT_TRUE(declared["content"].contains(type.substr(0, type.find(';')))) << path << " " << type;
     if (type != "application/json") return;
-    conforms(declared["content"]["application/json"].value("schema", json::object()),
-             json::parse(response->body), path + " " + status + " ");
+    expect_conforms(document, declared["content"]["application/json"].value("schema", json::object()),
+                    json::parse(response->body), path + " " + status + " ");
   };
   const httplib::Headers bearer = {{"Authorization", "Bearer " + web::load_or_create_token(db)}};
   std::set<std::string> documented;
@@ -578,16 +581,17 @@ TEST_F(ServerTest, OpenApiDocumentsWhatTheServerDoes) {
       }
     }
   }
-  EXPECT_EQ(documented,
-            std::set<std::string>(
-                {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
-                 "POST /api/campaigns/{name}/cancel", "POST /api/campaigns/{name}/pause",
-                 "POST /api/campaigns/{name}/resume", "GET /api/campaigns/{name}/points",
-                 "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
-                 "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events",
-                 "GET /api/campaigns/{name}/surrogates",
-                 "POST /api/campaigns/{name}/surrogates/{objective}/predict",
-                 "GET /api/campaigns/{name}/scaling", "GET /api/openapi.json"}));
+  EXPECT_EQ(
+      documented,
+      std::set<std::string>(
+          {"GET /", "GET /api/campaigns", "POST /api/campaigns", "GET /api/campaigns/{name}",
+           "POST /api/campaigns/{name}/cancel", "POST /api/campaigns/{name}/pause",
+           "POST /api/campaigns/{name}/resume", "GET /api/campaigns/{name}/points",
+           "GET /api/campaigns/{name}/points/{id}", "GET /api/campaigns/{name}/points/{id}/history",
+           "POST /api/campaigns/{name}/points/{id}/retry", "GET /api/events",
+           "GET /api/campaigns/{name}/surrogates",
+           "POST /api/campaigns/{name}/surrogates/{objective}/predict", "GET /api/campaigns/{name}/scaling",
+           "GET /api/campaigns/{name}/validation", "GET /api/openapi.json"}));
 }
 
 TEST_F(ServerTest, ServesTheDashboardAndPlotlyLocally) {
@@ -1026,6 +1030,50 @@ TEST_F(SurrogateTest, ScalingLawsFitTheDonePoints) {
                    thrust_at(p.scaled) / (p.nondim["Pi1"].get<double>() * p.nondim["St"].get<double>()));
   EXPECT_EQ(get("/api/campaigns/nope/scaling", 404)["path"], "/api/campaigns/nope");
   EXPECT_EQ(get("/api/campaigns/nope/surrogates", 404)["path"], "/api/campaigns/nope");
+}
+
+// The engine's validation served as it is: the done test points against the ensemble, conforming to the
+// OpenAPI schema all the way down (test points, leave-one-out predictions, worst errors).
+TEST_F(SurrogateTest, ValidationListsTheTestPointErrorsPerObjective) {
+  finish_training(10);
+  finish("p0011");  // a test point
+  const auto body = get("/api/campaigns/plunging-airfoil/validation", 200);
+  EXPECT_EQ(body["campaign"], "plunging-airfoil");
+  ASSERT_EQ(body["objectives"].size(), 4u);
+  const auto& thrust = body["objectives"][0];
+  EXPECT_EQ(thrust["objective"], "thrust");
+  EXPECT_EQ(thrust["version"], 1);
+  EXPECT_EQ(thrust["training"].size(), 10u);
+  EXPECT_EQ(thrust["members"].size(), 8u);
+  EXPECT_EQ(thrust["training_points"].size(), 10u);
+  ASSERT_EQ(thrust["test_points"].size(), 1u);
+  const auto& p = thrust["test_points"][0];
+  EXPECT_EQ(p["label"], "p0011");
+  EXPECT_DOUBLE_EQ(p["computed"].get<double>(), thrust_at(writer->point(id, "p0011")->scaled));
+  const double error = std::abs(p["predicted"].get<double>() - p["computed"].get<double>());
+  EXPECT_DOUBLE_EQ(p["absolute_error"].get<double>(), error);
+  EXPECT_DOUBLE_EQ(p["percent_of_value"].get<double>(), error / std::abs(p["computed"].get<double>()) * 100);
+  const double range =
+      thrust["training_range"]["max"].get<double>() - thrust["training_range"]["min"].get<double>();
+  EXPECT_DOUBLE_EQ(p["percent_of_range"].get<double>(), error / range * 100);
+  EXPECT_DOUBLE_EQ(thrust["worst"]["percent_of_range"].get<double>(), p["percent_of_range"].get<double>());
+  EXPECT_EQ(p["members"].size(), 8u);
+  EXPECT_EQ(stored_versions("thrust"), 1);  // the same versions the surrogate endpoints use
+  const auto document = get("/api/openapi.json", 200);
+  expect_conforms(document,
+                  document["paths"]["/api/campaigns/{name}/validation"]["get"]["responses"]["200"]["content"]
+                          ["application/json"]["schema"],
+                  body, "validation");
+}
+
+TEST_F(SurrogateTest, ValidationBeforeAnyFitSaysWhyAndOfAnUnknownCampaignIs404) {
+  const auto body = get("/api/campaigns/plunging-airfoil/validation", 200);
+  ASSERT_EQ(body["objectives"].size(), 4u);
+  EXPECT_EQ(
+      body["objectives"][0],
+      json({{"objective", "thrust"}, {"error", "no training point of \"plunging-airfoil\" is done yet"}}));
+  EXPECT_EQ(get("/api/campaigns/nope/validation", 404),
+            json({{"error", "no campaign \"nope\""}, {"path", "/api/campaigns/nope"}}));
 }
 
 TEST_F(SurrogateTest, SurrogatesAreFittedOnceTheTrainingPointsHaveFinished) {
