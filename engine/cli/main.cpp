@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "engine/cli/analysis_command.hpp"
 #include "engine/cli/commands.hpp"
 #include "engine/cli/surrogate_command.hpp"
 #include "engine/executors/local/supervisor.hpp"
@@ -121,6 +122,14 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"csv", "json"}))
       ->required();
   export_cmd->callback([&] { exit_code = fsidoe::cli::export_results(db, campaign, export_format); });
+
+  auto* surrogates_cmd = app.add_subcommand(
+      "surrogates",
+      "how far to trust a campaign's surrogates: members' PRESS and weights, errors at the test points");
+  surrogates_cmd->add_option("campaign", campaign, "campaign name")->required();
+  surrogates_cmd->add_option("--db", db, db_help)->capture_default_str();
+  surrogates_cmd->add_flag("--json", as_json, "the whole validation as JSON, in full precision");
+  surrogates_cmd->callback([&] { exit_code = fsidoe::cli::surrogates(db, campaign, as_json); });
 
   fsidoe::cli::add_surrogate_command(app);
 

@@ -1,7 +1,10 @@
 // The engine's analysis after `fsidoe run`: the campaign's surrogates are fitted once its training points
 // are done, with no server running, and a server started later uses those versions instead of refitting.
 #include <chrono>
+#include <fstream>
+#include <iomanip>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "tests/integration/harness.hpp"
@@ -67,6 +70,71 @@ TEST_F(Analysis, AServerStartedAfterTheRunServesTheVersionsTheRunFitted) {
   EXPECT_EQ(versions(), kOneVersionEach);
   EXPECT_EQ(scalar("SELECT group_concat(created_at) FROM surrogates ORDER BY objective"), fitted_at);
   EXPECT_EQ(server.err(), "");
+}
+
+// `fsidoe surrogates`: the validation as JSON in full precision, and as a table with 4 significant digits.
+TEST_F(Analysis, SurrogatesPrintsTheValidationAsJsonAndAsATable) {
+  write_campaign(campaign());
+  const auto o = run();
+  ASSERT_EQ(o.code, 0) << o.err;
+
+  const auto as_json = fsidoe({"surrogates", "t", "--db", db_.string(), "--json"});
+  ASSERT_EQ(as_json.code, 0) << as_json.err;
+  EXPECT_EQ(as_json.err, "");
+  const auto body = json::parse(as_json.out);
+  EXPECT_EQ(body.at("campaign"), "t");
+  ASSERT_EQ(body.at("objectives").size(), 4u);
+  for (const auto& v : body["objectives"]) {
+    EXPECT_EQ(v.at("version"), 1) << v.dump();
+    EXPECT_EQ(v.at("training").size(), 10u);
+    EXPECT_EQ(v.at("members").size(), 8u);
+    EXPECT_TRUE(v.at("ensemble_press").is_number());
+    EXPECT_EQ(v.at("training_points").size(), 10u);
+    ASSERT_EQ(v.at("test_points").size(), 2u);  // the campaign's 2 test points, never trained on
+    for (const auto& p : v["test_points"])
+      for (const char* key : {"label", "scaled", "computed", "predicted", "uncertainty", "absolute_error",
+                              "percent_of_value", "percent_of_range", "members"})
+        EXPECT_TRUE(p.contains(key)) << key << " in " << p.dump();
+  }
+  EXPECT_EQ(versions(), kOneVersionEach);  // the run's versions, not a new fit
+
+  const auto table = fsidoe({"surrogates", "t", "--db", db_.string()});
+  ASSERT_EQ(table.code, 0) << table.err;
+  // The first objective's first test point, each number the JSON's with 4 significant digits.
+  const auto four = [](const json& value) {
+    if (value.is_null()) return std::string("-");
+    std::ostringstream s;
+    s << std::setprecision(4) << value.get<double>();
+    return s.str();
+  };
+  const auto& first = body["objectives"][0];
+  const auto& point = first["test_points"][0];
+  std::smatch row;
+  ASSERT_TRUE(std::regex_search(table.out, row,
+                                std::regex(R"(\n  (p[0-9]{4}) +(\S+) +(\S+) +(\S+) +(\S+) +(\S+)\n)")))
+      << table.out;
+  EXPECT_EQ(row[1], point["label"].get<std::string>());
+  EXPECT_EQ(row[2], four(point["predicted"]));
+  EXPECT_EQ(row[3], four(point["computed"]));
+  EXPECT_EQ(row[4], four(point["absolute_error"]));
+  EXPECT_EQ(row[5], four(point["percent_of_value"]));
+  EXPECT_EQ(row[6], four(point["percent_of_range"]));
+  EXPECT_NE(table.out.find(first["objective"].get<std::string>() + " (version 1, 10 training points"),
+            std::string::npos)
+      << table.out;
+}
+
+TEST_F(Analysis, SurrogatesOfAnUnknownCampaignIs2AndAStoreFaultIs1) {
+  write_campaign(campaign());
+  ASSERT_EQ(run().code, 0);
+  const auto unknown = fsidoe({"surrogates", "nope", "--db", db_.string()});
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_EQ(unknown.err, "error: no campaign \"nope\" in " + db_.string() + "\n");
+  const auto garbage = dir_ / "garbage.db";
+  std::ofstream(garbage) << std::string(8192, 'x');
+  const auto fault = fsidoe({"surrogates", "t", "--db", garbage.string()});
+  EXPECT_EQ(fault.code, 1) << fault.err;
+  EXPECT_EQ(fault.err.rfind("error: ", 0), 0u) << fault.err;
 }
 
 }  // namespace

@@ -1,0 +1,81 @@
+#include "engine/cli/analysis_command.hpp"
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "engine/analysis/validation.hpp"
+#include "engine/store/store.hpp"
+
+namespace fsidoe::cli {
+namespace {
+
+// 4 significant digits: what a reader compares at a glance (full precision is in --json).
+std::string number(double value) {
+  std::ostringstream s;
+  s << std::setprecision(4) << value;
+  return s.str();
+}
+
+std::string number(const std::optional<double>& value) { return value ? number(*value) : "-"; }
+
+void print(const analysis::ObjectiveValidation& v) {
+  if (!v.error.empty()) {
+    std::cout << v.objective << ": no surrogate yet: " << v.error << "\n\n";
+    return;
+  }
+  std::cout << v.objective << " (version " << v.version << ", " << v.training.size()
+            << " training points, values " << number(v.training_min) << " to " << number(v.training_max)
+            << ")\n";
+  std::cout << "  " << std::left << std::setw(10) << "member" << std::setw(12) << "PRESS"
+            << "weight\n";
+  for (const auto& m : v.members)
+    std::cout << "  " << std::setw(10) << m.name << std::setw(12) << number(m.press) << number(m.weight)
+              << "\n";
+  std::cout << "  " << std::setw(10) << "ensemble" << number(v.ensemble_press) << "\n";
+  if (v.test_points.empty()) {
+    std::cout << "  no done test point\n\n";
+    return;
+  }
+  std::cout << "  " << std::setw(12) << "test point" << std::setw(12) << "predicted" << std::setw(12)
+            << "solver" << std::setw(12) << "abs error" << std::setw(12) << "% of value"
+            << "% of range\n";
+  for (const auto& p : v.test_points)
+    std::cout << "  " << std::setw(12) << p.label << std::setw(12) << number(p.predicted) << std::setw(12)
+              << number(p.computed) << std::setw(12) << number(p.absolute_error) << std::setw(12)
+              << number(p.percent_of_value) << number(p.percent_of_range) << "\n";
+  std::cout << "  worst: " << number(v.worst_absolute_error) << " absolute, "
+            << number(v.worst_percent_of_range) << " % of range\n\n";
+}
+
+}  // namespace
+
+int surrogates(const std::string& db, const std::string& campaign, bool as_json) {
+  try {
+    if (!std::filesystem::exists(db)) {
+      std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
+      return 2;
+    }
+    store::Store reader(db, store::Database::Mode::read_only);
+    analysis::CampaignSurrogates fitted(db);  // a new fit is stored through a connection of its own
+    const auto validation = analysis::validate(reader, campaign, fitted);
+    if (as_json) {
+      std::cout << analysis::to_json(validation).dump(2) << "\n";
+      return 0;
+    }
+    std::cout << validation.campaign << ": RMS PRESS on the standardized outputs; test points are never "
+              << "trained on\n\n";
+    for (const auto& v : validation.objectives) print(v);
+    return 0;
+  } catch (const analysis::AnalysisError& e) {  // validate refuses only a campaign not there
+    std::cerr << "error: no campaign \"" << e.campaign() << "\" in " << db << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // a fault of the store file (SqliteError) among others
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace fsidoe::cli

@@ -1,0 +1,14 @@
+// `fsidoe surrogates CAMPAIGN [--db] [--json]`: how far to trust a campaign's surrogates, from the engine's
+// analysis::validate (fitting first where needed, as `fsidoe run` and the server do).
+#pragma once
+
+#include <string>
+
+namespace fsidoe::cli {
+
+// Per objective the members' RMS PRESS and weights, the ensemble's PRESS and the test-point table, with 4
+// significant digits; `json`: to_json of the validation in full precision. 2 for a missing store or
+// campaign, 1 for a fault of the store.
+int surrogates(const std::string& db, const std::string& campaign, bool json);
+
+}  // namespace fsidoe::cli
