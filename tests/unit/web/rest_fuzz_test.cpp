@@ -125,6 +125,7 @@ class Generator {
                                                    "/api/campaigns/plunging-airfoil/points/p0012/history",
                                                    "/api/campaigns/plunging-airfoil/surrogates",
                                                    "/api/campaigns/plunging-airfoil/scaling",
+                                                   "/api/campaigns/plunging-airfoil/validation",
                                                    "/api/openapi.json",
                                                    "/",
                                                    "/app.js",
