@@ -10,6 +10,7 @@
 
 #include "engine/store/layout.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/json_reader.hpp"
 
 namespace fsidoe::scheduler {
 namespace {
@@ -38,7 +39,7 @@ class PathTracker : public nlohmann::json_sax<json> {
   bool start_object(std::size_t) override { return open(false); }
   bool start_array(std::size_t) override { return open(true); }
   bool key(string_t& name) override {
-    frames_.back().name = escape(name);
+    frames_.back().name = name;
     frames_.back().keyed = true;
     return true;
   }
@@ -57,7 +58,7 @@ class PathTracker : public nlohmann::json_sax<json> {
   std::string where() const {
     std::string path;
     for (const auto& f : frames_)
-      if (f.array || f.keyed) path += "/" + (f.array ? std::to_string(f.index) : f.name);
+      if (f.array || f.keyed) path = io::child_path(path, f.array ? std::to_string(f.index) : f.name);
     return path.empty() ? "/" : path;
   }
   const std::string& problem() const { return problem_; }
@@ -69,12 +70,6 @@ class PathTracker : public nlohmann::json_sax<json> {
     bool keyed = false;  // an object's first key was read
     std::string name;    // the object's last key
   };
-  static std::string escape(const std::string& name) {  // RFC 6901
-    std::string out;
-    for (char c : name)
-      out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
-    return out;
-  }
   bool value() {
     if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
     return true;
