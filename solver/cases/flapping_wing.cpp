@@ -146,7 +146,8 @@ FlappingWing::FlappingWing(const io::PointSpec& spec, std::unique_ptr<UvlmFluid>
   integrator_ = std::make_unique<structure::TimeIntegrator>(*shell_, spec.structure.integrator, dt_);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(shell_->dofs());
   integrator_->initialize(0.0, zero, zero, shell_->inertial_load());
-  coupled_.emplace(spec.coupling, 6 * lattice_points_.cols());
+  accepted_displacements_ = Eigen::Matrix3Xd::Zero(3, lattice_points_.cols());
+  coupled_.emplace(spec.coupling, 3 * lattice_points_.cols());
   history_.reserve(steps_);
 }
 
@@ -167,20 +168,29 @@ Eigen::Matrix3Xd FlappingWing::translations(const Eigen::VectorXd& free_values) 
 
 Eigen::Matrix3Xd FlappingWing::node_displacements() const { return translations(integrator_->state().q); }
 
-// Interface vector: [displacements of the lattice points; their velocities], in the rotating frame.
+// Interface vector: the displacements of the lattice points in the rotating frame.
 Eigen::VectorXd FlappingWing::interface_values(const structure::StructuralState& state) const {
   const Eigen::Matrix3Xd u = lattice_map_->to_points(translations(state.q));
-  const Eigen::Matrix3Xd v = lattice_map_->to_points(translations(state.v));
-  Eigen::VectorXd x(2 * u.size());
-  x.head(u.size()) = Eigen::Map<const Eigen::VectorXd>(u.data(), u.size());
-  x.tail(v.size()) = Eigen::Map<const Eigen::VectorXd>(v.data(), v.size());
-  return x;
+  return Eigen::Map<const Eigen::VectorXd>(u.data(), u.size());
+}
+
+// The lattice points' elastic velocities that the fluid sees: the BDF2 derivative of their displacements
+// (BDF1 on the first step), not the integrator's velocities. The fluid's loads follow the surface's
+// velocity and, through ∂Φ/∂t, its rate; a light wing (its air's added mass several times its own)
+// then feeds back on whatever the velocity does from step to step, and Newmark's velocity may
+// oscillate from step to step with no displacement to show it — a mode that the fluid amplified as dt
+// fell (at 160 steps a cycle the wing blew up in 3 cycles). Velocities taken from the displacements
+// have no such mode.
+Eigen::Matrix3Xd FlappingWing::interface_velocities(const Eigen::Matrix3Xd& u) const {
+  if (step() == 0) return (u - accepted_displacements_) / dt_;
+  return (3 * u - 4 * accepted_displacements_ + previous_displacements_) / (2 * dt_);
 }
 
 // The lattice in the ground frame: positions R(φ)(X + u), velocities R(φ)(u̇ + Ω × (X + u)).
 WettedSurface FlappingWing::surface(const Eigen::VectorXd& x, double t) const {
   const Eigen::Index n = lattice_points_.cols();
-  const Eigen::Map<const Eigen::Matrix3Xd> u(x.data(), 3, n), v(x.data() + 3 * n, 3, n);
+  const Eigen::Map<const Eigen::Matrix3Xd> u(x.data(), 3, n);
+  const Eigen::Matrix3Xd v = interface_velocities(u);
   const Eigen::Matrix3d rotation = stroke_rotation(stroke(t));
   const Eigen::Vector3d spin(frame(t).rate, 0, 0);
   WettedSurface s;
@@ -233,6 +243,8 @@ const io::HistoryRow& FlappingWing::advance() {
   if (!std::isfinite(loads.thrust_coefficient)) throw DivergenceError("C_T is not finite " + where(t));
   fluid_->advance();
   integrator_->advance();
+  previous_displacements_ = accepted_displacements_;
+  accepted_displacements_ = lattice_map_->to_points(translations(integrator_->state().q));
   last_loads_ = loads;
   history_.push_back(history_row(t, loads, iterations.iterations));
   timings_.steps += seconds_since(start);
@@ -335,6 +347,7 @@ void FlappingWing::save(std::ostream& out) const {
   integrator_->save(out);
   fluid_->save(out);
   coupled_->save(out);
+  io::binary::write_matrix(out, previous_displacements_);
   io::binary::write(out, static_cast<std::int64_t>(last_loads_.pressure_jump.size()));
   for (Eigen::Index k = 0; k < last_loads_.pressure_jump.size(); ++k)
     io::binary::write(out, last_loads_.pressure_jump[k]);
@@ -352,6 +365,10 @@ void FlappingWing::load(std::istream& in) {
   integrator_->load(in);
   fluid_->load(in);
   coupled_->load(in);
+  accepted_displacements_ = lattice_map_->to_points(translations(integrator_->state().q));
+  io::binary::Reader reader(in, "flapping wing");
+  previous_displacements_ = reader.matrix<Eigen::Matrix3Xd>();
+  if (previous_displacements_.cols() != lattice_points_.cols()) reader.corrupt();
   std::int64_t panels;
   io::binary::read(in, panels);
   if (panels < 0 || panels > lattice_points_.cols())

@@ -79,6 +79,7 @@ class FlappingWing final : public Case {
   structure::shell::FrameMotion frame(double t) const;
   Eigen::Matrix3Xd translations(const Eigen::VectorXd& free_values) const;
   Eigen::VectorXd interface_values(const structure::StructuralState& state) const;
+  Eigen::Matrix3Xd interface_velocities(const Eigen::Matrix3Xd& displacements) const;
   WettedSurface surface(const Eigen::VectorXd& x, double t) const;
   Eigen::VectorXd coupled_operator(const Eigen::VectorXd& x, double t, SurfaceLoads& loads);
   std::string where(double t) const;
@@ -93,8 +94,10 @@ class FlappingWing final : public Case {
   Eigen::Matrix3Xd lattice_points_;  // at rest (rotating frame = ground frame at φ = 0)
   int lattice_chord_ = 0, lattice_span_ = 0;
   std::unique_ptr<SurfaceMap> lattice_map_;  // shell nodes → lattice points (and forces back)
-  std::unique_ptr<SurfaceMap> probe_map_;    // shell nodes → the tip and the LE, TE of the 37.5 % section
-  std::vector<int> translation_dof_;  // free index of node n's translation d at 3 n + d, −1 where held
+  // The lattice points' displacements of the accepted step and of the one before (the interface velocity).
+  Eigen::Matrix3Xd accepted_displacements_, previous_displacements_;
+  std::unique_ptr<SurfaceMap> probe_map_;  // shell nodes → the tip and the LE, TE of the 37.5 % section
+  std::vector<int> translation_dof_;       // free index of node n's translation d at 3 n + d, −1 where held
   std::unique_ptr<UvlmFluid> fluid_;
   std::optional<CoupledStep> coupled_;  // the step's coupling: accelerator, counters
   SurfaceLoads last_loads_;             // of the accepted step (for the fields' pressure jump)

@@ -90,6 +90,10 @@ Uvlm3dConfig parse_uvlm3d(JsonObjectReader& reader) {
   if (reader.has("wake")) {
     JsonObjectReader wake = reader.object("wake", false);
     u.wake_cycles = wake.integer("cycles", u.wake_cycles, 0, 1000);
+    u.wake_fade_cycles = wake.integer("fade_cycles", u.wake_fade_cycles, 0, 1000);
+    if (u.wake_cycles == 0 && u.wake_fade_cycles > 0)
+      throw ConfigError(child_path(wake.path(), "fade_cycles"),
+                        "fades a truncated wake: cycles must be positive");
     o.wake_core = wake.number(
         "core", o.wake_core, [](double v) { return v > 0 && v < 1; }, "a number in (0, 1)");
     u.wake_viscosity_given = wake.has("viscosity");
@@ -187,13 +191,16 @@ StructureConfig parse_structure(JsonObjectReader reader, const std::string& case
         "a number in (0, 0.5]");
     // The start's transient rings in the lowest modes, a few steps a period at the campaign's resolution;
     // undamped (average acceleration) it swings the maxima of bending and twist with the step
-    // (bench/flapping_wing): generalized-α damps it.
+    // (bench/flapping_wing): generalized-α damps it. ρ∞ 0.5, not 0.8: the light wing's inertia is
+    // mostly its air's, a force that generalized-α weighs at t_{n+1−α_f}; that leaves a mode of root
+    // −α_f/(1 − α_f) from step to step (−0.8 at ρ∞ 0.8, −0.5 at 0.5), and at 80 steps a cycle the one
+    // of ρ∞ 0.8 grew into the wing's blow-up within 6 cycles.
     s.integrator.scheme =
         reader.choice("integrator", "generalized_alpha", {"newmark", "generalized_alpha"}) == "newmark"
             ? structure::Scheme::newmark
             : structure::Scheme::generalized_alpha;
     s.integrator.rho_inf = reader.number(
-        "rho_inf", s.integrator.rho_inf, [](double v) { return v >= 0 && v <= 1; }, "a number in [0, 1]");
+        "rho_inf", 0.5, [](double v) { return v >= 0 && v <= 1; }, "a number in [0, 1]");
     reader.reject_unknown_keys();
     return s;
   }
@@ -263,7 +270,8 @@ PointSpec parse_point(const nlohmann::json& document) {
   spec.fluid.panel2d.Re = spec.scaling.Re;
   if (spec.fluid.model == "uvlm3d") {
     Uvlm3dConfig& u = spec.fluid.uvlm3d;
-    u.options.wake_rows = u.wake_cycles * spec.time.steps_per_cycle;
+    u.options.wake_rows = (u.wake_cycles + u.wake_fade_cycles) * spec.time.steps_per_cycle;
+    u.options.wake_fade_rows = u.wake_fade_cycles * spec.time.steps_per_cycle;
     if (!u.wake_viscosity_given) u.options.wake_viscosity = 1.0 / spec.scaling.Re;
   }
   if (spec.fluid.model == "ns2d") check_ns2d_domain(spec.fluid.ns2d, spec.scaling.h_a_star);

@@ -53,11 +53,22 @@ struct Ns2dConfig {
 struct Uvlm3dConfig {
   int chord_panels = 8;
   int span_panels = 16;
-  // Wake rows kept, in cycles of the stroke (the oldest dropped beyond); 0 keeps all.
-  int wake_cycles = 4;
+  // Wake kept at full strength, in cycles of the stroke, then `wake_fade_cycles` more over which the
+  // oldest rings fade out before they are dropped (UvlmOptions::wake_fade_rows); 0 keeps all. In hover
+  // the wake stays by the wing: kept whole, or dropped at full strength, it made the light wing's <C_T>
+  // scatter or blow up after a few cycles (docs/architecture.md, "The flapping wing").
+  int wake_cycles = 1;
+  int wake_fade_cycles = 1;
   // ν_eff of the wake core's growth; by default the fluid's kinematic viscosity 1/Re (in U_ref c_m).
   bool wake_viscosity_given = false;
-  fluid::uvlm::UvlmOptions options;  // wake_rows and (by default) wake_viscosity filled in at parsing
+  // wake_rows and (by default) wake_viscosity filled in at parsing. The shed core r_0 = 0.1 c_m, near
+  // the lattice's spacing (a panel is 0.125 c_m by 0.24 c_m at 8 × 16), so that the wake is a sheet;
+  // filaments of 0.02 c_m cores, far finer, made <C_T> move by 10 % from cycle to cycle.
+  fluid::uvlm::UvlmOptions options = [] {
+    fluid::uvlm::UvlmOptions o;
+    o.wake_core = 0.1;
+    return o;
+  }();
 };
 
 struct FluidConfig {
@@ -78,8 +89,8 @@ struct StructureConfig {
   int mesh_chord = 9;
   int mesh_span = 17;
   double root_triangle_span = 0.125;
-  structure::IntegratorOptions
-      integrator;  // default: newmark for the beam, generalized-α (ρ∞ 0.8) co-rotational
+  // Default: newmark for the beam, generalized-α with ρ∞ 0.8 for the co-rotational beam, 0.5 for the shell.
+  structure::IntegratorOptions integrator;
 };
 
 struct TimeConfig {

@@ -3,7 +3,9 @@
 // vortices, as in solver/fluid/panel2d.
 #include "solver/fluid/uvlm3d/uvlm.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <istream>
@@ -23,7 +25,8 @@ using Eigen::Matrix3Xd;
 using Eigen::Vector3d;
 using Eigen::VectorXd;
 
-constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'u', 'v', 'l', 'm', '3', 'd', '.', '0', '1'};
+constexpr char kMagic[16] = {'f', 's', 'i', 'd', 'o', 'e', '.', 'u', 'v', 'l', 'm', '3', 'd', '.', '0', '2'};
+constexpr double kPi = 3.14159265358979323846;
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -38,7 +41,9 @@ void write_options(std::ostream& out, const UvlmOptions& o) {
   write_value(out, o.bound_core);
   write_value(out, o.wake_core);
   write_value(out, o.wake_viscosity);
+  write_value(out, o.convection_core);
   write_value<std::int32_t>(out, o.wake_rows);
+  write_value<std::int32_t>(out, o.wake_fade_rows);
   write_value<std::uint8_t>(out, o.free_wake);
   write_value<std::uint8_t>(out, o.symmetry);
   write_value<std::uint8_t>(out, o.leading_edge_suction);
@@ -50,7 +55,9 @@ bool same_options(io::binary::Reader& in, const UvlmOptions& o) {
   same &= in.value<double>() == o.bound_core;
   same &= in.value<double>() == o.wake_core;
   same &= in.value<double>() == o.wake_viscosity;
+  same &= in.value<double>() == o.convection_core;
   same &= in.value<std::int32_t>() == o.wake_rows;
+  same &= in.value<std::int32_t>() == o.wake_fade_rows;
   same &= in.value<std::uint8_t>() == o.free_wake;
   same &= in.value<std::uint8_t>() == o.symmetry;
   same &= in.value<std::uint8_t>() == o.leading_edge_suction;
@@ -78,10 +85,15 @@ Uvlm::Uvlm(int chord_points, int span_points, const UvlmOptions& options, MPI_Co
   if (!(options.density > 0)) throw std::invalid_argument("UvlmOptions: density must be positive");
   if (!(options.bound_core > 0)) throw std::invalid_argument("UvlmOptions: bound_core must be positive");
   if (!(options.wake_core > 0)) throw std::invalid_argument("UvlmOptions: wake_core must be positive");
+  if (!(options.convection_core >= 0))
+    throw std::invalid_argument("UvlmOptions: convection_core must not be negative");
   if (!(options.wake_viscosity >= 0)) {
     throw std::invalid_argument("UvlmOptions: wake_viscosity must not be negative");
   }
   if (options.wake_rows < 0) throw std::invalid_argument("UvlmOptions: wake_rows must not be negative");
+  if (options.wake_fade_rows < 0 ||
+      (options.wake_fade_rows > 0 && options.wake_fade_rows > options.wake_rows))
+    throw std::invalid_argument("UvlmOptions: wake_fade_rows must be in [0, wake_rows]");
   if (!options.free_stream.allFinite())
     throw std::invalid_argument("UvlmOptions: free_stream must be finite");
   const int panels = (chord_points - 1) * (span_points - 1);
@@ -96,8 +108,14 @@ Segments Uvlm::wake_segments(const Matrix3Xd& points, const VectorXd& gamma, con
   const int rows = static_cast<int>(ages.size()), rings = rows - 1;
   Segments s;
   s.reserve(static_cast<std::size_t>(rows) * (2 * span));
+  // Under symmetry the image ring j = −1 has ring 0's circulation, so the root's chordwise segments
+  // carry none (see bound_segments).
+  const int fade = options_.wake_fade_rows, full = options_.wake_rows - fade;
   auto ring = [&](int k, int j) {
-    return (k < 0 || k >= rings || j < 0 || j >= strips) ? 0.0 : gamma(k * strips + j);
+    if (j < 0 && options_.symmetry) j = 0;
+    if (k < 0 || k >= rings || j < 0 || j >= strips) return 0.0;
+    if (fade == 0 || k < full) return gamma(k * strips + j);
+    return 0.5 * (1 + std::cos(kPi * (k - full + 1) / (fade + 1))) * gamma(k * strips + j);
   };
   for (int k = 0; k < rows; ++k) {
     // Row 0 lies on the trailing-edge rings' last segments: with the bound core, the two cancel where
@@ -121,7 +139,13 @@ Segments Uvlm::wake_segments(const Matrix3Xd& points, const VectorXd& gamma, con
 
 Segments Uvlm::bound_segments(const Lattice& l, const VectorXd& gamma) const {
   const double core2 = options_.bound_core * options_.bound_core;
+  // Under symmetry the lattice and its image are one lattice across y = 0, the image ring j = −1 with
+  // ring 0's circulation: the root's chordwise segments carry none. Left in, each would meet its image
+  // (of opposite sense) a hair apart wherever the root leaves the plane — a deforming shell's root
+  // moves by round-off or by its membrane strain — and their near-singular pair flung the wake corners
+  // there by tens of chords a step.
   auto ring = [&](int i, int j) {
+    if (j < 0 && options_.symmetry) j = 0;
     return (i < 0 || i >= l.chord_panels || j < 0 || j >= l.span_panels) ? 0.0 : gamma(l.panel(i, j));
   };
   Segments s;
@@ -172,10 +196,12 @@ PanelLoads Uvlm::solve(const SurfaceGrid& points, const SurfaceGrid& velocities,
   const Vector3d u_inf = options_.free_stream;
 
   // The wake at the new time level: the old rows convected over dt (explicit Euler with their
-  // velocities at time()), and a new row 0 on the trailing edge's ring line. The ring between it and
-  // the old row 0 is shed now, with the trailing-edge rings' circulation of the last step (Kutta).
-  // Before the first step there is no old row: it is put where the fluid at the trailing edge came
-  // from, one step back along its velocity relative to the surface (its ring has no circulation yet).
+  // velocities at time()), and a new row 0 on the trailing edge's ring line. Ring 0, between it and
+  // row 1, is shed now. Row 1 is born halfway between the trailing edge's line and where the fluid on
+  // the old one went: the vorticity shed over a step then lies at its mean age (row k at k − ½ steps'
+  // travel), where on the old row alone (a full step) or on the trailing edge (none) it is a half step
+  // off — an O(dt) error in the shed wake's place. Before the first step there is no old row: the
+  // fluid at the trailing edge came from one step back along its velocity relative to the surface.
   Matrix3Xd old_rows;
   VectorXd old_ages;
   if (wake_ages_.size() == 0) {
@@ -188,6 +214,8 @@ PanelLoads Uvlm::solve(const SurfaceGrid& points, const SurfaceGrid& velocities,
     old_rows = wake_points_ + dt * wake_velocity_;
     old_ages = wake_ages_.array() + dt;
   }
+  for (int j = 0; j < span; ++j) old_rows.col(j) = 0.5 * (old_rows.col(j) + l.corners.at(te, j));
+  old_ages(0) *= 0.5;
   int rings = static_cast<int>(old_ages.size());
   if (options_.wake_rows > 0 && rings > options_.wake_rows) rings = options_.wake_rows;
   step.wake_points.resize(3, static_cast<Index>(rings + 1) * span);
@@ -197,15 +225,21 @@ PanelLoads Uvlm::solve(const SurfaceGrid& points, const SurfaceGrid& velocities,
   step.wake_points.rightCols(static_cast<Index>(rings) * span) =
       old_rows.leftCols(static_cast<Index>(rings) * span);
   step.wake_ages << 0.0, old_ages.head(rings);
-  step.wake_gamma.head(strips) = bound_gamma_.segment(static_cast<Index>(te - 1) * strips, strips);
+  // Ring 0, shed now, is an unknown: the Kutta condition holds at the new time level (its circulation
+  // is the trailing-edge rings' of this solve). It and the trailing-edge ring then form one ring, their
+  // shared segment on the trailing edge carries nothing, and no vortex of strength ΔΓ per step sits on
+  // the trailing edge to fling the youngest wake corners (as shedding last step's circulation did).
+  step.wake_gamma.head(strips).setZero();
   step.wake_gamma.tail(static_cast<Index>(rings - 1) * strips) =
       wake_gamma_.head(static_cast<Index>(rings - 1) * strips);
+  const Matrix3Xd first_rows = step.wake_points.leftCols(2 * span);
+  const VectorXd first_ages = step.wake_ages.head(2);
 
-  // The wake's velocity at the collocation points and the bound vortices' midpoints.
+  // The velocity of the older wake (rings 1 on) at the collocation points and the bound vortices' midpoints.
   auto start = std::chrono::steady_clock::now();
   Matrix3Xd targets(3, 2 * n);
   targets << l.collocation, l.bound_point;
-  const Matrix3Xd wake_velocity =
+  Matrix3Xd wake_velocity =
       distributed_velocity(wake_segments(step.wake_points, step.wake_gamma, step.wake_ages), targets);
   timings_.wake_biot_savart += seconds_since(start);
 
@@ -223,11 +257,17 @@ PanelLoads Uvlm::solve(const SurfaceGrid& points, const SurfaceGrid& velocities,
       ring.add(c0, c1, 1, core2);
       ring.add(c1, c2, 1, core2);
       ring.add(c2, c3, 1, core2);
-      ring.add(c3, c0, 1, core2);
+      if (j > 0 || !options_.symmetry) ring.add(c3, c0, 1, core2);  // the root side: see bound_segments
       std::fill(u.begin(), u.end(), 0.0);
       std::fill(v.begin(), v.end(), 0.0);
       std::fill(w.begin(), w.end(), 0.0);
       add_induced_velocity(ring, collocation, 0, n, options_.symmetry, u.data(), v.data(), w.data());
+      if (i == l.chord_panels - 1) {  // with wake ring 0 of its strip (the same circulation)
+        VectorXd unit = VectorXd::Zero(strips);
+        unit(j) = 1;
+        add_induced_velocity(wake_segments(first_rows, unit, first_ages), collocation, 0, n,
+                             options_.symmetry, u.data(), v.data(), w.data());
+      }
       const Index col = l.panel(i, j);
       for (int t = 0; t < n; ++t) {
         a(t, col) = u[t] * l.normal(0, t) + v[t] * l.normal(1, t) + w[t] * l.normal(2, t);
@@ -241,6 +281,9 @@ PanelLoads Uvlm::solve(const SurfaceGrid& points, const SurfaceGrid& velocities,
   step.bound_gamma = a.partialPivLu().solve(rhs);
   const VectorXd& gamma = step.bound_gamma;
   if (!gamma.allFinite()) throw std::runtime_error("Uvlm::solve: the bound circulation is not finite");
+  step.wake_gamma.head(strips) = gamma.segment(static_cast<Index>(te - 1) * strips, strips);
+  wake_velocity.rightCols(n) += local_velocity(
+      wake_segments(first_rows, step.wake_gamma.head(strips), first_ages), l.bound_point, options_.symmetry);
 
   // Pressure jump per panel (K&P eq. 13.37, sec. 13.12): Δp = ρ [(Q·τ_i) ∂Γ/∂τ_i + (Q·τ_j) ∂Γ/∂τ_j + ∂Φ/∂t],
   // Q the velocity of free stream and wake relative to the surface at the bound vortex. The chordwise
@@ -311,7 +354,11 @@ void Uvlm::advance() {
   const auto start = std::chrono::steady_clock::now();
   Matrix3Xd velocity = options_.free_stream.replicate(1, step.wake_points.cols());
   if (options_.free_wake) {
-    // Force-free wake: every corner moves with the local velocity, bound rings (and images) included.
+    // Force-free wake: every corner moves with the local velocity, bound rings (and images) included,
+    // every segment with a core of at least convection_core: the lattice resolves nothing finer than
+    // its panels, and a wake corner that came within the tiny bound core of a bound segment (the
+    // hovering wing flaps back through its young wake) was flung by chords in a step. The floor holds
+    // for the wake's row 0 too, so that it and the trailing-edge rings' last segments still cancel.
     Segments sources = bound_segments(step.lattice, step.bound_gamma);
     const Segments wake = wake_segments(step.wake_points, step.wake_gamma, step.wake_ages);
     for (std::size_t k = 0; k < wake.size(); ++k) {
@@ -324,6 +371,8 @@ void Uvlm::advance() {
       sources.gamma.push_back(wake.gamma[k]);
       sources.core2.push_back(wake.core2[k]);
     }
+    const double floor2 = options_.convection_core * options_.convection_core;
+    for (double& c : sources.core2) c = std::max(c, floor2);
     velocity += distributed_velocity(sources, step.wake_points);
   }
   timings_.wake_convection += seconds_since(start);

@@ -18,12 +18,19 @@ namespace fsidoe::fluid::uvlm {
 struct UvlmOptions {
   double density = 1;
   Eigen::Vector3d free_stream = Eigen::Vector3d::Zero();  // zero in hover
-  double bound_core = 1e-4;      // fixed core radius of the bound rings (a small fraction of a panel)
-  double wake_core = 0.02;       // core radius r_0 of a wake segment when shed
+  double bound_core = 1e-4;  // fixed core radius of the bound rings (a small fraction of a panel)
+  double wake_core = 0.02;   // core radius r_0 of a wake segment when shed (the hover wing's: 0.1)
+  // Least core of the lattice's segments where they move the wake (see Uvlm::advance).
+  double convection_core = 0.06;
   double wake_viscosity = 1e-3;  // ν_eff of the core's growth, r_c² = r_0² + 4 α ν_eff age; 0: fixed
-  int wake_rows = 0;             // wake rows kept (the oldest dropped beyond); 0: all
-  bool free_wake = true;         // false: the wake moves with the free stream only
-  bool symmetry = true;          // the plane y = 0 mirrors the lattice (the other wing flaps symmetrically)
+  int wake_rows = 0;             // wake rings kept (the oldest dropped beyond); 0: all
+  // The oldest wake_fade_rows of the wake_rows rings fade out before they are dropped: their
+  // circulation weighted by ½(1 + cos(π s)), s from 0 to 1 across them. Dropping a ring at full
+  // strength jolts the flow near the wing when the wake stays there (hover): at 160 steps a cycle
+  // the rigid wing's C_L jumped by ±1.5 from step to step once truncation began.
+  int wake_fade_rows = 0;
+  bool free_wake = true;  // false: the wake moves with the free stream only
+  bool symmetry = true;   // the plane y = 0 mirrors the lattice (the other wing flaps symmetrically)
   // The leading-edge suction force; off by default: the thin sharp-edged plates of the hover
   // campaign separate at the leading edge (at Re ~ 10³ a leading-edge vortex forms there), and the
   // suction of attached flow would give a rigid flapping plate a thrust it does not have.

@@ -169,10 +169,12 @@ TEST(Uvlm3d, ImpulsivelyStartedWingRisesToTheSteadyLift) {
 
 // A rigid AR-20 wing plunging with h = h_a cos ωt, leading-edge suction on: the mean thrust of the
 // strip at mid-span (the root strip, next to the mirror plane) is Garrick's 2D value within 10 %
-// (tests/data/garrick_plunge.csv: h_a/c = 0.02, k = 1: C_T = 1.513215e-3).
+// (tests/data/garrick_plunge.csv: h_a/c = 0.02, k = 1: C_T = 1.513215e-3). 24 chordwise panels: the
+// thrust converges slowly in them (6, 12, 24: +15.8, +11.4, +9.0 %; in steps per cycle it does not
+// move: 40, 80, 160 at 6 panels: +15.8, +15.5, +15.4 %).
 TEST(Uvlm3d, HighAspectRatioPlungingWingHasGarricksThrustAtMidSpan) {
   const double k = 1, h_a = 0.02, omega = 2 * k, period = 2 * kPi / omega, dt = period / 40;
-  const SurfaceGrid planform = rectangle(7, 21, 10);
+  const SurfaceGrid planform = rectangle(25, 21, 10);
   Uvlm fluid(planform.chord, planform.span, forward_flight(true), MPI_COMM_WORLD);
   const int strip_panels = planform.chord - 1, strips = planform.span - 1;
   const double strip_width = planform.at(0, 1).y() - planform.at(0, 0).y();
