@@ -10,6 +10,7 @@ APT_PACKAGES=(
   nlohmann-json3-dev libcpp-httplib-dev libdlib-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-sklearn
+  python3-pytest python3-pandas python3-matplotlib python3-pip python3-venv
   chromium
   slurm-wlm slurmctld slurmd slurm-client munge
   wrk

@@ -277,7 +277,8 @@ class Client:
         try:
             return json.loads(text)
         except ValueError:
-            raise FsidoeError(None, f"{method} {path}: the answer is not JSON: {text[:200]!r}", path) from None
+            raise FsidoeError(None, f"{method} {path}: the answer is not JSON: {text[:200]!r}",
+                              path) from None
 
     def _send(self, method: str, path: str, query: Optional[Mapping[str, str]] = None,
               body: Optional[bytes] = None, accept: str = "application/json",
@@ -352,7 +353,8 @@ def _plain(row: Mapping[str, Any], index: int) -> Dict[str, Any]:
         if isinstance(value, numbers.Real) and not isinstance(value, bool):
             value = float(value)
             if not math.isfinite(value):
-                raise ValueError(f"predict: point {index}: {name} is {value} (JSON carries finite numbers only)")
+                raise ValueError(f"predict: point {index}: {name} is {value} "
+                                 "(JSON carries finite numbers only)")
         point[str(name)] = value
     return point
 

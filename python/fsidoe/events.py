@@ -1,4 +1,4 @@
-"""Server-sent events (the WHATWG HTML standard's "text/event-stream") as the server's /api/events sends them."""
+"""Server-sent events (the WHATWG HTML standard's text/event-stream), as /api/events sends them."""
 
 import json
 from dataclasses import dataclass, field

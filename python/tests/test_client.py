@@ -202,7 +202,8 @@ def test_a_bad_predict_point_names_it_by_its_index_in_the_whole_request(fault_se
 
 def test_predict_refuses_locally_what_json_cannot_carry(fault_server):
     client = fault_server.client()
-    with pytest.raises(ValueError, match=r"^predict: point 1: St is nan \(JSON carries finite numbers only\)$"):
+    nan = r"^predict: point 1: St is nan \(JSON carries finite numbers only\)$"
+    with pytest.raises(ValueError, match=nan):
         client.predict(DONE, "thrust", {"St": [0.2, math.nan], "h_s_star": [1e-3, 1e-3]})
     with pytest.raises(ValueError, match=r"^predict: the columns differ in length: "):
         client.predict(DONE, "thrust", {"St": [0.2, 0.3], "h_s_star": [1e-3]})
@@ -276,7 +277,8 @@ def test_a_missing_or_wrong_token_is_the_servers_401(fault_server):
     with pytest.raises(FsidoeError) as raised:
         without.pause(DONE)
     assert (raised.value.status, raised.value.path) == (401, "Authorization")
-    assert raised.value.error == 'this endpoint needs "Authorization: Bearer TOKEN" (`fsidoe token` prints it)'
+    assert raised.value.error == ('this endpoint needs "Authorization: Bearer TOKEN" '
+                                  "(`fsidoe token` prints it)")
     wrong = Client(fault_server.url, token="0" * 64)
     for write in (lambda: wrong.submit(fault_campaign("py-never")), lambda: wrong.cancel(DONE),
                   lambda: wrong.resume(DONE), lambda: wrong.retry(DONE, "p0001")):
