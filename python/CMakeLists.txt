@@ -6,7 +6,7 @@ find_program(FSIDOE_PYTHON3 python3 HINTS /usr/bin DOC "the python3 that runs th
 set(python_test_env
     ${FSIDOE_TEST_ENV} PYTHONDONTWRITEBYTECODE=1 FSIDOE_TEST_FSIDOE=$<TARGET_FILE:fsidoe>
     FSIDOE_TEST_FAULT_SOLVER=$<TARGET_FILE:fsidoe-fault-solver> FSIDOE_TEST_FSI_SOLVE=$<TARGET_FILE:fsi-solve>)
-foreach(test client notebook install)
+foreach(test client events notebook install)
   if(FSIDOE_PYTHON3)
     add_test(NAME python.${test} COMMAND ${FSIDOE_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/run.py test_${test}.py)
   else()

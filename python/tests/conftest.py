@@ -119,10 +119,11 @@ def wait_gone(pid: int, seconds: float) -> None:
     raise AssertionError(f"process {pid} still runs after {seconds} s")
 
 
-def seeded_store(directory: Path) -> None:
-    """A store holding the done campaign "py-done" (`fsidoe serve` wants one that exists)."""
-    spec = directory / "py-done.json"
-    spec.write_text(json.dumps(fault_campaign("py-done")))
+def seeded_store(directory: Path, campaign: Dict) -> None:
+    """A store holding `campaign` run to its end by the fault solver (`fsidoe serve` wants a store that
+    exists)."""
+    spec = directory / f"{campaign['name']}.json"
+    spec.write_text(json.dumps(campaign))
     fsidoe("run", str(spec), "--db", str(directory / "fsidoe.db"), "--solver", FAULT_SOLVER, "--no-serve",
            cwd=directory)
 
@@ -132,7 +133,7 @@ def fault_server(tmp_path_factory):
     """A server whose runners use the fault solver; every point it starts waits until the file
     `release` beside the plan exists (`served.directory / "release"`)."""
     directory = tmp_path_factory.mktemp("fault-server")
-    seeded_store(directory)
+    seeded_store(directory, fault_campaign("py-done"))
     plan = directory / "plan.json"
     plan.write_text(json.dumps({"default": {"do": "succeed", "wait_for": "release"}}))
     served = Served(directory, FAULT_SOLVER, env={"FSIDOE_FAULT_PLAN": str(plan)})
@@ -145,7 +146,7 @@ def fault_server(tmp_path_factory):
 def real_server(tmp_path_factory):
     """A server whose runners use the real fsi-solve."""
     directory = tmp_path_factory.mktemp("real-server")
-    seeded_store(directory)
+    seeded_store(directory, fault_campaign("py-seed", training=9, test=0, slots=4))
     served = Served(directory, FSI_SOLVE)
     yield served
     served.stop()

@@ -2,7 +2,9 @@
 
 import itertools
 import math
+import os
 import time
+from pathlib import Path
 
 import numpy
 import pandas
@@ -129,6 +131,9 @@ def test_predict_takes_rows_columns_and_frames_alike(fault_server):
     by_frame = client.predict(DONE, "bending_deg", pandas.DataFrame(rows))
     assert numpy.array_equal(by_columns.mean, by_rows.mean)
     assert numpy.array_equal(by_columns.mean, by_frame.mean)
+    # numpy's other scalars go as Python floats.
+    single = {k: v.astype(numpy.float32) for k, v in columns.items()}
+    assert numpy.allclose(client.predict(DONE, "bending_deg", single).mean, by_columns.mean, atol=1e-4)
 
 
 def test_predict_batches_to_the_servers_limit_and_keeps_the_order(fault_server, monkeypatch):
@@ -255,13 +260,27 @@ def test_events_replay_after_an_id_and_close_cleanly(fault_server):
     assert first[0].kind == "campaign_created" and first[0].campaign == DONE
     assert first[0].data["points"] == 13
     assert all(e.data["campaign"] == DONE and e.data["id"] == e.id for e in first)
+    opened = sockets()
     stream.close()  # the connection closes; the server notices and frees the stream
+    assert sockets() == opened - 1
     assert next(client.events(DONE, after=first[1].id)).id == first[2].id
     # Many streams opened and left: each is closed as its generator goes.
     for _ in range(20):
         for event in client.events(after=0):
             break
     assert client.campaign(DONE)["name"] == DONE
+
+
+def sockets():
+    """This process's open sockets."""
+    fds = Path("/proc/self/fd")
+    count = 0
+    for fd in fds.iterdir():
+        try:
+            count += os.readlink(fd).startswith("socket:")
+        except FileNotFoundError:  # the directory's own descriptor, gone
+            pass
+    return count
 
 
 def test_events_of_an_unknown_campaign_raise_at_the_first_next(fault_server):

@@ -16,7 +16,7 @@ def test_the_notebook_runs_a_campaign_and_plots_the_thrust_map(real_server, tmp_
     environment = dict(os.environ, FSIDOE_URL=real_server.url, FSIDOE_TOKEN=real_server.token,
                        FSIDOE_PLOT=str(plot), PYTHONPATH=str(PYTHON_DIR), PYTHONDONTWRITEBYTECODE="1")
     done = subprocess.run([sys.executable, str(REPOSITORY / "examples" / "notebook.py")], cwd=tmp_path,
-                          env=environment, capture_output=True, text=True, timeout=240)
+                          env=environment, capture_output=True, text=True, timeout=200)
     assert done.returncode == 0, done.stdout + done.stderr
     runner = real_server.client().campaign("notebook-airfoil")
     assert runner["counts"]["done"] == runner["counts"]["total"] == 15, done.stdout
