@@ -199,6 +199,9 @@ class Client:
                 yield from parse_events(response)
             except (OSError, http.client.HTTPException) as e:
                 raise FsidoeError(None, f"the event stream broke: {e}", "/api/events") from None
+            except ValueError as e:  # not UTF-8, or data that is not a JSON object
+                raise FsidoeError(None, f"the event stream sent what is no event: {e}",
+                                  "/api/events") from None
 
     # Writing (these need the token).
 
