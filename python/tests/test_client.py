@@ -3,6 +3,7 @@
 import itertools
 import math
 import os
+import sys
 import time
 from pathlib import Path
 
@@ -65,6 +66,13 @@ def test_a_bad_filter_is_the_servers_400_naming_the_parameter(fault_server):
     e = raised.value
     assert (e.status, e.path) == (400, "?state")
     assert e.error.startswith('unknown state "finished" (expected ')
+
+
+def test_as_frame_without_pandas_says_what_to_install(fault_server, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import pandas raises ImportError
+    message = r"^as_frame=True needs pandas \(Debian: apt-get install python3-pandas\)$"
+    with pytest.raises(ImportError, match=message):
+        fault_server.client().points(DONE, as_frame=True)
 
 
 def test_point_and_its_history(fault_server):
