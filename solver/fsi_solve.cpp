@@ -20,6 +20,7 @@
 
 #include "solver/cases/runner.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/version.hpp"
 #ifdef FSIDOE_WITH_NS2D
 #include "solver/cases/ns2d_fluid.hpp"
 #endif
@@ -88,7 +89,7 @@ int main(int argc, char** argv) {
   bool check_only = false;
   app.add_flag("--check", check_only,
                "validate the point file and exit (0 valid, 2 invalid) without running");
-  app.set_version_flag("--version", std::string(FSIDOE_GIT_DESCRIBE));
+  app.set_version_flag("--version", fsidoe::version_text());
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
