@@ -6,12 +6,13 @@
 namespace fsidoe::executors {
 
 std::unique_ptr<Executor> make_executor(const campaign::Executor& settings,
-                                        const std::filesystem::path& fsidoe_executable) {
+                                        const std::filesystem::path& fsidoe_executable, log::Logger log) {
   if (settings.backend == "slurm") {
     SlurmSettings slurm;
     slurm.partition = settings.partition;
     slurm.account = settings.account;
     slurm.max_queued = settings.max_queued;
+    slurm.log = std::move(log);
     return std::make_unique<SlurmExecutor>(slurm);
   }
   if (settings.backend == "local") return std::make_unique<LocalExecutor>(fsidoe_executable, settings.nice);

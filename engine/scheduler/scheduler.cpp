@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 #include <system_error>
 
@@ -25,6 +26,41 @@ constexpr size_t kMaxResultBytes = 16 << 20;
 constexpr size_t kMaxResultDepth = 32;
 // Progress output is read this much at a time; a longer line is no progress line.
 constexpr size_t kProgressChunk = 1 << 20, kMaxProgressLine = 64 << 10;
+
+// A command line as a shell would take it back: arguments with spaces or quotes in single quotes.
+std::string shell_words(const std::vector<std::string>& words) {
+  std::string text;
+  for (const auto& w : words) {
+    if (!text.empty()) text += ' ';
+    if (!w.empty() && w.find_first_of(" \t\n'\"\\$`") == std::string::npos) {
+      text += w;
+      continue;
+    }
+    text += '\'';
+    for (char c : w) text += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    text += '\'';
+  }
+  return text;
+}
+
+// Seconds as a log line shows them: 30, 1.5, 0.00698088.
+std::string seconds(double value) {
+  std::ostringstream text;
+  text << std::setprecision(6) << value;
+  return text.str();
+}
+
+// How an attempt's process ended, as the finish line shows it.
+std::string ending(const executors::ExitStatus& status, bool gone) {
+  std::string text = status.exit_code ? "exit code " + std::to_string(*status.exit_code)
+                     : status.signal  ? "signal " + std::to_string(*status.signal)
+                     : gone           ? std::string("gone without an exit record")
+                                      : std::string("no exit record");
+  if (status.time_limit) text += ", at the batch time limit";
+  if (!status.cause.empty()) text += ", job state " + status.cause;
+  if (status.no_space) text += ", its records could not be written (no space)";
+  return text;
+}
 
 // Follows the JSON pointer of the value being parsed, so that a parse error can say where it is.
 class PathTracker : public nlohmann::json_sax<json> {
@@ -421,6 +457,8 @@ void Scheduler::recover() {
       end.point_state = PointState::pending;
       end.message = "fsidoe stopped before the solver was launched";
       store_.end_attempt(attempt, end);
+      options_.log.debug(point.label + " attempt " + std::to_string(attempt.number) +
+                         " left by an earlier fsidoe was never launched: lost, the point is pending again");
       continue;
     }
     Running r;
@@ -433,6 +471,10 @@ void Scheduler::recover() {
       // Killed between the submission and the store's write: the job id is known now.
       if (!attempt.job_id && !job->job_id.empty())
         store_.set_attempt_process(attempt.id, job->process, job->job_id);
+      options_.log.debug(
+          point.label + " attempt " + std::to_string(attempt.number) +
+          " left running by an earlier fsidoe: adopted (" +
+          (job->job_id.empty() ? "pid " + std::to_string(job->process) : "job " + job->job_id) + ")");
       running_.emplace(attempt.id, std::move(r));
     } else {
       finish(r, executors::ExitStatus{}, true);
@@ -458,6 +500,8 @@ bool Scheduler::ingest_existing(const store::PointRow& point) {
   end.result = result;
   end.result->attempt_id = attempt.id;
   store_.end_attempt(attempt, end);
+  options_.log.debug(point.label + ": " + (directory / "result.json").string() +
+                     " is this point's result already: ingested, not run again");
   ended(point, attempt, end);
   return true;
 }
@@ -500,6 +544,8 @@ bool Scheduler::launch(const store::PointRow& point) {
     end.message = std::string("could not launch, will try again: ") + e.what();
     store_.end_attempt(attempt, end);
     launch_paused_until_ = store::now_seconds() + kLaunchBackoff_s;
+    options_.log.debug(point.label + " attempt " + std::to_string(attempt.number) + " not dispatched: " +
+                       e.what() + "; no launch for " + seconds(kLaunchBackoff_s) + " s");
     return true;
   } catch (const std::exception& e) {
     // A full device (the job script could not be written): the point waits for space, it did not fail.
@@ -516,7 +562,15 @@ bool Scheduler::launch(const store::PointRow& point) {
   store_.set_attempt_process(attempt.id, r.job.process,
                              r.job.job_id.empty() ? std::nullopt : std::optional<std::string>(r.job.job_id));
   if (observer_.on_start) observer_.on_start(point, attempt);
+  const std::string process =
+      r.job.job_id.empty() ? "pid " + std::to_string(r.job.process) : "job " + r.job.job_id;
   running_.emplace(attempt.id, std::move(r));
+  if (options_.log.enabled(log::Level::debug))
+    options_.log.debug(point.label + " attempt " + std::to_string(attempt.number) + " dispatched to " +
+                       executor_.name() + " on " + executor_.host() + ": " + process + ", " +
+                       std::to_string(spec.ranks) + " rank(s), " + std::to_string(slots_in_use()) + "/" +
+                       std::to_string(campaign_.executor.slots) + " slots in use, timeout " +
+                       seconds(campaign_.solver.timeout_s) + " s: " + shell_words(spec.command));
   return true;
 }
 
@@ -526,6 +580,11 @@ void Scheduler::stop(Running& r, bool cancelled, double now) {
   r.timed_out = !cancelled;
   executor_.terminate(r.job);
   r.kill_at = now + campaign_.executor.kill_grace_s;
+  options_.log.debug(r.point.label + " attempt " + std::to_string(r.attempt.number) + ": " +
+                     (cancelled ? std::string("campaign cancelled")
+                                : "past timeout_s = " + seconds(campaign_.solver.timeout_s) + " s") +
+                     ", terminated; killed if still running in " + seconds(campaign_.executor.kill_grace_s) +
+                     " s");
 }
 
 void Scheduler::follow(Running& r) {
@@ -535,6 +594,8 @@ void Scheduler::follow(Running& r) {
   if (r.kill_at > 0 && now > r.kill_at) {
     executor_.kill(r.job);
     r.kill_at = INFINITY;
+    options_.log.debug(r.point.label + " attempt " + std::to_string(r.attempt.number) +
+                       ": still running after the grace period, killed");
   }
 
   // Polled once: an ending whose recording failed (a full store) is recorded again as it was seen. Polled
@@ -631,6 +692,12 @@ void Scheduler::finish(Running& r, const executors::ExitStatus& status, bool gon
   if (!r.last_progress.is_null()) store_.record_progress(r.attempt.id, r.last_progress);
   store_.end_attempt(r.attempt, end);
   r.attempt.outcome = c.outcome;
+  if (options_.log.enabled(log::Level::debug))
+    options_.log.debug(r.point.label + " attempt " + std::to_string(r.attempt.number) + " finished: " +
+                       ending(status, gone) + "; " + (result ? "result.json valid" : "no valid result.json") +
+                       "; " + store::to_string(c.outcome) + (c.retryable ? " (retryable)" : "") +
+                       ", the point is " + store::to_string(end.point_state) +
+                       (end.result ? ", solver wall time " + seconds(end.result->wall_s) + " s" : ""));
   ended(r.point, r.attempt, end);
   if (c.outcome == Outcome::no_space) {
     // Empty files of an attempt that could not write are no record of anything.

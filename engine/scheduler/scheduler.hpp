@@ -11,6 +11,7 @@
 
 #include "engine/campaign/campaign.hpp"
 #include "engine/executors/executor.hpp"
+#include "engine/log/logger.hpp"
 #include "engine/store/store.hpp"
 
 namespace fsidoe::scheduler {
@@ -26,6 +27,8 @@ struct Options {
   double poll_interval_s = 0.2;      // longest wait between looks at adopted jobs and progress files
   double progress_interval_s = 1.0;  // at most one progress row per attempt per interval
   double space_retry_s = 5.0;        // while the device is full: how often to look for space again
+  // The detail of each dispatch and finish (debug lines: `fsidoe run -v`); the observer has the rest.
+  log::Logger log;
 };
 
 // What the scheduler tells whoever watches (the CLI's progress bar).

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <iostream>
 #include <set>
 #include <sstream>
 
@@ -144,8 +143,10 @@ bool SlurmExecutor::refresh() const {
     backoff_s_ =
         std::min(settings_.max_backoff_s, backoff_s_ > 0 ? 2 * backoff_s_ : settings_.poll_interval_s);
     next_refresh_ = now_s() + backoff_s_;
-    std::cerr << "warning: squeue: " << r.problem() << "; the jobs are kept as they were, next look in "
-              << backoff_s_ << " s\n";
+    std::ostringstream message;
+    message << "squeue: " << r.problem() << "; the jobs are kept as they were, next look in " << backoff_s_
+            << " s";
+    settings_.log.warning(message.str());
     last_look_ok_ = false;
     return false;
   }
@@ -320,8 +321,7 @@ void SlurmExecutor::terminate(const Job& job) {
   // only: the solver under srun checkpoints and exits 4, srun passes that on, the script records it.
   run_command({"scancel", "--state=PENDING", id}, settings_.command_timeout_s);
   const auto r = run_command({"scancel", "--signal=TERM", id}, settings_.command_timeout_s);
-  if (!r.ok() && transient_failure(r))
-    std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "\n";
+  if (!r.ok() && transient_failure(r)) settings_.log.warning("scancel of job " + id + ": " + r.problem());
 }
 
 void SlurmExecutor::kill(const Job& job) {
@@ -329,7 +329,7 @@ void SlurmExecutor::kill(const Job& job) {
   if (id.empty()) return;
   const auto r = run_command({"scancel", id}, settings_.command_timeout_s);
   if (!r.ok() && transient_failure(r)) {
-    std::cerr << "warning: scancel of job " << id << ": " << r.problem() << "; trying again\n";
+    settings_.log.warning("scancel of job " + id + ": " + r.problem() + "; trying again");
     cancels_[id] = now_s() + settings_.poll_interval_s;
   }
 }

@@ -13,6 +13,7 @@
 
 #include "engine/executors/executor.hpp"
 #include "engine/executors/slurm/exit_watch.hpp"
+#include "engine/log/logger.hpp"
 
 namespace fsidoe::executors {
 
@@ -22,6 +23,7 @@ struct SlurmSettings {
   double poll_interval_s = 1.0;    // squeue at most this often
   double command_timeout_s = 20;   // an sbatch/squeue/scancel slower than this counts as no answer
   double max_backoff_s = 30;       // the longest wait between squeue retries of a silent controller
+  log::Logger log;                 // its warnings: a silent controller, a refused scancel
 };
 
 // One job as squeue shows it.

@@ -385,9 +385,9 @@ TEST_F(FakeSlurm, TerminateCancelsAPendingJobAndSignalsTheStepsOfARunningOne) {
 
 TEST(MakeExecutor, TheCampaignsBackendChoosesTheExecutor) {
   auto doc = reference_campaign();
-  EXPECT_EQ(executors::make_executor(campaign::parse(doc).executor, "/proc/self/exe")->name(), "local");
+  EXPECT_EQ(executors::make_executor(campaign::parse(doc).executor, "/proc/self/exe", {})->name(), "local");
   doc["executor"]["backend"] = "slurm";
-  const auto slurm = executors::make_executor(campaign::parse(doc).executor, "/proc/self/exe");
+  const auto slurm = executors::make_executor(campaign::parse(doc).executor, "/proc/self/exe", {});
   EXPECT_EQ(slurm->name(), "slurm");
   EXPECT_TRUE(slurm->launches_ranks());
 }
