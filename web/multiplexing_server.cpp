@@ -170,6 +170,36 @@ bool send_all(socket_t sock, std::string_view data, int timeout_ms) {
   return true;
 }
 
+// The method and target of a request line ("-" for what it lacks); bytes that do not print as themselves
+// in a log line percent-encoded.
+void request_line(std::string_view head, std::string& method, std::string& target) {
+  const std::string_view line = head.substr(0, head.find_first_of("\r\n"));
+  const auto first_space = line.find(' ');
+  const auto second_space =
+      first_space == std::string_view::npos ? first_space : line.find(' ', first_space + 1);
+  const auto loggable = [](std::string_view text) {
+    static const char* digits = "0123456789ABCDEF";
+    std::string out;
+    for (const char c : text) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (byte > 0x20 && byte < 0x7f && byte != '%') {
+        out += c;
+      } else {
+        out += '%';
+        out += digits[byte >> 4];
+        out += digits[byte & 0xf];
+      }
+    }
+    return out.empty() ? std::string("-") : out;
+  };
+  method = loggable(line.substr(0, first_space));
+  target = first_space == std::string_view::npos
+               ? "-"
+               : loggable(line.substr(first_space + 1, second_space == std::string_view::npos
+                                                           ? std::string_view::npos
+                                                           : second_space - first_space - 1));
+}
+
 // Statuses httplib answers before it has read a request's body (a malformed head, a bad Range, a refused
 // Expect): the body's bytes would be taken for the connection's next request.
 bool may_leave_body_unread(int status) {
@@ -217,7 +247,10 @@ class ConnectionStream final : public httplib::Stream {
       status_ = std::atoi(std::string(ptr + 9, 3).c_str());
     if (!is_writable()) return -1;
     const ssize_t n = retry_interrupted([&] { return ::send(c_.sock, ptr, size, MSG_NOSIGNAL); });
-    if (n > 0) traffic_ += static_cast<std::size_t>(n);
+    if (n > 0) {
+      traffic_ += static_cast<std::size_t>(n);
+      sent_ += static_cast<std::size_t>(n);
+    }
     return n;
   }
 
@@ -231,6 +264,7 @@ class ConnectionStream final : public httplib::Stream {
 
   int status() const { return status_; }
   std::size_t traffic() const { return traffic_; }  // bytes received from the socket and sent
+  std::size_t sent() const { return sent_; }
 
  private:
   std::size_t buffered() const { return c_.input.size() - c_.begin; }
@@ -239,6 +273,7 @@ class ConnectionStream final : public httplib::Stream {
   int read_ms_, write_ms_;
   int status_ = 0;
   std::size_t traffic_ = 0;
+  std::size_t sent_ = 0;
 };
 
 MultiplexingServer::MultiplexingServer(int workers, int most_threads)
@@ -425,12 +460,24 @@ void MultiplexingServer::serve(Connection& connection, const Worker& self) {
     connection.continued = false;
     // Before its blank line (the head's last two bytes): httplib sees a length and reads no body.
     if (head.lacks_length) connection.input.insert(connection.begin + head.size - 2, "Content-Length: 0\r\n");
+    Exchange exchange;
+    if (exchange_observer_) {
+      exchange.received = std::chrono::system_clock::now();
+      request_line(pending, exchange.method, exchange.target);
+    }
+    const auto began = Clock::now();
     ConnectionStream stream(connection, read_ms, write_ms);
     const bool last = ++connection.requests >= keep_alive_max_count_;
     bool closed = false;
     current_socket = connection.sock;
     const bool answered = process_request(stream, last || head.close, closed, nullptr);
     current_socket = INVALID_SOCKET;
+    if (exchange_observer_) {
+      exchange.status = stream.status();
+      exchange.bytes_sent = stream.sent();
+      exchange.duration_ms = std::chrono::duration<double, std::milli>(Clock::now() - began).count();
+      exchange_observer_(exchange);
+    }
     connection.input.erase(0, connection.begin);
     connection.begin = 0;
     if (connection.input.capacity() > kKeptInput) connection.input.shrink_to_fit();
@@ -467,7 +514,21 @@ bool MultiplexingServer::receive(Connection& connection) {
 }
 
 void MultiplexingServer::refuse(Connection& connection, const RequestHead& head, int write_ms) {
-  if (send_all(connection.sock, error_answer(head.status, head.error, head.path), write_ms)) {
+  const auto received = std::chrono::system_clock::now();
+  const auto began = Clock::now();
+  const std::string answer = error_answer(head.status, head.error, head.path);
+  const bool sent = send_all(connection.sock, answer, write_ms);
+  if (exchange_observer_) {
+    Exchange exchange;
+    exchange.received = received;
+    request_line(std::string_view(connection.input).substr(connection.begin), exchange.method,
+                 exchange.target);
+    exchange.status = head.status;
+    exchange.bytes_sent = sent ? answer.size() : 0;
+    exchange.duration_ms = std::chrono::duration<double, std::milli>(Clock::now() - began).count();
+    exchange_observer_(exchange);
+  }
+  if (sent) {
     ::shutdown(connection.sock, SHUT_WR);
     const auto until = Clock::now() + kLinger;
     char sink[kReceiveChunk];
@@ -498,6 +559,10 @@ void MultiplexingServer::drop(Connection& connection) {
   ::shutdown(sock, SHUT_RDWR);
   ::close(sock);
   connections_.erase(sock);
+}
+
+void MultiplexingServer::set_exchange_observer(std::function<void(const Exchange&)> observer) {
+  exchange_observer_ = std::move(observer);
 }
 
 void MultiplexingServer::release_current_worker() {

@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -21,6 +22,15 @@
 namespace fsidoe::web {
 
 struct RequestHead;
+
+// One request and its answer, as the access log shows it.
+struct Exchange {
+  std::chrono::system_clock::time_point received;  // when the request was whole
+  std::string method, target;                      // as in the request line ("-" when it had none)
+  int status = 0;
+  std::size_t bytes_sent = 0;  // the answer's, head and body
+  double duration_ms = 0;      // from the whole request to the answer's last byte
+};
 
 class MultiplexingServer : public httplib::Server {
  public:
@@ -39,6 +49,10 @@ class MultiplexingServer : public httplib::Server {
   // From a handler: whether its client has closed its end of the connection (or it failed), which a
   // lasting response notices otherwise only when a write fails. False outside a worker.
   static bool current_client_gone();
+
+  // Called on the worker after each answer (those refused before httplib parsed them too), before the
+  // connection takes its next request. Set before listening.
+  void set_exchange_observer(std::function<void(const Exchange&)> observer);
 
   struct Connection;
 
@@ -61,6 +75,7 @@ class MultiplexingServer : public httplib::Server {
   void start_worker();        // under mutex_
   void release(Worker& worker);
 
+  std::function<void(const Exchange&)> exchange_observer_;
   std::size_t base_workers_;
   std::size_t most_threads_;
   int epoll_ = -1;  // every worker waits on it for its next readable connection (leader/followers)

@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -141,6 +144,21 @@ struct Server::Impl {
   int port = 0;
   socket_t listening_socket = INVALID_SOCKET;
   std::unique_ptr<SurrogateService> surrogates;
+  std::mutex access_mutex;
+  std::ofstream access_log;
+
+  // The access log's line of an exchange, and the same (less the time: the logger has its own) at debug.
+  void record(const Exchange& e) {
+    char numbers[64];
+    std::snprintf(numbers, sizeof numbers, " %d %zu %.3f", e.status, e.bytes_sent, e.duration_ms);
+    const std::string request = e.method + " " + e.target + numbers;
+    if (access_log.is_open()) {
+      const std::string line = log::timestamp(e.received) + " " + request + "\n";
+      std::lock_guard<std::mutex> lock(access_mutex);
+      access_log << line << std::flush;
+    }
+    options.log.debug(request);
+  }
 
   // Open event streams: each holds a thread, so at most half the threads may stream.
   std::atomic<int> streams{0};
@@ -220,7 +238,11 @@ struct Server::Impl {
   // that asked for it is committed either way, so a failure to start is reported, not an error.
   nlohmann::json start_runner(store::Store& store, const std::string& name) const {
     try {
-      return web::start_runner(options.runner, store, *store.find_campaign(name)).to_json();
+      const auto start = web::start_runner(options.runner, store, *store.find_campaign(name));
+      if (start.started)
+        options.log.info("campaign \"" + name + "\": runner started (pid " + std::to_string(start.pid) +
+                         ", its output in " + start.log.string() + ")");
+      return start.to_json();
     } catch (const std::runtime_error& e) {
       return {{"started", false}, {"reason", e.what()}};
     }
@@ -386,18 +408,18 @@ void Server::Impl::routes() {
               created.body["runner"] = start_runner(store, created.body["name"].get<std::string>());
               reply(response, created.status, created.body);
             }));
-  http.Post(R"(/api/campaigns/([^/]+)/cancel)",
-            handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
-              store::Store store(options.db);
-              const std::string name = request.matches[1];
-              const auto campaign = store.find_campaign(name);
-              if (!campaign) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
-              // The campaign's own backend signals the solvers no runner looks after (SIGTERM or scancel).
-              const auto executor =
-                  executors::make_executor(campaign::parse(campaign->spec).executor, "/proc/self/exe");
-              reply(response, 200,
-                    api::cancel(store, name, store::RunsLayout::beside(options.db), *executor));
-            }));
+  http.Post(
+      R"(/api/campaigns/([^/]+)/cancel)",
+      handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
+        store::Store store(options.db);
+        const std::string name = request.matches[1];
+        const auto campaign = store.find_campaign(name);
+        if (!campaign) throw ApiError(404, "no campaign \"" + name + "\"", "/api/campaigns/" + name);
+        // The campaign's own backend signals the solvers no runner looks after (SIGTERM or scancel).
+        const auto executor =
+            executors::make_executor(campaign::parse(campaign->spec).executor, "/proc/self/exe", options.log);
+        reply(response, 200, api::cancel(store, name, store::RunsLayout::beside(options.db), *executor));
+      }));
   http.Post(R"(/api/campaigns/([^/]+)/pause)",
             handle(Access::write, [this](const httplib::Request& request, httplib::Response& response) {
               store::Store store(options.db);
@@ -499,6 +521,8 @@ Server::Server(ServerOptions options) : impl_(std::make_unique<Impl>(std::move(o
     setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
     impl->listening_socket = sock;  // the one httplib binds (its last try)
   });
+  if (!impl_->options.access_log.empty() || impl_->options.log.enabled(log::Level::debug))
+    impl_->http.set_exchange_observer([impl = impl_.get()](const Exchange& e) { impl->record(e); });
   impl_->routes();
 }
 
@@ -507,6 +531,11 @@ Server::~Server() { stop(); }
 void Server::start() {
   auto& o = impl_->options;
   if (o.token.empty()) o.token = load_or_create_token(o.db);
+  if (!o.access_log.empty() && !impl_->access_log.is_open()) {
+    impl_->access_log.open(o.access_log, std::ios::app);
+    if (!impl_->access_log)
+      throw std::runtime_error("cannot open the access log " + o.access_log + ": " + std::strerror(errno));
+  }
   impl_->port = o.port == 0 ? impl_->http.bind_to_any_port(o.bind)
                             : (impl_->http.bind_to_port(o.bind, o.port) ? o.port : -1);
   if (impl_->port <= 0)

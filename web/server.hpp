@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/log/logger.hpp"
 #include "web/api.hpp"
 #include "web/runner.hpp"
 
@@ -48,6 +49,11 @@ struct ServerOptions {
   // POST /api/campaigns and .../retry start `fsidoe run` for the campaign with this; `fsidoe` sets
   // /proc/self/exe, while a server without it (a library user, a test) starts none.
   RunnerCommand runner{};
+  // Appends a line per request to this file, flushed (empty: none): when it came, method, target, status,
+  // bytes sent, milliseconds to answer. Opened by start().
+  std::string access_log{};
+  // The server's own lines: runners started (info), each request as in the access log (debug).
+  log::Logger log{};
 };
 
 // What to tell whoever binds to `options.bind` when it is not a loopback address (0.0.0.0, ::, a LAN
