@@ -78,7 +78,7 @@ echo "== $build: $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 serve_pid=$!
 url=""
 for _ in $(seq 200); do
-  url="$(sed -n 's/^serving \(http:[^ ]*\).*/\1/p' "$work/serve.out")"
+  url="$(sed -n 's/^.* info: serving \(http:[^ ]*\).*/\1/p' "$work/serve.out")"
   [[ -n "$url" ]] && break
   sleep 0.05
 done

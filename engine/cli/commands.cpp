@@ -23,6 +23,7 @@
 #include "engine/cli/progress.hpp"
 #include "engine/doe/design.hpp"
 #include "engine/executors/make_executor.hpp"
+#include "engine/results/csv.hpp"
 #include "engine/scheduler/run_lock.hpp"
 #include "engine/scheduler/scheduler.hpp"
 #include "engine/scheduler/stop.hpp"
@@ -48,11 +49,7 @@ void print_validation_error(const std::string& file, const campaign::ValidationE
 std::string csv_field(const json& value) {
   if (value.is_null()) return "";
   if (value.is_number()) return value.dump();  // the shortest text that reads back to the same double
-  std::string text = value.is_string() ? value.get<std::string>() : value.dump();
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
+  return results::csv_field(value.is_string() ? value.get<std::string>() : value.dump());
 }
 
 // A CSV row keeps its columns in order: fixed columns first, then each group's entries not yet taken.
@@ -77,7 +74,7 @@ void print_csv(const std::vector<CsvRow>& rows) {
   for (const auto& row : rows)
     for (const auto& entry : row)
       if (seen.insert(entry.first).second) columns.push_back(entry.first);
-  for (size_t i = 0; i < columns.size(); ++i) std::cout << (i ? "," : "") << columns[i];
+  for (size_t i = 0; i < columns.size(); ++i) std::cout << (i ? "," : "") << results::csv_field(columns[i]);
   std::cout << "\n";
   for (const auto& row : rows) {
     for (size_t i = 0; i < columns.size(); ++i) {
@@ -121,8 +118,10 @@ std::vector<std::string> solver_command(const std::string& requested) {
 
 // The server's options for a store: POST /api/campaigns validates the solver settings as `run` does.
 web::ServerOptions server_options(const std::string& db, const HttpOptions& http,
-                                  const std::vector<std::string>& solver) {
+                                  const std::vector<std::string>& solver, const log::Logger& log) {
   web::ServerOptions options;
+  options.log = log;
+  options.access_log = http.access_log;
   options.db = db;
   options.bind = http.bind;
   options.port = http.port;
@@ -134,21 +133,28 @@ web::ServerOptions server_options(const std::string& db, const HttpOptions& http
 }
 
 void print_serving(const web::Server& server, const web::ServerOptions& options) {
-  if (const auto warning = web::exposure_warning(options); !warning.empty())
-    std::cerr << "warning: " << warning << std::endl;
-  std::cout << "serving " << server.url() << " ("
-            << (options.token_for_reads ? "every endpoint" : "writing endpoints")
-            << ": Authorization: Bearer $(fsidoe token --db " << options.db << "))" << std::endl;
+  if (const auto warning = web::exposure_warning(options); !warning.empty()) options.log.warning(warning);
+  options.log.info("serving " + server.url() + " (" +
+                   (options.token_for_reads ? "every endpoint" : "writing endpoints") +
+                   ": Authorization: Bearer $(fsidoe token --db " + options.db + "))" +
+                   (options.access_log.empty() ? "" : "; access log " + options.access_log));
+}
+
+// The logger of `run` and `serve`; `status_line`: a progress bar is redrawn on stdout.
+log::Logger make_logger(Verbosity verbosity, bool status_line) {
+  const auto level = verbosity == Verbosity::quiet     ? log::Level::warning
+                     : verbosity == Verbosity::verbose ? log::Level::debug
+                                                       : log::Level::info;
+  return log::Logger(level, std::cout, std::cerr, status_line);
 }
 
 // The end of a run: the analysis the scheduler asked for (waited for), a line per objective on how far to
-// trust its surrogate, and where to look next. The analysis warns rather than fails: the points are done
-// and stored either way.
+// trust its surrogate, and where to look next (the final summary: printed even with -q). The analysis warns
+// rather than fails: the points are done and stored either way.
 void conclude(store::Store& store, const std::string& db, const store::CampaignRow& row,
-              analysis::AnalysisWorker& worker) {
+              analysis::AnalysisWorker& worker, const log::Logger& log) {
   const auto outcome = worker.wait();
-  if (!outcome.error.empty())
-    std::cerr << "warning: fitting the surrogates of \"" << row.name << "\": " << outcome.error << "\n";
+  if (!outcome.error.empty()) log.warning("fitting the surrogates of \"" + row.name + "\": " + outcome.error);
   if (outcome.passes > 0 && outcome.error.empty()) {
     try {
       const auto validation = analysis::validate(store, row.name, worker.surrogates());
@@ -156,7 +162,7 @@ void conclude(store::Store& store, const std::string& db, const store::CampaignR
                 << "training range; the full table: fsidoe surrogates " << row.name << ")\n";
       print_summary(validation);
     } catch (const std::exception& e) {
-      std::cerr << "warning: validating the surrogates of \"" << row.name << "\": " << e.what() << "\n";
+      log.warning("validating the surrogates of \"" + row.name + "\": " + e.what());
     }
   }
   const auto absolute = fs::absolute(db).string();
@@ -177,6 +183,9 @@ int run(const RunOptions& options) {
     print_validation_error(options.campaign_file, e);
     return 2;
   }
+  // The bar on a terminal (not with -q); log lines clear it, and the next tick redraws it.
+  const bool progress_bar = ::isatty(STDOUT_FILENO) != 0 && options.verbosity != Verbosity::quiet;
+  const auto log = make_logger(options.verbosity, progress_bar);
   const auto solver = solver_command(options.solver);
   if (::access(solver.front().c_str(), X_OK) != 0) {
     std::cerr << "error: solver " << solver.front()
@@ -199,29 +208,29 @@ int run(const RunOptions& options) {
       return 1;
     }
     const auto row = store.register_campaign(campaign, design);
-    if (row.state == store::CampaignState::cancelled) {
-      std::cerr << "campaign \"" << campaign.name << "\" was cancelled; `fsidoe retry " << campaign.name
-                << "` makes its points pending again\n";
-    }
+    if (row.state == store::CampaignState::cancelled)
+      log.warning("campaign \"" + campaign.name + "\" was cancelled; `fsidoe retry " + campaign.name +
+                  "` makes its points pending again");
     // The executor (the campaign's backend) is made before the server's threads exist: the local one
     // blocks SIGCHLD, and they inherit the mask.
-    const auto executor = executors::make_executor(campaign.executor, "/proc/self/exe");
+    const auto executor = executors::make_executor(campaign.executor, "/proc/self/exe", log);
     std::optional<web::Server> server;
     if (options.serve) {
-      const auto http = server_options(options.db, options.http, solver);
+      const auto http = server_options(options.db, options.http, solver, log);
       server.emplace(http);
       try {
         server->start();
         print_serving(*server, http);
       } catch (const std::runtime_error& e) {
-        std::cerr << "warning: " << e.what() << "; running without the HTTP server\n";
+        log.warning(std::string(e.what()) + "; running without the HTTP server");
         server.reset();
       }
     }
     scheduler::Options scheduler_options;
     scheduler_options.runs_directory = runs.root();
     scheduler_options.solver = solver;
-    Progress progress(campaign, store.counts(row.id), ::isatty(STDOUT_FILENO) != 0);
+    scheduler_options.log = log;
+    Progress progress(campaign, store.counts(row.id), progress_bar, log);
     analysis::AnalysisWorker analysis(options.db, campaign.name);
     auto observer = progress.observer();
     observer.on_analysis_due = [&analysis] { analysis.request(); };
@@ -230,18 +239,19 @@ int run(const RunOptions& options) {
     progress.finish(counts);
     std::cout << "store: " << fs::absolute(options.db).string()
               << "  point files: " << runs.campaign(campaign.name).string() << "\n";
-    conclude(store, options.db, row, analysis);
+    conclude(store, options.db, row, analysis, log);
     return counts.done == counts.total() ? 0 : 1;
   } catch (const store::CampaignChanged& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    log.error(e.what());
     return 1;
   }
 }
 
-int serve(const std::string& db, const HttpOptions& http) {
+int serve(const std::string& db, const HttpOptions& http, Verbosity verbosity) {
+  const auto log = make_logger(verbosity, false);
   try {
     if (!fs::exists(db)) {
       std::cerr << "error: no store at " << db << " (run a campaign first, or give --db)\n";
@@ -253,15 +263,16 @@ int serve(const std::string& db, const HttpOptions& http) {
     sigaddset(&stop_signals, SIGINT);
     sigaddset(&stop_signals, SIGTERM);
     pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-    const auto options = server_options(db, http, solver_command(""));
+    const auto options = server_options(db, http, solver_command(""), log);
     web::Server server(options);
     server.start();
     print_serving(server, options);
     int received = 0;
     sigwait(&stop_signals, &received);
+    log.info(std::string("stopping on ") + (received == SIGINT ? "SIGINT" : "SIGTERM"));
     return 0;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
+    log.error(e.what());
     return 1;
   }
 }
@@ -416,7 +427,8 @@ int cancel(const std::string& db, const std::string& name) {
     if (!row) return 2;
     const int cancelled = store->cancel(row->id);
     const auto settings = campaign::parse(row->spec).executor;
-    const auto executor = executors::make_executor(settings, "/proc/self/exe");
+    const auto executor = executors::make_executor(settings, "/proc/self/exe",
+                                                   log::Logger(log::Level::info, std::cout, std::cerr));
     const auto stop =
         scheduler::stop_orphaned_attempts(*store, *row, store::RunsLayout::beside(db), *executor);
     std::cout << "cancelled " << row->name << ": " << cancelled << " pending points cancelled"

@@ -7,10 +7,15 @@
 
 namespace fsidoe::cli {
 
+// How much `run` and `serve` log (engine/log/logger.hpp): -q warnings and errors only (and the final
+// summary), -v the scheduler's dispatch and finish detail and each request to the server besides.
+enum class Verbosity { quiet, normal, verbose };
+
 // The HTTP server of `run` and `serve` (web::ServerOptions).
 struct HttpOptions {
   std::string bind = "127.0.0.1";
-  int port = 8080;
+  int port = 8080;                       // --port, else $FSIDOE_PORT
+  std::string access_log;                // --access-log: a line per request appended to it
   std::vector<std::string> allow_hosts;  // --allow-host: Host names accepted besides the bound address
   bool token_for_reads = false;          // --token-for-reads: the API's reads need the token too
 };
@@ -21,11 +26,12 @@ struct RunOptions {
   std::string solver;  // empty: fsi-solve beside fsidoe (or $FSIDOE_SOLVER)
   bool serve = true;   // the HTTP server while the campaign runs
   HttpOptions http;
+  Verbosity verbosity = Verbosity::normal;
 };
 int run(const RunOptions& options);
 
 // Serves the store over HTTP until SIGINT or SIGTERM.
-int serve(const std::string& db, const HttpOptions& http);
+int serve(const std::string& db, const HttpOptions& http, Verbosity verbosity);
 // Prints the bearer token of the store's writing endpoints (created beside the store if it has none).
 int token(const std::string& db);
 

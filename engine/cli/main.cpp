@@ -2,19 +2,75 @@
 #include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
 #include <iostream>
+#include <optional>
 
 #include "engine/cli/analysis_command.hpp"
 #include "engine/cli/commands.hpp"
 #include "engine/cli/report_command.hpp"
 #include "engine/cli/surrogate_command.hpp"
 #include "engine/executors/local/supervisor.hpp"
+#include "solver/io/version.hpp"
 
 namespace {
 
-// The HTTP server's options, the same for `run` and `serve`.
-void add_http_options(CLI::App& command, fsidoe::cli::HttpOptions& http) {
-  command.add_option("--port", http.port, "HTTP port")->capture_default_str();
+constexpr const char* kDbVariable = "FSIDOE_DB";
+constexpr const char* kPortVariable = "FSIDOE_PORT";
+
+// --db of every command that has one: the flag, else $FSIDOE_DB (when set and not empty), else fsidoe.db.
+void add_db_option(CLI::App& command, std::string& db) {
+  auto* option =
+      command.add_option("--db", db, "the campaign store (SQLite file; default: $FSIDOE_DB, else fsidoe.db)");
+  if (const char* from_environment = std::getenv(kDbVariable); from_environment && *from_environment)
+    option->default_val(std::string(from_environment));
+  option->capture_default_str();
+}
+
+// $FSIDOE_PORT, read when a serving command has no --port: a port number, or nothing and an error naming
+// the variable.
+std::optional<int> port_from_environment(std::string& error) {
+  const char* text = std::getenv(kPortVariable);
+  if (text == nullptr || *text == '\0') return std::nullopt;
+  const std::string value = text;
+  if (value.size() <= 5 && value.find_first_not_of("0123456789") == std::string::npos) {
+    const int port = std::stoi(value);
+    if (port <= 65535) return port;
+  }
+  error =
+      std::string(kPortVariable) + "=\"" + value + "\" is not a port number (0 to 65535; 0: any free port)";
+  return std::nullopt;
+}
+
+// The port of a serving command: --port wins over $FSIDOE_PORT; false (after saying why) when the variable
+// is needed and wrong.
+bool resolve_port(const CLI::Option& flag, fsidoe::cli::HttpOptions& http) {
+  if (flag.count() > 0) return true;
+  std::string error;
+  if (const auto port = port_from_environment(error)) http.port = *port;
+  if (error.empty()) return true;
+  std::cerr << "error: " << error << "\n";
+  return false;
+}
+
+// -v and -q of `run` and `serve`.
+void add_verbosity_flags(CLI::App& command, fsidoe::cli::Verbosity& verbosity) {
+  auto* verbose = command.add_flag_callback(
+      "-v,--verbose", [&verbosity] { verbosity = fsidoe::cli::Verbosity::verbose; },
+      "log the detail too: each dispatch and finish of the scheduler, each request");
+  command
+      .add_flag_callback(
+          "-q,--quiet", [&verbosity] { verbosity = fsidoe::cli::Verbosity::quiet; },
+          "log warnings and errors only (and the final summary)")
+      ->excludes(verbose);
+}
+
+// The HTTP server's options, the same for `run` and `serve`; returns --port.
+CLI::Option* add_http_options(CLI::App& command, fsidoe::cli::HttpOptions& http) {
+  auto* port =
+      command
+          .add_option("--port", http.port, "HTTP port (default: $FSIDOE_PORT, else 8080; 0: any free port)")
+          ->check(CLI::Range(0, 65535));
   command.add_option("--bind", http.bind, "HTTP address to listen on (beyond loopback: a warning)")
       ->capture_default_str();
   command
@@ -23,6 +79,9 @@ void add_http_options(CLI::App& command, fsidoe::cli::HttpOptions& http) {
       ->allow_extra_args(false);
   command.add_flag("--token-for-reads", http.token_for_reads,
                    "the REST API's reads and event stream need the token too (the dashboard asks for it)");
+  command.add_option("--access-log", http.access_log,
+                     "append a line per request to this file: time, method, target, status, bytes, ms");
+  return port;
 }
 
 }  // namespace
@@ -33,6 +92,7 @@ int main(int argc, char** argv) {
     return fsidoe::executors::supervise(std::vector<std::string>(argv + 2, argv + argc));
   CLI::App app{"fsidoe: design-of-experiments campaigns over FSI simulations of flapping and plunging wings"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", fsidoe::version_text());
   // What fsidoe creates (the store and its -wal/-shm, runs/, the point files, the solvers' outputs, which
   // inherit the mask) is its user's alone unless --umask says otherwise. Set before any command runs.
   ::umask(077);
@@ -47,20 +107,20 @@ int main(int argc, char** argv) {
                    : "an octal mask such as 077 or 027, not \"" + mask + "\"";
       });
   int exit_code = 0;
-  const std::string db_help = "the campaign store (SQLite file)";
 
   fsidoe::cli::RunOptions run;
   auto* run_cmd =
       app.add_subcommand("run", "lay out a campaign's design and run every point (resumes a stopped run)");
   run_cmd->add_option("campaign", run.campaign_file, "campaign file (JSON)")->required();
-  run_cmd->add_option("--db", run.db, db_help)->capture_default_str();
+  add_db_option(*run_cmd, run.db);
   run_cmd->add_option("--solver", run.solver, "solver executable (default: fsi-solve beside fsidoe)");
   bool no_serve = false;
   run_cmd->add_flag("--no-serve", no_serve, "do not serve the store over HTTP while running");
-  add_http_options(*run_cmd, run.http);
+  const auto* run_port = add_http_options(*run_cmd, run.http);
+  add_verbosity_flags(*run_cmd, run.verbosity);
   run_cmd->callback([&] {
     run.serve = !no_serve;
-    exit_code = fsidoe::cli::run(run);
+    exit_code = run.serve && !resolve_port(*run_port, run.http) ? 2 : fsidoe::cli::run(run);
   });
 
   std::string campaign_file, format = "table";
@@ -76,49 +136,52 @@ int main(int argc, char** argv) {
   bool as_json = false;
   auto* status_cmd = app.add_subcommand("status", "counts per state of each campaign in the store");
   status_cmd->add_option("campaign", campaign, "only this campaign");
-  status_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*status_cmd, db);
   status_cmd->add_flag("--json", as_json, "machine-readable output");
   status_cmd->callback([&] { exit_code = fsidoe::cli::status(db, campaign, as_json); });
 
   fsidoe::cli::HttpOptions http;
+  fsidoe::cli::Verbosity verbosity = fsidoe::cli::Verbosity::normal;
   auto* serve_cmd = app.add_subcommand("serve", "serve an existing store over HTTP (REST) until Ctrl-C");
-  serve_cmd->add_option("--db", db, db_help)->capture_default_str();
-  add_http_options(*serve_cmd, http);
-  serve_cmd->callback([&] { exit_code = fsidoe::cli::serve(db, http); });
+  add_db_option(*serve_cmd, db);
+  const auto* serve_port = add_http_options(*serve_cmd, http);
+  add_verbosity_flags(*serve_cmd, verbosity);
+  serve_cmd->callback(
+      [&] { exit_code = resolve_port(*serve_port, http) ? fsidoe::cli::serve(db, http, verbosity) : 2; });
 
   auto* token_cmd =
       app.add_subcommand("token", "print the bearer token of the HTTP server's writing endpoints");
-  token_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*token_cmd, db);
   token_cmd->callback([&] { exit_code = fsidoe::cli::token(db); });
 
   auto* cancel_cmd =
       app.add_subcommand("cancel", "cancel a campaign: pending points are dropped, running ones stopped");
   cancel_cmd->add_option("campaign", campaign, "campaign name")->required();
-  cancel_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*cancel_cmd, db);
   cancel_cmd->callback([&] { exit_code = fsidoe::cli::cancel(db, campaign); });
 
   std::vector<std::string> points;
   auto* pause_cmd = app.add_subcommand(
       "pause", "pause a campaign: no new point starts (running ones run to their end) until resume");
   pause_cmd->add_option("campaign", campaign, "campaign name")->required();
-  pause_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*pause_cmd, db);
   pause_cmd->callback([&] { exit_code = fsidoe::cli::pause(db, campaign, true); });
 
   auto* resume_cmd = app.add_subcommand("resume", "resume a paused campaign: its runner starts points again");
   resume_cmd->add_option("campaign", campaign, "campaign name")->required();
-  resume_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*resume_cmd, db);
   resume_cmd->callback([&] { exit_code = fsidoe::cli::pause(db, campaign, false); });
 
   auto* retry_cmd = app.add_subcommand("retry", "make failed, timed-out and cancelled points pending again");
   retry_cmd->add_option("campaign", campaign, "campaign name")->required();
   retry_cmd->add_option("--point", points, "only these points (e.g. --point p0003 --point p0007)");
-  retry_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*retry_cmd, db);
   retry_cmd->callback([&] { exit_code = fsidoe::cli::retry(db, campaign, points); });
 
   std::string export_format;
   auto* export_cmd = app.add_subcommand("export", "every point with its state, parameters and objectives");
   export_cmd->add_option("campaign", campaign, "only this campaign (default: the only one in the store)");
-  export_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*export_cmd, db);
   export_cmd->add_option("--format", export_format, "csv or json")
       ->check(CLI::IsMember({"csv", "json"}))
       ->required();
@@ -128,7 +191,7 @@ int main(int argc, char** argv) {
       "surrogates",
       "how far to trust a campaign's surrogates: members' PRESS and weights, errors at the test points");
   surrogates_cmd->add_option("campaign", campaign, "campaign name")->required();
-  surrogates_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*surrogates_cmd, db);
   surrogates_cmd->add_flag("--json", as_json, "the whole validation as JSON, in full precision");
   surrogates_cmd->callback([&] { exit_code = fsidoe::cli::surrogates(db, campaign, as_json); });
 
@@ -137,7 +200,7 @@ int main(int argc, char** argv) {
       "report",
       "one self-contained HTML file of a campaign: design, surrogates, validation, scaling, points");
   report_cmd->add_option("campaign", campaign, "campaign name")->required();
-  report_cmd->add_option("--db", db, db_help)->capture_default_str();
+  add_db_option(*report_cmd, db);
   report_cmd->add_option("--out", report_file, "the HTML file to write (replaced atomically)")->required();
   report_cmd->callback([&] { exit_code = fsidoe::cli::report(db, campaign, report_file); });
 

@@ -8,12 +8,15 @@
 
 namespace fsidoe::cli {
 
-Progress::Progress(const campaign::Campaign& campaign, const store::Counts& initial, bool terminal)
+Progress::Progress(const campaign::Campaign& campaign, const store::Counts& initial, bool bar,
+                   log::Logger log)
     : campaign_(campaign),
-      terminal_(terminal),
+      bar_(bar),
+      log_(std::move(log)),
       finished_at_start_(initial.done + initial.failed + initial.timeout + initial.cancelled) {
-  std::cout << campaign.name << ": " << initial.total() << " points, " << initial.done << " done already, "
-            << campaign.executor.slots << " slots, " << campaign.solver.ranks << " rank(s) per point\n";
+  log_.info(campaign.name + ": " + std::to_string(initial.total()) + " points, " +
+            std::to_string(initial.done) + " done already, " + std::to_string(campaign.executor.slots) +
+            " slots, " + std::to_string(campaign.solver.ranks) + " rank(s) per point");
 }
 
 std::string Progress::eta(const store::Counts& counts) const {
@@ -39,56 +42,47 @@ void Progress::draw(const store::Counts& c) {
 
 scheduler::Observer Progress::observer() {
   scheduler::Observer o;
+  // With the bar, a line per point only for what did not go well (and all of them with -v).
   o.on_start = [this](const store::PointRow& point, const store::AttemptRow& attempt) {
-    if (!terminal_) std::cout << point.label << " started (attempt " << attempt.number << ")\n" << std::flush;
+    log_.log(bar_ ? log::Level::debug : log::Level::info,
+             point.label + " started (attempt " + std::to_string(attempt.number) + ")");
   };
   o.on_end = [this](const store::PointRow& point, const store::AttemptRow& attempt,
                     const store::AttemptEnd& end) {
     if (end.point_state != store::PointState::pending) ++finished_this_run_;
-    if (terminal_) {
-      if (end.outcome != store::Outcome::done)
-        std::cout << "\r\033[K";
-      else
-        return;
-    }
-    std::cout << point.label << " " << store::to_string(end.outcome) << " (attempt " << attempt.number;
+    // A point that did not end done is a warning (-q shows it); a cancelled one is what was asked for.
+    const bool well = end.outcome == store::Outcome::done || end.outcome == store::Outcome::cancelled;
+    const auto level = !well ? log::Level::warning : bar_ ? log::Level::debug : log::Level::info;
+    if (!log_.enabled(level)) return;
+    std::ostringstream line;
+    line << point.label << " " << store::to_string(end.outcome) << " (attempt " << attempt.number;
     if (end.result) {
-      std::cout << ", " << significant(end.result->wall_s) << " s)";
+      line << ", " << significant(end.result->wall_s) << " s)";
       for (const auto& name : campaign_.objectives)
-        std::cout << " " << name << "=" << significant(end.result->objectives[name].get<double>());
+        line << " " << name << "=" << significant(end.result->objectives[name].get<double>());
     } else {
-      std::cout << ") " << end.message
-                << (end.point_state == store::PointState::pending ? "; will retry" : "");
+      line << ") " << end.message << (end.point_state == store::PointState::pending ? "; will retry" : "");
     }
-    std::cout << "\n" << std::flush;  // a log followed as it grows (tail -f) sees each line at once
+    log_.log(level, line.str());
   };
   o.on_tick = [this](const store::Counts& counts) {
-    if (terminal_) draw(counts);
+    if (bar_) draw(counts);
   };
   o.on_pause = [this](bool paused) {
-    if (terminal_) std::cout << "\r\033[K";
-    if (paused)
-      std::cout << campaign_.name << " paused: no new point starts until `fsidoe resume " << campaign_.name
-                << "`\n";
-    else
-      std::cout << campaign_.name << " resumed\n";
-    std::cout << std::flush;
+    log_.info(paused ? campaign_.name + " paused: no new point starts until `fsidoe resume " +
+                           campaign_.name + "`"
+                     : campaign_.name + " resumed");
   };
   o.on_no_space = [this](const std::string& problem) {
-    if (terminal_) std::cout << "\r\033[K";
-    std::cout << campaign_.name << ": no space left (" << problem
-              << "); waiting for space: nothing new starts, and what failed is done again once there is"
-              << std::endl;
+    log_.warning(campaign_.name + ": no space left (" + problem +
+                 "); waiting for space: nothing new starts, and what failed is done again once there is");
   };
-  o.on_space_again = [this] {
-    if (terminal_) std::cout << "\r\033[K";
-    std::cout << campaign_.name << ": space again, going on" << std::endl;
-  };
+  o.on_space_again = [this] { log_.info(campaign_.name + ": space again, going on"); };
   return o;
 }
 
 void Progress::finish(const store::Counts& c) {
-  if (terminal_) std::cout << "\n";
+  if (bar_) std::cout << "\n";
   std::cout << campaign_.name << ": " << c.done << "/" << c.total() << " done, " << c.failed << " failed, "
             << c.timeout << " timeout, " << c.cancelled << " cancelled\n";
 }

@@ -1,17 +1,21 @@
-// What `fsidoe run` shows while it runs: a redrawn progress bar on a terminal, plain lines otherwise.
+// What `fsidoe run` shows while it runs: log lines (engine/log/logger.hpp) as points start and end, and on
+// a terminal a progress bar redrawn in place instead of a line per started or finished point.
 #pragma once
 
 #include <chrono>
 
 #include "engine/campaign/campaign.hpp"
+#include "engine/log/logger.hpp"
 #include "engine/scheduler/scheduler.hpp"
 
 namespace fsidoe::cli {
 
 class Progress {
  public:
-  Progress(const campaign::Campaign& campaign, const store::Counts& initial, bool terminal);
+  // `bar`: draw the progress bar (stdout is a terminal, and not -q).
+  Progress(const campaign::Campaign& campaign, const store::Counts& initial, bool bar, log::Logger log);
   scheduler::Observer observer();
+  // The final count of the run: printed plainly, whatever the verbosity (the summary -q keeps).
   void finish(const store::Counts& counts);
 
  private:
@@ -19,7 +23,8 @@ class Progress {
   std::string eta(const store::Counts& counts) const;
 
   const campaign::Campaign& campaign_;
-  bool terminal_;
+  bool bar_;
+  log::Logger log_;
   int finished_at_start_;
   int finished_this_run_ = 0;
   std::chrono::steady_clock::time_point started_ = std::chrono::steady_clock::now();

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/results/csv.hpp"
 #include "surrogates/ensemble.hpp"
 
 namespace fsidoe::cli {
@@ -32,22 +33,12 @@ struct FitArgs {
   bool json = false;
 };
 
+// Blanks around a name or a number are no part of it ("St, h_s_star" on the command line or in a header).
 std::string trim(const std::string& s) {
-  const std::size_t b = s.find_first_not_of(" \t\r");
+  const std::size_t b = s.find_first_not_of(" \t");
   if (b == std::string::npos) return "";
-  const std::size_t e = s.find_last_not_of(" \t\r");
-  std::string t = s.substr(b, e - b + 1);
-  if (t.size() >= 2 && t.front() == '"' && t.back() == '"') t = t.substr(1, t.size() - 2);
-  return t;
-}
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> fields;
-  std::stringstream s(line);
-  std::string field;
-  while (std::getline(s, field, ',')) fields.push_back(trim(field));
-  if (!line.empty() && line.back() == ',') fields.emplace_back();
-  return fields;
+  const std::size_t e = s.find_last_not_of(" \t");
+  return s.substr(b, e - b + 1);
 }
 
 std::string join(const std::vector<std::string>& names) {
@@ -56,15 +47,24 @@ std::string join(const std::vector<std::string>& names) {
   return out;
 }
 
-// The named columns of a CSV file with a header row, as a matrix (one row per data line); columns in
-// `log` are replaced by their log10. Every error names the file, and the line and column where it has one.
+// The named columns of a CSV file (RFC 4180, engine/results/csv.hpp) with a header row, as a matrix (one
+// row per record); columns in `log` are replaced by their log10. Every error names the file, and the line
+// and column where it has one.
 Eigen::MatrixXd read_columns(const std::string& path, const std::vector<std::string>& names,
                              const std::vector<std::string>& log) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot open " + path);
-  std::string line;
-  if (!std::getline(in, line)) throw std::runtime_error(path + ": empty file (expected a header line)");
-  const std::vector<std::string> header = split(line);
+  std::ostringstream content;
+  content << in.rdbuf();
+  std::vector<results::CsvRecord> records;
+  try {
+    records = results::parse_csv(content.str());
+  } catch (const results::CsvError& e) {
+    throw std::runtime_error(path + ":" + e.what());
+  }
+  if (records.empty()) throw std::runtime_error(path + ": empty file (expected a header line)");
+  std::vector<std::string> header;
+  for (const std::string& name : records.front().fields) header.push_back(trim(name));
   std::vector<std::size_t> index;
   for (const std::string& name : names) {
     std::size_t k = 0;
@@ -75,15 +75,14 @@ Eigen::MatrixXd read_columns(const std::string& path, const std::vector<std::str
   }
   std::vector<double> values;
   Eigen::Index rows = 0;
-  for (int line_no = 2; std::getline(in, line); ++line_no) {
-    if (trim(line).empty()) continue;
-    const std::vector<std::string> fields = split(line);
-    const std::string where = path + ":" + std::to_string(line_no);
+  for (std::size_t r = 1; r < records.size(); ++r) {
+    const std::vector<std::string>& fields = records[r].fields;
+    const std::string where = path + ":" + std::to_string(records[r].line);
     if (fields.size() != header.size())
       throw std::runtime_error(where + ": " + std::to_string(fields.size()) + " fields, the header has " +
                                std::to_string(header.size()));
     for (std::size_t c = 0; c < names.size(); ++c) {
-      const std::string& text = fields[index[c]];
+      const std::string text = trim(fields[index[c]]);
       const std::string column = where + ": column \"" + names[c] + "\"";
       char* end = nullptr;
       const double v = std::strtod(text.c_str(), &end);

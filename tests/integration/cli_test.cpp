@@ -3,6 +3,7 @@
 // while it runs (the default, without --no-serve).
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -21,15 +22,15 @@ std::vector<std::string> lines(const std::string& text) {
   return out;
 }
 
-// Where `fsidoe run` says it serves: "serving http://ADDRESS:PORT (...)" on its stdout.
+// Where `fsidoe run` says it serves: "TIME info: serving http://ADDRESS:PORT (...)" on its stdout.
 struct Served {
   std::string address;
   int port = 0;
 };
 std::optional<Served> served_at(const std::string& out) {
-  static const std::regex serving(R"(^serving http://([0-9.]+):([0-9]+)/? \(writing endpoints: )");
+  static const std::regex serving(R"(^info: serving http://([0-9.]+):([0-9]+)/? \(writing endpoints: )");
   std::smatch m;
-  for (const auto& line : lines(out))
+  for (const auto& line : lines(untimed(out)))
     if (std::regex_search(line, m, serving)) return Served{m[1], std::stoi(m[2])};
   return std::nullopt;
 }
@@ -314,8 +315,8 @@ TEST_F(Cli, ARunServesTheStoreWhileItRunsAndStopsServingWithIt) {
   std::optional<Served> at;
   ASSERT_TRUE(eventually([&] { return (at = served_at(runner->out())).has_value(); }, 20)) << runner->out();
   EXPECT_EQ(at->address, "127.0.0.1");
-  EXPECT_EQ(lines(runner->out()).front(),
-            "serving http://127.0.0.1:" + std::to_string(at->port) +
+  EXPECT_EQ(lines(untimed(runner->out())).front(),
+            "info: serving http://127.0.0.1:" + std::to_string(at->port) +
                 " (writing endpoints: Authorization: Bearer $(fsidoe token --db " + db_.string() + "))");
   // While both slots hold a solver, the server shows them running from the store the run writes.
   json campaign;
@@ -355,7 +356,7 @@ TEST_F(Cli, ARunWhosePortIsInUseSaysSoAndRunsWithoutTheServer) {
   const auto code = runner->wait(60);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << runner->err();
-  EXPECT_EQ(runner->err(),
+  EXPECT_EQ(untimed(runner->err()),
             "warning: cannot listen on 127.0.0.1:" + port + " (in use?); running without the HTTP server\n");
   EXPECT_EQ(runner->out().find("serving"), std::string::npos) << runner->out();
   expect_complete_with_single_launches();
@@ -388,7 +389,8 @@ TEST_F(Cli, ARunWithoutServeOptionsServesOn8080OrSaysItCannot) {
   const std::string fallback =
       "warning: cannot listen on 127.0.0.1:8080 (in use?); running without the HTTP server\n";
   std::optional<Served> at;
-  ASSERT_TRUE(eventually([&] { return (at = served_at(runner->out())) || runner->err() == fallback; }, 20))
+  ASSERT_TRUE(
+      eventually([&] { return (at = served_at(runner->out())) || untimed(runner->err()) == fallback; }, 20))
       << runner->out() << runner->err();
   if (at) {
     EXPECT_EQ(at->address, "127.0.0.1");
@@ -466,6 +468,41 @@ TEST_F(Cli, WarningsOfAResultReachTheStoreTheExportAndTheRestApi) {
   ASSERT_EQ(points->status, 200) << points->body;
   for (const auto& p : json::parse(points->body).at("points"))
     EXPECT_EQ(p.at("warnings"), warnings) << p.dump();
+}
+
+// What `fsidoe export --format csv` writes, `fsidoe surrogate fit` reads (RFC 4180): a field with commas,
+// quotes and a line break in it (a solver's warnings) is quoted on the way out and whole on the way in.
+TEST_F(Cli, AnExportedCsvWithQuotedFieldsIsWhatSurrogateFitReads) {
+  const json warnings =
+      json::array({"3 steps stopped at max_iterations, \"continue\"", "line one\r\nline two"});
+  write_plan({{"default", {{"do", "succeed"}, {"warnings", warnings}}}});
+  ASSERT_EQ(run().code, 0);
+  const auto exported = fsidoe({"export", "t", "--db", db_.string(), "--format", "csv"});
+  ASSERT_EQ(exported.code, 0) << exported.err;
+  EXPECT_NE(
+      exported.out.find(",\"3 steps stopped at max_iterations, \"\"continue\"\"; line one\r\nline two\"\n"),
+      std::string::npos)
+      << exported.out;
+  const fs::path table = dir_ / "export.csv";
+  std::ofstream(table, std::ios::binary) << exported.out;
+  const std::vector<std::string> fit = {"surrogate",   "fit",       table.string(), "--inputs",
+                                        "St,h_s_star", "--output",  "thrust",       "--log",
+                                        "h_s_star",    "--members", "PRS,KRG",      "--json"};
+  const auto from_csv = fsidoe(fit);
+  ASSERT_EQ(from_csv.code, 0) << from_csv.err;
+  // The same fit from a table of those columns alone, written without any quoting.
+  std::ostringstream plain;
+  plain << "St,h_s_star,thrust\n" << std::setprecision(17);
+  const json points = json::parse(fsidoe({"export", "t", "--db", db_.string(), "--format", "json"}).out);
+  for (const auto& p : points.at("points"))
+    plain << p.at("physical").at("St").get<double>() << "," << p.at("physical").at("h_s_star").get<double>()
+          << "," << p.at("objectives").at("thrust").get<double>() << "\n";
+  std::ofstream(dir_ / "plain.csv") << plain.str();
+  auto plain_fit = fit;
+  plain_fit[2] = (dir_ / "plain.csv").string();
+  const auto from_plain = fsidoe(plain_fit);
+  ASSERT_EQ(from_plain.code, 0) << from_plain.err;
+  EXPECT_EQ(json::parse(from_csv.out).at("members"), json::parse(from_plain.out).at("members"));
 }
 
 }  // namespace

@@ -23,9 +23,12 @@ TEST_F(Faults, EachFaultIsClassifiedRetriedOrNotAndRecorded) {
   const auto o = run();
   EXPECT_EQ(o.code, 1) << o.err;  // not every point done
   EXPECT_NE(o.out.find("\nt: 8/12 done, 3 failed, 1 timeout, 0 cancelled\n"), std::string::npos) << o.out;
-  EXPECT_NE(o.out.find("\np0006 invalid (attempt 1) the solver rejected the point file (exit code 2)\n"),
-            std::string::npos)
-      << o.out;
+  // What did not end done is a warning, on stderr.
+  EXPECT_NE(
+      untimed(o.err).find("\nwarning: p0006 invalid (attempt 1) the solver rejected the point file (exit "
+                          "code 2)\n"),
+      std::string::npos)
+      << o.err;
 
   // A crash is retried (retries = 1) and its stderr kept with the attempt.
   expect_attempts("p0001",
@@ -146,7 +149,8 @@ TEST_F(Faults, APausedCampaignStartsNoPointUntilItIsResumed) {
             "again\n");
   ASSERT_TRUE(eventually(
       [&] {
-        return runner->out().find("\nt paused: no new point starts until `fsidoe resume t`\n") !=
+        return untimed(runner->out())
+                   .find("\ninfo: t paused: no new point starts until `fsidoe resume t`\n") !=
                std::string::npos;
       },
       10))
@@ -169,7 +173,7 @@ TEST_F(Faults, APausedCampaignStartsNoPointUntilItIsResumed) {
   const auto code = runner->wait(60);
   ASSERT_TRUE(code.has_value()) << "fsidoe run did not finish after resume";
   EXPECT_EQ(*code, 0) << runner->err();
-  EXPECT_NE(runner->out().find("\nt resumed\n"), std::string::npos) << runner->out();
+  EXPECT_NE(untimed(runner->out()).find("\ninfo: t resumed\n"), std::string::npos) << runner->out();
   expect_complete_with_single_launches();
   EXPECT_EQ(fsidoe({"resume", "t", "--db", db_.string()}).out, "t is not paused already\n");
 
@@ -277,7 +281,8 @@ TEST_F(Faults, ARetryDuringARunIsPickedUpByTheRunningFsidoe) {
   const auto code = runner->wait(60);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << runner->err();
-  EXPECT_NE(runner->out().find("\np0001 started (attempt 2)\n"), std::string::npos) << runner->out();
+  EXPECT_NE(untimed(runner->out()).find("\ninfo: p0001 started (attempt 2)\n"), std::string::npos)
+      << runner->out();
   expect_attempts("p0001",
                   {{"invalid", "2", "the solver rejected the point file (exit code 2)"}, {"done", "0", ""}});
   EXPECT_EQ(scalar("SELECT COUNT(*) FROM points WHERE state = 'done'"), "12");

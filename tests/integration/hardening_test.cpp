@@ -199,8 +199,8 @@ TEST_F(Hardening, AFullDeviceIsWaitedOutWithoutCountingAgainstRetriesOrLeavingJu
   release();  // both solvers fail to write their outputs, their supervisors to write their exit records
 
   const std::string waiting = "waiting for space";
-  ASSERT_TRUE(eventually([&] { return runner->out().find(waiting) != std::string::npos; }, 20))
-      << runner->out();
+  ASSERT_TRUE(eventually([&] { return runner->err().find(waiting) != std::string::npos; }, 20))
+      << runner->err();
   EXPECT_FALSE(runner->wait(3).has_value()) << "the runner exited: " << runner->err();
   EXPECT_EQ(launch_count("p0003"), 0);  // nothing new starts on a full device
 
@@ -208,7 +208,7 @@ TEST_F(Hardening, AFullDeviceIsWaitedOutWithoutCountingAgainstRetriesOrLeavingJu
   const auto code = runner->wait(60);
   ASSERT_TRUE(code.has_value());
   EXPECT_EQ(*code, 0) << runner->out() << runner->err();
-  EXPECT_EQ(count(runner->out(), waiting), 1) << runner->out();
+  EXPECT_EQ(count(runner->err(), waiting), 1) << runner->err();  // a warning
   EXPECT_NE(runner->out().find("t: space again, going on\n"), std::string::npos) << runner->out();
   for (const char* point : {"p0001", "p0002"}) {
     expect_attempts(point,

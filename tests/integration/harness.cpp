@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -49,6 +50,18 @@ std::string read_text(const fs::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+std::string untimed(const std::string& text) {
+  static const std::regex stamp(
+      R"(^\d{4}-\d\d-\d\dT\d\d:\d\d:\d\d\.\d{3}Z (?=(debug|info|warning|error): ))");
+  std::string out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    out += std::regex_replace(line, stamp, "", std::regex_constants::format_first_only);
+    if (!in.eof()) out += '\n';
+  }
+  return out;
 }
 
 std::optional<unsigned long long> start_time(pid_t pid) {

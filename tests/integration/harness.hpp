@@ -24,6 +24,10 @@ bool eventually(const std::function<bool()>& condition, double timeout_s);
 
 std::string read_text(const fs::path& path);
 
+// The time at the start of each log line of `run` and `serve` ("2025-01-31T12:34:56.789Z ") taken away,
+// lines without one kept as they are: what a test compares.
+std::string untimed(const std::string& text);
+
 // Whether `pid` is alive (not a zombie) and is still the process that started at `start_time`
 // (clock ticks since boot, /proc/PID/stat field 22): guards against a reused pid.
 bool alive(pid_t pid, unsigned long long start_time);

@@ -24,6 +24,7 @@
 //   ignore_sigterm:    true: SIGTERM is ignored (only SIGKILL stops it); default false
 //   message:           text for diverge/invalid/crash (stderr, and result.json for diverge)
 //   result (succeed):  the text written as result.json instead of the computed result (e.g. "1e999")
+//   warnings (succeed): ["text", ...]: the computed result's warnings
 //   write:             {"NAME": "text"}: files written in DIR before acting (attempt-N.exit, history.csv...)
 //   fifo, symlink:     ["NAME"], {"NAME": "TARGET"}: named pipes and symbolic links made in DIR before acting
 //   stdout, stderr:    text written to stdout / stderr before acting (malformed progress lines), each
@@ -201,8 +202,10 @@ int act(const Context& c, const json& action, const fs::path& plan_dir, const si
       for (int i = 0; i < 10; ++i) history << 0.1 * i << ",0.1,0,0,0,0,4\n";
       write_atomically(c.out / "history.csv", history.str());
     }
+    json computed = result(c);
+    if (action.contains("warnings")) computed["warnings"] = action["warnings"];
     write_atomically(c.out / "result.json", action.contains("result") ? action["result"].get<std::string>()
-                                                                      : result(c).dump(2) + "\n");
+                                                                      : computed.dump(2) + "\n");
     std::cerr << who << "converged" << std::endl;
     return 0;
   }

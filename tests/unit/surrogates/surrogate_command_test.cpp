@@ -132,8 +132,39 @@ TEST_F(SurrogateCommand, TextTableAndMemberSelection) {
   EXPECT_TRUE(out.at("predictions").empty());
 }
 
+// RFC 4180 as spreadsheets and `fsidoe export` write it: quoted fields with commas, doubled quotes and line
+// breaks in them, quoted numbers, CRLF line ends, a byte order mark: the same fit as the plain table.
+TEST_F(SurrogateCommand, ReadsQuotedFieldsEmbeddedCommasDoubledQuotesAndCrlf) {
+  std::ostringstream table;
+  table << "\xEF\xBB\xBF\"a\",b,\"label, with \"\"quotes\"\"\",y\r\n";
+  for (Eigen::Index i = 0; i < U_.rows(); ++i)
+    table << std::setprecision(17) << std::pow(10.0, 2.0 * U_(i, 0)) << ",\"" << U_(i, 1) << "\",\"p" << i
+          << ", \"\"run\"\"\r\nline two\"," << y_[i] << "\r\n";
+  write("quoted.csv", table.str());
+  const std::vector<std::string> fit = {"--inputs", "a,b",       "--output",         "y",     "--log",
+                                        "a",        "--predict", path("points.csv"), "--json"};
+  std::vector<std::string> plain = {"surrogate", "fit", path("data.csv")},
+                           quoted = {"surrogate", "fit", path("quoted.csv")};
+  plain.insert(plain.end(), fit.begin(), fit.end());
+  quoted.insert(quoted.end(), fit.begin(), fit.end());
+  const Result from_plain = run(plain), from_quoted = run(quoted);
+  ASSERT_EQ(from_quoted.code, 0) << from_quoted.err;
+  ASSERT_EQ(from_plain.code, 0) << from_plain.err;
+  EXPECT_EQ(from_quoted.out, from_plain.out);
+  // A quoted column name is matched without its quotes, and with its comma.
+  write("named.csv", "\"St, the Strouhal number\",y\n0.1,1\n0.2,2\n0.3,2.5\n0.4,2.7\n");
+  const Result named =
+      run({"surrogate", "fit", path("named.csv"), "--inputs", "x", "--output", "y", "--members", "PRS"});
+  EXPECT_EQ(named.err,
+            "error: " + path("named.csv") + ": no column \"x\" (columns: St, the Strouhal number, y)\n");
+}
+
 TEST_F(SurrogateCommand, ErrorsNameFileLineAndColumnAndExitWith2) {
   write("bad_number.csv", "a,b,y\n1,2,3\n2,x7,4\n");
+  write("quote_inside.csv", "a,b,y\n1,2,3\n2,4\"x\",5\n");
+  write("after_quote.csv", "a,b,y\n1,\"2\"x,3\n");
+  write("unclosed.csv", "a,b,y\r\n1,2,3\r\n2,\"4,5\r\n6,7,8\r\n");
+  write("lone_cr.csv", "a,b,y\r1,2,3\n");
   write("bad_fields.csv", "a,b,y\n1,2,3\n2,4\n");
   write("negative.csv", "a,b,y\n1,2,3\n-2,4,5\n");
   write("constant.csv", "a,b,y\n1,2,3\n2,2,4\n3,2,5\n");
@@ -147,6 +178,17 @@ TEST_F(SurrogateCommand, ErrorsNameFileLineAndColumnAndExitWith2) {
        path("bad_number.csv") + ":3: column \"b\": \"x7\" is not a number"},
       {{path("bad_fields.csv"), "--inputs", "a,b", "--output", "y"},
        path("bad_fields.csv") + ":3: 2 fields, the header has 3"},
+      {{path("quote_inside.csv"), "--inputs", "a,b", "--output", "y"},
+       path("quote_inside.csv") +
+           ":3:4: a quote inside an unquoted field (quote the whole field and double its quotes)"},
+      {{path("after_quote.csv"), "--inputs", "a,b", "--output", "y"},
+       path("after_quote.csv") + ":2:6: 'x' after the closing quote of a field (a quoted field ends at its "
+                                 "quote: a quote inside it is "
+                                 "doubled)"},
+      {{path("unclosed.csv"), "--inputs", "a,b", "--output", "y"},
+       path("unclosed.csv") + ":3:3: a quoted field that is never closed (no closing '\"')"},
+      {{path("lone_cr.csv"), "--inputs", "a,b", "--output", "y"},
+       path("lone_cr.csv") + ":1:6: a carriage return without its line feed"},
       {{path("negative.csv"), "--inputs", "a,b", "--output", "y", "--log", "a"},
        path("negative.csv") + ":3: column \"a\": --log needs positive values, got -2"},
       {{data, "--inputs", "a,b", "--output", "y", "--log", "y"}, "--log y: not one of the --inputs (a, b)"},
