@@ -9,7 +9,7 @@ APT_PACKAGES=(
   libeigen3-dev libopenmpi-dev openmpi-bin petsc-dev libsqlite3-dev sqlite3
   nlohmann-json3-dev libcpp-httplib-dev libdlib-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3-sklearn
+  python3-sklearn python3-jsonschema
   chromium
   slurm-wlm slurmctld slurmd slurm-client munge
   wrk

@@ -509,10 +509,13 @@ const std::vector<std::string>& known_members() { return kMembers; }
 Campaign parse(const json& doc) {
   Checker c;
   Campaign campaign;
+  // "$schema" names the JSON Schema an editor checks the file with (campaigns/schema.json): accepted, and
+  // no part of the campaign (nor of its normalized form).
   if (!c.object(doc, "",
-                {"name", "description", "case", "fixed", "variables", "constraints", "design", "solver",
-                 "objectives", "surrogates", "executor"}))
+                {"$schema", "name", "description", "case", "fixed", "variables", "constraints", "design",
+                 "solver", "objectives", "surrogates", "executor"}))
     throw ValidationError(c.issues);
+  c.string(doc, "$schema", "", false);
   if (auto name = c.string(doc, "name", "", true)) {
     static const std::regex valid_name("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
     if (!std::regex_match(*name, valid_name))

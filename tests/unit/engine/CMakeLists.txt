@@ -13,3 +13,9 @@ fsidoe_unit_test(engine_spawn_test SOURCES spawn_test.cpp LIBS fsidoe_engine)
 fsidoe_unit_test(engine_validation_test SOURCES validation_test.cpp LIBS fsidoe_analysis fsidoe_surrogates)
 fsidoe_unit_test(engine_scaling_test SOURCES scaling_test.cpp LIBS fsidoe_analysis)
 fsidoe_unit_test(engine_report_data_test SOURCES report_data_test.cpp LIBS fsidoe_analysis fsidoe_surrogates)
+fsidoe_unit_test(engine_csv_test SOURCES csv_test.cpp LIBS fsidoe_csv)
+# campaigns/schema.json against the validator, the schema judged by Debian's python3 with python3-jsonschema
+# (setup.sh installs it).
+find_program(FSIDOE_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+fsidoe_unit_test(engine_schema_agreement_test SOURCES schema_agreement_test.cpp LIBS fsidoe_engine)
+target_compile_definitions(engine_schema_agreement_test PRIVATE FSIDOE_PYTHON3="${FSIDOE_PYTHON3}")
