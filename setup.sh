@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 
 APT_PACKAGES=(
-  build-essential cmake pkg-config git clang-format
+  build-essential cmake pkg-config git clang-format help2man man-db
   libeigen3-dev libopenmpi-dev openmpi-bin petsc-dev libsqlite3-dev sqlite3
   nlohmann-json3-dev libcpp-httplib-dev libdlib-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev

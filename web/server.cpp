@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "engine/executors/make_executor.hpp"
+#include "engine/install/data_dir.hpp"
 #include "engine/store/layout.hpp"
 #include "engine/store/store.hpp"
 #include "web/api.hpp"
@@ -506,6 +507,11 @@ Server::~Server() { stop(); }
 
 void Server::start() {
   auto& o = impl_->options;
+  if (o.static_dir.empty() || o.vendor_dir.empty()) {
+    const auto web = install::data_dir() / "web";
+    if (o.static_dir.empty()) o.static_dir = (web / "static").string();
+    if (o.vendor_dir.empty()) o.vendor_dir = (web / "vendor").string();
+  }
   if (o.token.empty()) o.token = load_or_create_token(o.db);
   impl_->port = o.port == 0 ? impl_->http.bind_to_any_port(o.bind)
                             : (impl_->http.bind_to_port(o.bind, o.port) ? o.port : -1);

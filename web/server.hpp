@@ -22,9 +22,10 @@ struct ServerOptions {
   // The most threads: the workers, more while every worker is blocked for long, and one per open event
   // stream (at most half of them).
   int threads = 256;
-  // The dashboard (index.html, app.js, style.css) and the plotting library, both served locally.
-  std::string static_dir = FSIDOE_WEB_STATIC_DIR;
-  std::string vendor_dir = FSIDOE_WEB_VENDOR_DIR;
+  // The dashboard (index.html, app.js, style.css) and the plotting library, both served locally; empty:
+  // web/static and web/vendor of fsidoe's data directory (engine/install/data_dir.hpp), found by start().
+  std::string static_dir{};
+  std::string vendor_dir{};
   // An event stream ends after this long and the browser's EventSource reconnects with Last-Event-ID:
   // each open stream holds a thread, so none may hold one for ever.
   double event_stream_s = 30;
@@ -64,7 +65,7 @@ class Server {
   Server& operator=(const Server&) = delete;
 
   // Binds and serves on a background thread; throws std::runtime_error naming the address if it cannot bind
-  // (or the token file if it cannot be read or created).
+  // (or the token file if it cannot be read or created, or the data directory if it is not there).
   void start();
   void stop();
   int port() const;

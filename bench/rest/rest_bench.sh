@@ -15,7 +15,7 @@ source_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="$(realpath -m "${1:-$source_dir/build}")"
 duration="${REST_BENCH_SECONDS:-10}"
 
-if [[ ! -x "$build/fsidoe" || ! -x "$build/fsi-solve" ]]; then
+if [[ ! -x "$build/bin/fsidoe" || ! -x "$build/bin/fsi-solve" ]]; then
   cmake -S "$source_dir" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build" -j2 --target fsidoe fsi-solve >/dev/null
 fi
@@ -24,8 +24,8 @@ if [[ "$build_type" != "Release" ]]; then
   echo "error: $build is a '$build_type' build; bench/rest measures Release" >&2
   exit 2
 fi
-fsidoe="$build/fsidoe"
-solver="$build/fsi-solve"
+fsidoe="$build/bin/fsidoe"
+solver="$build/bin/fsi-solve"
 for tool in wrk curl awk; do
   command -v "$tool" >/dev/null || { echo "error: $tool is not installed" >&2; exit 2; }
 done

@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "engine/install/data_dir.hpp"
+
 namespace fsidoe::web {
 namespace {
 
@@ -95,8 +97,9 @@ std::string fill(const std::string& page, const std::map<std::string, std::strin
 
 }  // namespace
 
-ReportAssets source_tree_assets() {
-  return {FSIDOE_WEB_REPORT_DIR, FSIDOE_WEB_STATIC_DIR, FSIDOE_WEB_VENDOR_DIR};
+ReportAssets installed_assets() {
+  const auto web = install::data_dir() / "web";
+  return {web / "report", web / "static", web / "vendor"};
 }
 
 std::string render_report(const nlohmann::json& data, const ReportAssets& assets) {

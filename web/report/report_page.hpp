@@ -16,13 +16,14 @@ struct ReportAssets {
   std::filesystem::path vendor_dir;  // plotly.min.js
 };
 
-// This source tree's and its npm install's, where the server serves the dashboard from too.
-ReportAssets source_tree_assets();
+// Those of fsidoe's data directory (engine/install/data_dir.hpp: web/report, web/static, web/vendor), where
+// the server serves the dashboard from too. std::runtime_error when the directory is not there.
+ReportAssets installed_assets();
 
 // The whole page. Its scripts (Plotly, plots.js, report.js) are data: URIs and the data is a JSON block
 // with every '<' escaped, so that nothing in it can end its element; the page refers to nothing outside
 // itself, and its Content-Security-Policy forbids any fetch. std::runtime_error naming an asset that
 // cannot be read.
-std::string render_report(const nlohmann::json& data, const ReportAssets& assets = source_tree_assets());
+std::string render_report(const nlohmann::json& data, const ReportAssets& assets = installed_assets());
 
 }  // namespace fsidoe::web

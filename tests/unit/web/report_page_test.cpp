@@ -73,7 +73,7 @@ TEST(ReportPage, TheUsersStringsStayWhereTheyArePut) {
 }
 
 TEST(ReportPage, ItsScriptsArePlotlyAndTheDashboardsPlotsAndTheReportsInThisOrder) {
-  const auto assets = web::source_tree_assets();
+  const auto assets = web::installed_assets();
   EXPECT_EQ(scripts(web::render_report(kData, assets)),
             (std::vector<std::string>{read(assets.vendor_dir / "plotly.min.js"),
                                       read(assets.static_dir / "plots.js"),
@@ -81,7 +81,7 @@ TEST(ReportPage, ItsScriptsArePlotlyAndTheDashboardsPlotsAndTheReportsInThisOrde
 }
 
 TEST(ReportPage, AMissingPartIsNamed) {
-  auto assets = web::source_tree_assets();
+  auto assets = web::installed_assets();
   assets.vendor_dir = "/nonexistent/plotly";
   try {
     web::render_report(kData, assets);
