@@ -14,7 +14,7 @@ add_test(NAME install.consumer COMMAND ${script} consumer ${CMAKE_BINARY_DIR} ${
 set_tests_properties(install.setup PROPERTIES FIXTURES_SETUP fsidoe_installed TIMEOUT 60)
 set_tests_properties(install.cleanup PROPERTIES FIXTURES_CLEANUP fsidoe_installed TIMEOUT 30)
 set_tests_properties(install.relocated install.man_page install.consumer
-                     PROPERTIES FIXTURES_REQUIRED fsidoe_installed RESOURCE_LOCK fsidoe_installed)
+                     PROPERTIES FIXTURES_REQUIRED fsidoe_installed)
 set_tests_properties(install.relocated PROPERTIES TIMEOUT 180 ENVIRONMENT "${FSIDOE_TEST_ENV}")
 set_tests_properties(install.man_page PROPERTIES TIMEOUT 30)
 set_tests_properties(install.consumer PROPERTIES TIMEOUT 180)

@@ -96,6 +96,11 @@ JSON
   fi
   grep -qF "error: FSIDOE_DATA_DIR=$work/nowhere is not fsidoe's data directory" report.err ||
     fail "fsidoe report with FSIDOE_DATA_DIR pointing nowhere said: $(cat report.err)"
+  if FSIDOE_DATA_DIR="$work/nowhere" timeout 20 "$fsidoe" serve --db store.db --port 0 >/dev/null 2>serve.err; then
+    fail "fsidoe serve with FSIDOE_DATA_DIR pointing nowhere succeeded"
+  fi
+  grep -qF "error: FSIDOE_DATA_DIR=$work/nowhere is not fsidoe's data directory" serve.err ||
+    fail "fsidoe serve with FSIDOE_DATA_DIR pointing nowhere said: $(cat serve.err)"
 
   # Not a byte of the installation may name the trees it came from.
   for tree in "$source" "$build"; do

@@ -644,10 +644,12 @@ TEST_F(ServerTest, ServesTheDashboardAndPlotlyLocally) {
 }
 
 TEST_F(ServerTest, StaticFilesCannotEscapeTheirDirectory) {
+  // The targets exist beside the dashboard in the data directory (web/report, campaigns).
   for (const std::string path :
-       {"/../server.cpp", "/%2e%2e/server.cpp", "/%2E%2E%2Fserver.cpp", "/..%2fserver.cpp", "/./index.html",
-        "/vendor/../../web/server.cpp", "/vendor/%2e%2e/%2e%2e/CMakeLists.txt", "/..\\server.cpp",
-        "/%5c..%5cserver.cpp", "//etc/passwd", "/%2fetc%2fpasswd", "/index.html%00.js", "/.hidden",
+       {"/../report/report.html", "/%2e%2e/report/report.html", "/%2E%2E%2Freport%2Freport.html",
+        "/..%2freport/report.html", "/./index.html", "/vendor/../../campaigns/schema.json",
+        "/vendor/%2e%2e/%2e%2e/campaigns/schema.json", "/..\\report\\report.html",
+        "/%5c..%5creport%5creport.html", "//etc/passwd", "/%2fetc%2fpasswd", "/index.html%00.js", "/.hidden",
         "/vendor/", "/nothing.html"}) {
     const auto body = get(path, 404);
     EXPECT_TRUE(body.contains("error")) << path;
