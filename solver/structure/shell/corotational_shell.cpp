@@ -112,10 +112,22 @@ double CorotationalShell::strain_energy(const CorotationalState& state) const {
   return energy;
 }
 
-Eigen::VectorXd CorotationalShell::internal_force(const CorotationalState& state) const {
+CorotationalShell::ElementResponse CorotationalShell::mapped_response(
+    int e, const CorotationalState& state, const std::vector<Eigen::Matrix3d>* spin_maps) const {
+  ElementResponse r = element_response(e, state);
+  if (!spin_maps) return r;
+  Eigen::Matrix<double, 18, 18> T = Eigen::Matrix<double, 18, 18>::Identity();
+  for (int i = 0; i < 3; ++i) T.block<3, 3>(6 * i + 3, 6 * i + 3) = (*spin_maps)[mesh_.triangles[e][i]];
+  r.force = T.transpose() * r.force;
+  r.stiffness = T.transpose() * r.stiffness * T;
+  return r;
+}
+
+Eigen::VectorXd CorotationalShell::assemble_force(const CorotationalState& state,
+                                                  const std::vector<Eigen::Matrix3d>* spin_maps) const {
   Eigen::VectorXd f = Eigen::VectorXd::Zero(dofs());
   for (int e = 0; e < static_cast<int>(mesh_.triangles.size()); ++e) {
-    const ElementResponse r = element_response(e, state);
+    const ElementResponse r = mapped_response(e, state, spin_maps);
     for (int i = 0; i < 18; ++i) {
       const int g = dof_map_.free_index(dofs_per_node * mesh_.triangles[e][i / 6] + i % 6);
       if (g >= 0) f[g] += r.force[i];
@@ -124,10 +136,11 @@ Eigen::VectorXd CorotationalShell::internal_force(const CorotationalState& state
   return f;
 }
 
-SparseMatrix CorotationalShell::tangent_stiffness(const CorotationalState& state) const {
+SparseMatrix CorotationalShell::assemble_tangent(const CorotationalState& state,
+                                                 const std::vector<Eigen::Matrix3d>* spin_maps) const {
   std::vector<Eigen::Triplet<double>> entries;
   for (int e = 0; e < static_cast<int>(mesh_.triangles.size()); ++e) {
-    const ElementResponse r = element_response(e, state);
+    const ElementResponse r = mapped_response(e, state, spin_maps);
     for (int i = 0; i < 18; ++i) {
       const int gi = dof_map_.free_index(dofs_per_node * mesh_.triangles[e][i / 6] + i % 6);
       if (gi < 0) continue;
@@ -140,6 +153,32 @@ SparseMatrix CorotationalShell::tangent_stiffness(const CorotationalState& state
   SparseMatrix K(dofs(), dofs());
   K.setFromTriplets(entries.begin(), entries.end());
   return K;
+}
+
+void CorotationalShell::check_maps(const std::vector<Eigen::Matrix3d>& spin_maps) const {
+  if (static_cast<int>(spin_maps.size()) != mesh_.node_count())
+    throw std::invalid_argument("co-rotational shell: " + std::to_string(spin_maps.size()) +
+                                " spin maps for a mesh of " + std::to_string(mesh_.node_count()) + " nodes");
+}
+
+Eigen::VectorXd CorotationalShell::internal_force(const CorotationalState& state) const {
+  return assemble_force(state, nullptr);
+}
+
+SparseMatrix CorotationalShell::tangent_stiffness(const CorotationalState& state) const {
+  return assemble_tangent(state, nullptr);
+}
+
+Eigen::VectorXd CorotationalShell::internal_force(const CorotationalState& state,
+                                                  const std::vector<Eigen::Matrix3d>& spin_maps) const {
+  check_maps(spin_maps);
+  return assemble_force(state, &spin_maps);
+}
+
+SparseMatrix CorotationalShell::tangent_stiffness(const CorotationalState& state,
+                                                  const std::vector<Eigen::Matrix3d>& spin_maps) const {
+  check_maps(spin_maps);
+  return assemble_tangent(state, &spin_maps);
 }
 
 CorotationalState CorotationalShell::update(const CorotationalState& state,

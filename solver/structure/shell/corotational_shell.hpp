@@ -44,6 +44,12 @@ class CorotationalShell {
   // Conjugate to (δu, ω) over the free DOFs.
   Eigen::VectorXd internal_force(const CorotationalState& state) const;
   SparseMatrix tangent_stiffness(const CorotationalState& state) const;
+  // The same, conjugate to (δu, δψ) of a model whose nodal rotations are parameters ψ with spins
+  // ω_n = spin_maps[n] δψ_n (one 3 × 3 map per node of the mesh): Tᵀ f and Tᵀ K T.
+  Eigen::VectorXd internal_force(const CorotationalState& state,
+                                 const std::vector<Eigen::Matrix3d>& spin_maps) const;
+  SparseMatrix tangent_stiffness(const CorotationalState& state,
+                                 const std::vector<Eigen::Matrix3d>& spin_maps) const;
   // The state after the free-DOF increment (δu, ω).
   CorotationalState update(const CorotationalState& state, const Eigen::VectorXd& increment) const;
 
@@ -58,6 +64,14 @@ class CorotationalShell {
     Eigen::Matrix<double, 18, 18> stiffness;
   };
   ElementResponse element_response(int e, const CorotationalState& state) const;
+  // Its force and stiffness with the rotation DOFs of its corners mapped by `spin_maps` (none: spins).
+  ElementResponse mapped_response(int e, const CorotationalState& state,
+                                  const std::vector<Eigen::Matrix3d>* spin_maps) const;
+  Eigen::VectorXd assemble_force(const CorotationalState& state,
+                                 const std::vector<Eigen::Matrix3d>* spin_maps) const;
+  SparseMatrix assemble_tangent(const CorotationalState& state,
+                                const std::vector<Eigen::Matrix3d>* spin_maps) const;
+  void check_maps(const std::vector<Eigen::Matrix3d>& spin_maps) const;
 
   ShellMesh mesh_;
   DofMap dof_map_;
