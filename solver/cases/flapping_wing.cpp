@@ -10,6 +10,8 @@
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/binary_io.hpp"
 #include "solver/io/vtk.hpp"
+#include "solver/structure/shell/corotational_frame_shell.hpp"
+#include "solver/structure/shell/rotating_frame_shell.hpp"
 
 namespace fsidoe::cases {
 namespace {
@@ -103,6 +105,16 @@ ShellMesh wing_mesh(const io::PointSpec& spec) {
                                           spec.structure.mesh_span);
 }
 
+// The point file's shell in the rotating frame: the linear one or the co-rotational one.
+std::unique_ptr<structure::shell::FrameShell> wing_shell(const io::PointSpec& spec) {
+  const ShellMesh mesh = wing_mesh(spec);
+  const structure::shell::ShellMaterial material = wing_material(spec.scaling);
+  const structure::shell::Constraints root = wing_constraints(spec, mesh);
+  if (spec.structure.model == io::StructureConfig::Model::corotational_shell)
+    return std::make_unique<structure::shell::CorotationalFrameShell>(mesh, material, root);
+  return std::make_unique<structure::shell::RotatingFrameShell>(mesh, material, root);
+}
+
 }  // namespace
 
 structure::Modes wing_modes(const io::PointSpec& spec, int count) {
@@ -117,9 +129,8 @@ FlappingWing::FlappingWing(const io::PointSpec& spec, std::unique_ptr<UvlmFluid>
   phi_a_ = spec.scaling.phi_a_deg / kDegrees;
   dt_ = kPi / spec.scaling.k / spec.time.steps_per_cycle;
   steps_ = spec.time.cycles * spec.time.steps_per_cycle;
-  const ShellMesh mesh = wing_mesh(spec);
-  shell_ = std::make_unique<structure::shell::RotatingFrameShell>(mesh, wing_material(spec.scaling),
-                                                                  wing_constraints(spec, mesh));
+  shell_ = wing_shell(spec);
+  const ShellMesh& mesh = shell_->shell().mesh();
   const structure::shell::DofMap& dofs = shell_->shell().dof_map();
   translation_dof_.resize(3 * static_cast<std::size_t>(mesh.node_count()));
   for (int n = 0; n < mesh.node_count(); ++n)

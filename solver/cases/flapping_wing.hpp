@@ -1,10 +1,11 @@
 // The flexible Zimmerman wing flapping in hover (issue 14; docs/architecture.md, "The flapping wing"), in
 // units of the mean chord c_m, U_ref = U_tip and ρ_f: R = AR/2, c_r = 4/π, φ(t) = φ_a sin ωt about the
 // root chord (the x axis, leading edge at x = 0, x towards the trailing edge, y spanwise, z normal to the
-// wing at rest), ω = 2k. The shell (structure/shell's RotatingFrameShell: mass ρ* h_s* per area,
-// bending stiffness Π1, Poisson ν) lives in the root's rotating frame and is clamped on the rigid root
-// triangle; the vortex lattice (fluid/uvlm3d through UvlmFluid) sees the deformed mid-surface in the
-// ground frame. Strong coupling each step on the lattice points' displacements and velocities in the
+// wing at rest), ω = 2k. The shell (mass ρ* h_s* per area, bending stiffness Π1, Poisson ν) lives in
+// the root's rotating frame and is clamped on the rigid root triangle: structure/shell's linear
+// RotatingFrameShell ("shell") or the co-rotational CorotationalFrameShell ("corotational_shell"), one
+// FrameShell to the case; the vortex lattice (fluid/uvlm3d through UvlmFluid) sees the deformed mid-surface
+// in the ground frame. Strong coupling each step on the lattice points' displacements and velocities in the
 // rotating frame, the panel forces rotated back and carried by cases::SurfaceMap onto the shell's nodes.
 #pragma once
 
@@ -20,7 +21,7 @@
 #include "solver/cases/uvlm_fluid.hpp"
 #include "solver/io/point_file.hpp"
 #include "solver/structure/modal.hpp"
-#include "solver/structure/shell/rotating_frame_shell.hpp"
+#include "solver/structure/shell/rotating_frame.hpp"
 #include "solver/structure/time_integrator.hpp"
 
 namespace fsidoe::cases {
@@ -88,7 +89,7 @@ class FlappingWing final : public Case {
   structure::shell::ZimmermanPlanform planform_;
   double omega_, phi_a_, dt_;
   int steps_;
-  std::unique_ptr<structure::shell::RotatingFrameShell> shell_;
+  std::unique_ptr<structure::shell::FrameShell> shell_;
   std::unique_ptr<structure::TimeIntegrator> integrator_;
   Eigen::Matrix3Xd lattice_points_;  // at rest (rotating frame = ground frame at φ = 0)
   int lattice_chord_ = 0, lattice_span_ = 0;

@@ -168,14 +168,16 @@ void check_memory(const PointSpec& spec) {
 StructureConfig parse_structure(JsonObjectReader reader, const std::string& case_name) {
   StructureConfig s;
   const bool wing = case_name == "flapping_wing";
-  const std::string model =
-      reader.choice("model", wing ? "shell" : "beam", {"beam", "corotational", "shell"});
-  if (wing != (model == "shell"))
-    throw ConfigError(child_path(reader.path(), "model"),
-                      wing ? "case flapping_wing takes the structure \"shell\""
-                           : "\"shell\" is the flapping_wing case's structure, not " + case_name + "'s");
+  const std::string model = reader.choice("model", wing ? "shell" : "beam",
+                                          {"beam", "corotational", "shell", "corotational_shell"});
+  const bool shell = model == "shell" || model == "corotational_shell";
+  if (wing != shell)
+    throw ConfigError(
+        child_path(reader.path(), "model"),
+        wing ? "case flapping_wing takes the structure \"shell\" or \"corotational_shell\""
+             : "\"" + model + "\" is the flapping_wing case's structure, not " + case_name + "'s");
   if (wing) {
-    s.model = StructureConfig::Model::shell;
+    s.model = model == "shell" ? StructureConfig::Model::shell : StructureConfig::Model::corotational_shell;
     if (reader.has("mesh")) {
       JsonObjectReader mesh = reader.object("mesh", false);
       s.mesh_chord = mesh.integer("chord", s.mesh_chord, 2, 200);

@@ -70,8 +70,8 @@ struct FluidConfig {
 };
 
 struct StructureConfig {
-  enum class Model { beam, corotational, shell };
-  Model model = Model::beam;  // the flapping wing's: shell
+  enum class Model { beam, corotational, shell, corotational_shell };
+  Model model = Model::beam;  // the flapping wing's: shell (linear) or corotational_shell
   int elements = 40;
   // The shell (flapping_wing): the Zimmerman mesh's stations (structure/shell/shell_mesh.hpp), and the
   // rigid root triangle's reach along the leading edge, as a fraction of R.

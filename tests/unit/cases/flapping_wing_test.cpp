@@ -157,6 +157,39 @@ TEST(FlappingWing, ResumesBitIdentically) {
   EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0);
 }
 
+// The co-rotational shell through the same case: it runs a flexible point, resumes bit for bit and stays
+// near the linear shell there (the wing bends by a few degrees: the two differ by a few per cent).
+TEST(FlappingWing, CorotationalShellRunsResumesBitIdenticallyAndNearsTheLinearShell) {
+  nlohmann::json point = coarse_point(3.16e2, 31.6);
+  point["structure"]["model"] = "corotational_shell";
+  const io::PointSpec spec = io::parse_point(point);
+  const auto straight = run(spec);
+  auto first = make_wing(spec);
+  for (int i = 0; i < 17; ++i) first->advance();
+  std::stringstream state;
+  first->save(state);
+  auto resumed = make_wing(spec);
+  resumed->load(state);
+  while (!resumed->finished()) resumed->advance();
+  EXPECT_TRUE(bytes(resumed->history()) == bytes(straight->history()));
+  EXPECT_EQ(resumed->fsi_iterations(), straight->fsi_iterations());
+  const Eigen::Matrix3Xd a = resumed->node_displacements(), b = straight->node_displacements();
+  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0);
+
+  point["structure"]["model"] = "shell";
+  const auto linear = run(io::parse_point(point));
+  const Objectives c = straight->objectives(), l = linear->objectives();
+  std::printf(
+      "Pi1 316, rho* 31.6 (coarse): co-rotational vs linear shell: <C_T> %.4g vs %.4g, bending %.4g vs %.4g "
+      "deg, twist %.4g vs %.4g deg, <N_FSI> %.2f vs %.2f\n",
+      c.thrust, l.thrust, c.bending_deg, l.bending_deg, c.twist_deg, l.twist_deg, c.n_fsi, l.n_fsi);
+  EXPECT_GT(c.bending_deg, 1.0);
+  EXPECT_NEAR(c.bending_deg / l.bending_deg, 1.0, 0.1);
+  EXPECT_NEAR(c.twist_deg / l.twist_deg, 1.0, 0.2);
+  // Not the linear shell's run under another name.
+  EXPECT_NE(c.bending_deg, l.bending_deg);
+}
+
 TEST(FlappingWing, WritesTheShellAndTheWakeEveryNSteps) {
   nlohmann::json point = coarse_point(1e3, 100);
   point["time"]["cycles"] = 1;

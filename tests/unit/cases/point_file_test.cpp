@@ -97,8 +97,9 @@ TEST(PointFile, ErrorsNameTheJsonPath) {
   EXPECT_EQ(error_with("/fluid/panels", 1), "/fluid/panels: expected an integer in [2, 10000]");
   EXPECT_EQ(error_with("/fluid/free_wake", "yes"), "/fluid/free_wake: expected true or false");
   EXPECT_EQ(error_with("/fluid/viscosity", 1), "/fluid/viscosity: unknown key");
-  EXPECT_EQ(error_with("/structure", {{"model", "plate"}}),
-            "/structure/model: expected one of \"beam\", \"corotational\", \"shell\"");
+  EXPECT_EQ(
+      error_with("/structure", {{"model", "plate"}}),
+      "/structure/model: expected one of \"beam\", \"corotational\", \"shell\", \"corotational_shell\"");
   EXPECT_EQ(error_with("/structure", {{"model", "shell"}}),
             "/structure/model: \"shell\" is the flapping_wing case's structure, not plunging_airfoil's");
   EXPECT_EQ(error_with("/fluid/model", "uvlm3d"),
@@ -346,11 +347,28 @@ TEST(PointFile, FlappingWingDefaults) {
   EXPECT_EQ(other.output.vtk_every, 4);
 }
 
+TEST(PointFile, FlappingWingTakesTheCorotationalShell) {
+  nlohmann::json point = wing_point();
+  point["structure"] = {{"model", "corotational_shell"}, {"mesh", {{"chord", 5}, {"span", 9}}}};
+  const PointSpec spec = parse_point(point);
+  EXPECT_EQ(spec.structure.model, StructureConfig::Model::corotational_shell);
+  EXPECT_EQ(spec.structure.mesh_chord, 5);
+  EXPECT_EQ(spec.structure.integrator.scheme, structure::Scheme::generalized_alpha);
+  // Only the flapping wing's: the airfoil's error names the path and the case.
+  nlohmann::json airfoil = valid_point();
+  airfoil["structure"] = {{"model", "corotational_shell"}};
+  EXPECT_EQ(error_of(airfoil),
+            "/structure/model: \"corotational_shell\" is the flapping_wing case's structure, not "
+            "plunging_airfoil's");
+  EXPECT_EQ(wing_error_with("/structure/model", "corotational"),
+            "/structure/model: case flapping_wing takes the structure \"shell\" or \"corotational_shell\"");
+}
+
 TEST(PointFile, FlappingWingErrorsNameTheJsonPath) {
   EXPECT_EQ(wing_error_with("/fluid/model", "panel2d"),
             "/fluid/model: case flapping_wing takes the 3D fluid \"uvlm3d\"");
   EXPECT_EQ(wing_error_with("/structure/model", "beam"),
-            "/structure/model: case flapping_wing takes the structure \"shell\"");
+            "/structure/model: case flapping_wing takes the structure \"shell\" or \"corotational_shell\"");
   EXPECT_EQ(wing_error_with("/fluid/lattice/chord", 0),
             "/fluid/lattice/chord: expected an integer in [1, 200]");
   EXPECT_EQ(wing_error_with("/fluid/lattice/spam", 3), "/fluid/lattice/spam: unknown key");
