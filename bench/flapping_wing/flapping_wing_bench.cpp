@@ -1,9 +1,9 @@
 // The flapping wing (cases/flapping_wing) at the resolution of campaigns/zimmerman-hover.json (8 x 16
 // panels, 9 x 17 shell nodes, 4 cycles of 40 steps, 4 cycles of wake): one point's wall and CPU time on one
 // core and the split of a step; <C_T>'s convergence in lattice size, steps per cycle and wake length; and
-// the study's twelve points (Table 5 and the two test points). Not a ctest test: run by hand in a Release
-// build,
-//   flapping_wing_bench timing | convergence | study
+// the study's twelve points (Table 5 and the two test points); the linear and the co-rotational shell
+// side by side on the study's flexible points. Not a ctest test: run by hand in a Release build,
+//   flapping_wing_bench timing | convergence | study | shells
 #include <mpi.h>
 
 #include <chrono>
@@ -133,6 +133,34 @@ void study() {
   }
 }
 
+// Where the linear rotating-frame shell and the co-rotational one differ: the study's flexible points
+// (those that bend by degrees), each with both shells, and the relative differences (co-rotational over
+// linear, minus 1).
+void shells() {
+  const std::vector<std::pair<double, double>> points = {
+      {1.04e2, 1e1}, {1e3, 1e3}, {3.16e2, 3.16e1}, {5.86e2, 3.06e2}};
+  std::printf("%8s %8s %-18s %10s %9s %9s %7s %7s %7s\n", "Pi1", "rho*", "shell", "<C_T>", "bend deg",
+              "twist", "<N_FSI>", "wall s", "CPU s");
+  for (const auto& [Pi1, rho_star] : points) {
+    nlohmann::json point = campaign_point(Pi1, rho_star);
+    point["structure"]["model"] = "shell";
+    const Run linear = run(point);
+    point["structure"]["model"] = "corotational_shell";
+    const Run corotational = run(point);
+    for (const auto& [name, r] :
+         {std::pair{"shell", &linear}, std::pair{"corotational_shell", &corotational}})
+      std::printf("%8.3g %8.3g %-18s %10.3e %9.3f %9.3f %7.2f %7.2f\n", Pi1, rho_star, name,
+                  r->objectives.thrust, r->objectives.bending_deg, r->objectives.twist_deg,
+                  r->objectives.n_fsi, r->wall_s);
+    const auto relative = [](double a, double b) { return 100 * (a / b - 1); };
+    const fsidoe::cases::Objectives &c = corotational.objectives, &l = linear.objectives;
+    std::printf("%8s %8s %-18s %+9.1f%% %+8.1f%% %+8.1f%% %+6.1f%% %+6.0f%% %+6.0f%%\n", "", "", "difference",
+                relative(c.thrust, l.thrust), relative(c.bending_deg, l.bending_deg),
+                relative(c.twist_deg, l.twist_deg), relative(c.n_fsi, l.n_fsi),
+                relative(corotational.wall_s, linear.wall_s), relative(corotational.cpu_s, linear.cpu_s));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,8 +174,10 @@ int main(int argc, char** argv) {
     convergence();
   } else if (mode == "study") {
     study();
+  } else if (mode == "shells") {
+    shells();
   } else {
-    std::fprintf(stderr, "usage: flapping_wing_bench timing|convergence|study\n");
+    std::fprintf(stderr, "usage: flapping_wing_bench timing|convergence|study|shells\n");
     code = 2;
   }
   MPI_Finalize();
