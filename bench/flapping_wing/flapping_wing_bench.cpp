@@ -149,9 +149,9 @@ void shells() {
     const Run corotational = run(point);
     for (const auto& [name, r] :
          {std::pair{"shell", &linear}, std::pair{"corotational_shell", &corotational}})
-      std::printf("%8.3g %8.3g %-18s %10.3e %9.3f %9.3f %7.2f %7.2f\n", Pi1, rho_star, name,
+      std::printf("%8.3g %8.3g %-18s %10.3e %9.3f %9.3f %7.2f %7.2f %7.2f\n", Pi1, rho_star, name,
                   r->objectives.thrust, r->objectives.bending_deg, r->objectives.twist_deg,
-                  r->objectives.n_fsi, r->wall_s);
+                  r->objectives.n_fsi, r->wall_s, r->cpu_s);
     const auto relative = [](double a, double b) { return 100 * (a / b - 1); };
     const fsidoe::cases::Objectives &c = corotational.objectives, &l = linear.objectives;
     std::printf("%8s %8s %-18s %+9.1f%% %+8.1f%% %+8.1f%% %+6.1f%% %+6.0f%% %+6.0f%%\n", "", "", "difference",
