@@ -1,8 +1,9 @@
-// The flapping wing (cases/flapping_wing) at the resolution of campaigns/zimmerman-hover.json (8 x 16
-// panels, 9 x 17 shell nodes, 4 cycles of 40 steps, 4 cycles of wake): one point's wall and CPU time on one
-// core and the split of a step; <C_T>'s convergence in lattice size, steps per cycle and wake length; and
-// the study's twelve points (Table 5 and the two test points); the linear and the co-rotational shell
-// side by side on the study's flexible points. Not a ctest test: run by hand in a Release build,
+// The flapping wing (cases/flapping_wing) at the resolution of campaigns/zimmerman-hover.json (12 x 24
+// panels, 9 x 17 shell nodes, 4 cycles of 40 steps, a wake of 1 cycle and 1 more fading out): one point's
+// wall and CPU time on one core and the split of a step; <C_T>'s convergence in lattice size, steps per cycle
+// and wake length; and the study's twelve points (Table 5 and the two test points); the linear and the
+// co-rotational shell side by side on the study's flexible points. Not a ctest test: run by hand in a Release
+// build,
 //   flapping_wing_bench timing | convergence | study | shells
 #include <mpi.h>
 
@@ -66,56 +67,58 @@ void timing() {
   const double per = 1e3 / r.steps;
   const double coupling = r.wing.steps - r.wing.fluid_solve - r.wing.shell_solve - r.fluid.wake_convection;
   std::printf(
-      "test point (Pi1 586, rho* 306), 8 x 16 panels, 9 x 17 nodes, %d steps: %.2f s wall, %.2f s CPU "
+      "test point (Pi1 586, rho* 306), 12 x 24 panels, 9 x 17 nodes, %d steps: %.2f s wall, %.2f s CPU "
       "(<N_FSI> %.2f)\n per step %.2f ms: wake Biot-Savart at the surface %.2f, bound solve %.2f, wake "
       "convection %.2f, shell %.2f, coupling and transfers %.2f\n",
       r.steps, r.wall_s, r.cpu_s, r.objectives.n_fsi, per * r.wing.steps, per * r.fluid.wake_biot_savart,
       per * r.fluid.bound_solve, per * r.fluid.wake_convection, per * r.wing.shell_solve, per * coupling);
 }
 
-void print(const char* what, const Run& r) {
-  std::printf("  %-22s <C_T> %+.5f  bending %6.3f  twist %6.3f  <N_FSI> %5.2f  %6.2f s CPU\n", what,
-              r.objectives.thrust, r.objectives.bending_deg, r.objectives.twist_deg, r.objectives.n_fsi,
-              r.cpu_s);
-}
-
-// A flexible point of the study's design (Table 5: Pi1 3.16e2, rho* 3.16e1), where the wing deforms.
+// A flexible point of the study's design (Table 5: Pi1 3.16e2, rho* 3.16e1), where the wing deforms. In hover
+// the wake stays by the wing and a cycle's <C_T> scatters by 2-3 % about its mean: each variant runs 10
+// cycles and gives the mean over cycles 3-10 ("long"), so that the discretization's effect shows above that
+// scatter; "4 cycles" is the campaign's own figure (the mean over cycles 3-4), beside it.
 void convergence() {
   const double Pi1 = 316, rho_star = 31.6;
-  std::printf(
-      "Pi1 %g, rho* %g, over the last 2 of 4 cycles\n lattice (40 steps a cycle, 4 cycles of wake):\n", Pi1,
-      rho_star);
-  for (const auto& [nc, ns] : {std::pair{4, 8}, std::pair{6, 12}, std::pair{8, 16}, std::pair{12, 24}}) {
+  auto long_run = [&](nlohmann::json p) {
+    p["time"]["cycles"] = 10;
+    p["time"]["average_last_cycles"] = 8;
+    return run(p);
+  };
+  auto both = [&](const std::string& what, const nlohmann::json& p) {
+    const Run campaign = run(p), longer = long_run(p);
+    std::printf(
+        "  %-22s long <C_T> %.5e  bending %6.3f  twist %6.3f | 4 cycles <C_T> %.5e | %6.2f s CPU (4 "
+        "cycles)\n",
+        what.c_str(), longer.objectives.thrust, longer.objectives.bending_deg, longer.objectives.twist_deg,
+        campaign.objectives.thrust, campaign.cpu_s);
+  };
+  std::printf("Pi1 %g, rho* %g; the campaign's resolution but for the varied part\n lattice:\n", Pi1,
+              rho_star);
+  for (const auto& [nc, ns] :
+       {std::pair{4, 8}, std::pair{6, 12}, std::pair{8, 16}, std::pair{12, 24}, std::pair{16, 32}}) {
     nlohmann::json p = campaign_point(Pi1, rho_star);
     p["fluid"]["lattice"] = {{"chord", nc}, {"span", ns}};
-    print((std::to_string(nc) + " x " + std::to_string(ns)).c_str(), run(p));
+    both(std::to_string(nc) + " x " + std::to_string(ns), p);
   }
-  std::printf(" steps per cycle (8 x 16):\n");
+  std::printf(" steps per cycle:\n");
   for (const int n : {20, 40, 80}) {
     nlohmann::json p = campaign_point(Pi1, rho_star);
     p["time"]["steps_per_cycle"] = n;
-    print(std::to_string(n).c_str(), run(p));
+    both(std::to_string(n), p);
   }
-  // The start's transient rings in the first mode (f1/f 6.8 here: 6 steps a period at 40 a cycle): the
-  // average-acceleration rule leaves it undamped, the default generalized-α damps it.
-  std::printf(" steps per cycle, newmark (average acceleration):\n");
-  for (const int n : {20, 40, 80}) {
+  std::printf(
+      " wake kept at full strength, in cycles (then one more fading out; 'abrupt': dropped at once):\n");
+  for (const auto& [w, fade] : {std::pair{1, 0}, std::pair{1, 1}, std::pair{2, 1}, std::pair{3, 1}}) {
     nlohmann::json p = campaign_point(Pi1, rho_star);
-    p["time"]["steps_per_cycle"] = n;
-    p["structure"]["integrator"] = "newmark";
-    print(std::to_string(n).c_str(), run(p));
+    p["fluid"]["wake"] = {{"cycles", w}, {"fade_cycles", fade}};
+    both(std::to_string(w) + (fade == 0 ? " abrupt" : " + 1 fading"), p);
   }
-  std::printf(" wake kept, in cycles (8 x 16, 40 steps a cycle):\n");
-  for (const int w : {1, 2, 4}) {
-    nlohmann::json p = campaign_point(Pi1, rho_star);
-    p["fluid"]["wake"]["cycles"] = w;
-    print(std::to_string(w).c_str(), run(p));
-  }
-  std::printf(" shell mesh (8 x 16 panels):\n");
+  std::printf(" shell mesh:\n");
   for (const auto& [nc, ns] : {std::pair{5, 9}, std::pair{9, 17}, std::pair{17, 33}}) {
     nlohmann::json p = campaign_point(Pi1, rho_star);
     p["structure"]["mesh"] = {{"chord", nc}, {"span", ns}};
-    print((std::to_string(nc) + " x " + std::to_string(ns)).c_str(), run(p));
+    both(std::to_string(nc) + " x " + std::to_string(ns), p);
   }
 }
 

@@ -90,10 +90,14 @@ Uvlm3dConfig parse_uvlm3d(JsonObjectReader& reader) {
   if (reader.has("wake")) {
     JsonObjectReader wake = reader.object("wake", false);
     u.wake_cycles = wake.integer("cycles", u.wake_cycles, 0, 1000);
+    const bool fade_given = wake.has("fade_cycles");
     u.wake_fade_cycles = wake.integer("fade_cycles", u.wake_fade_cycles, 0, 1000);
-    if (u.wake_cycles == 0 && u.wake_fade_cycles > 0)
-      throw ConfigError(child_path(wake.path(), "fade_cycles"),
-                        "fades a truncated wake: cycles must be positive");
+    if (u.wake_cycles == 0) {  // the whole wake kept: nothing fades
+      if (fade_given && u.wake_fade_cycles > 0)
+        throw ConfigError(child_path(wake.path(), "fade_cycles"),
+                          "fades a truncated wake: cycles must be positive");
+      u.wake_fade_cycles = 0;
+    }
     o.wake_core = wake.number(
         "core", o.wake_core, [](double v) { return v > 0 && v < 1; }, "a number in (0, 1)");
     u.wake_viscosity_given = wake.has("viscosity");

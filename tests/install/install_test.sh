@@ -71,7 +71,7 @@ JSON
   "$fsidoe" serve --db store.db --port 0 >serve.log 2>&1 &
   server=$!
   for _ in $(seq 100); do
-    url=$(sed -n 's/^serving \(http:[^ ]*\) .*/\1/p' serve.log)
+    url=$(sed -n 's/.*serving \(http:[^ ]*\) .*/\1/p' serve.log)
     [ -n "$url" ] && break
     kill -0 "$server" 2>/dev/null || fail "fsidoe serve ended: $(cat serve.log)"
     sleep 0.1

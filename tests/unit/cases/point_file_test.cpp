@@ -318,11 +318,16 @@ TEST(PointFile, FlappingWingDefaults) {
   EXPECT_EQ(spec.structure.mesh_span, 17);
   EXPECT_EQ(spec.structure.root_triangle_span, 0.125);
   EXPECT_EQ(spec.structure.integrator.scheme, structure::Scheme::generalized_alpha);
+  EXPECT_EQ(spec.structure.integrator.rho_inf, 0.5);
   EXPECT_EQ(spec.fluid.uvlm3d.chord_panels, 8);
   EXPECT_EQ(spec.fluid.uvlm3d.span_panels, 16);
   EXPECT_EQ(spec.time.steps_per_cycle, 40);
-  // Four cycles of wake rows, a row a step; the core grows with the fluid's own viscosity 1/Re.
-  EXPECT_EQ(spec.fluid.uvlm3d.options.wake_rows, 160);
+  // A cycle of wake rows at full strength and one more fading out, a row a step; the shed core 0.1 c_m,
+  // growing with the fluid's own viscosity 1/Re.
+  EXPECT_EQ(spec.fluid.uvlm3d.options.wake_rows, 80);
+  EXPECT_EQ(spec.fluid.uvlm3d.options.wake_fade_rows, 40);
+  EXPECT_EQ(spec.fluid.uvlm3d.options.wake_core, 0.1);
+  EXPECT_EQ(spec.fluid.uvlm3d.options.convection_core, 0.06);
   EXPECT_DOUBLE_EQ(spec.fluid.uvlm3d.options.wake_viscosity, 1.0 / 1500);
   EXPECT_FALSE(spec.fluid.uvlm3d.options.leading_edge_suction);
   EXPECT_TRUE(spec.fluid.uvlm3d.options.symmetry);
@@ -338,6 +343,7 @@ TEST(PointFile, FlappingWingDefaults) {
   const PointSpec other = parse_point(point);
   EXPECT_EQ(other.fluid.uvlm3d.chord_panels, 4);
   EXPECT_EQ(other.fluid.uvlm3d.options.wake_rows, 0);
+  EXPECT_EQ(other.fluid.uvlm3d.options.wake_fade_rows, 0);
   EXPECT_EQ(other.fluid.uvlm3d.options.wake_core, 0.05);
   EXPECT_EQ(other.fluid.uvlm3d.options.wake_viscosity, 0);
   EXPECT_FALSE(other.fluid.uvlm3d.options.free_wake);
@@ -373,6 +379,11 @@ TEST(PointFile, FlappingWingErrorsNameTheJsonPath) {
             "/fluid/lattice/chord: expected an integer in [1, 200]");
   EXPECT_EQ(wing_error_with("/fluid/lattice/spam", 3), "/fluid/lattice/spam: unknown key");
   EXPECT_EQ(wing_error_with("/fluid/wake/core", 0), "/fluid/wake/core: expected a number in (0, 1)");
+  nlohmann::json whole_wake = wing_point();
+  whole_wake["fluid"]["wake"] = {{"cycles", 0}, {"fade_cycles", 1}};
+  EXPECT_EQ(error_of(whole_wake), "/fluid/wake/fade_cycles: fades a truncated wake: cycles must be positive");
+  EXPECT_EQ(wing_error_with("/fluid/wake/fade_cycles", -1),
+            "/fluid/wake/fade_cycles: expected an integer in [0, 1000]");
   EXPECT_EQ(wing_error_with("/fluid/panels", 40), "/fluid/panels: unknown key");
   EXPECT_EQ(wing_error_with("/structure/mesh/span", 2),
             "/structure/mesh/span: expected an integer in [3, 400]");
