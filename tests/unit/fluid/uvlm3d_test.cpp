@@ -302,6 +302,62 @@ TEST(Uvlm3d, HoverStartIsFreeOfSingularities) {
   EXPECT_EQ(fluid.wake_rings(), hover.steps_per_cycle);
 }
 
+// A deforming root leaves the mirror plane by round-off or membrane strain: its chordwise segments and
+// their images (of opposite sense) then lie a hair apart. They carry nothing under symmetry, so the
+// wake's root corners move as the others do; with them, the corners there were flung by tens of chords
+// in a step.
+TEST(Uvlm3d, ARootJustOffTheMirrorPlaneFlingsNoWake) {
+  Hover hover;
+  SurfaceGrid planform = rectangle(5, 9, hover.semi_span);
+  for (int i = 0; i < planform.chord; ++i) planform.points(1, i * planform.span) = 1e-4;
+  UvlmOptions options = hover_options(false);
+  options.convection_core = 0;  // the bound core alone: the floor would hide the pair
+  Uvlm fluid(planform.chord, planform.span, options, MPI_COMM_WORLD);
+  double farthest = 0;
+  for (int s = 0; s < 2 * hover.steps_per_cycle; ++s) {
+    const double t = fluid.time() + hover.dt();
+    const SurfaceGrid g = flapped(planform, hover.phi(t));
+    fluid.solve(g, flapping_velocity(g, hover.phi_dot(t)), hover.dt());
+    fluid.advance();
+    farthest = std::max(farthest, fluid.wake_points().colwise().norm().maxCoeff());
+  }
+  std::printf("root 1e-4 off the mirror: the farthest wake corner after 2 cycles at %.2f semi-spans\n",
+              farthest / hover.semi_span);
+  EXPECT_LT(farthest, 2.5 * hover.semi_span);  // 5.9 with the root segments and their images
+}
+
+// The largest change of C_z from one step to the next over steps [begin, end).
+double largest_jump(const std::vector<double>& c, std::size_t begin, std::size_t end) {
+  double jump = 0;
+  for (std::size_t k = begin + 1; k < end; ++k) jump = std::max(jump, std::abs(c[k] - c[k - 1]));
+  return jump;
+}
+
+// A truncated wake in hover, where it stays by the wing: rings dropped at full strength jolt the loads
+// from step to step once truncation begins; faded out first, the loads stay as smooth as before it.
+TEST(Uvlm3d, ATruncatedWakeFadesOutWithoutJoltingTheLoads) {
+  Hover hover;
+  hover.steps_per_cycle = 80;
+  const SurfaceGrid planform = rectangle(5, 9, hover.semi_span);
+  const int n = hover.steps_per_cycle;
+  auto vertical_force = [&](int fade_rows) {
+    UvlmOptions o = hover_options(false);
+    o.wake_rows = n;
+    o.wake_fade_rows = fade_rows;
+    Uvlm fluid(planform.chord, planform.span, o, MPI_COMM_WORLD);
+    std::vector<double> cz;
+    hover_thrust(fluid, hover, planform, 3 * n, &cz);
+    return cz;
+  };
+  const std::vector<double> abrupt = vertical_force(0), faded = vertical_force(n / 2);
+  const double before = largest_jump(faded, n / 4, n);  // the first cycle, past the start
+  std::printf(
+      "truncation: largest step-to-step change of C_z %.3f before it, %.3f dropped at once, %.3f faded\n",
+      before, largest_jump(abrupt, n, 3 * n), largest_jump(faded, n, 3 * n));
+  EXPECT_GT(largest_jump(abrupt, n, 3 * n), 3 * before);
+  EXPECT_LT(largest_jump(faded, n, 3 * n), 1.5 * before);
+}
+
 // Save after n steps, load into a fresh solver, continue: the bits of an uninterrupted run.
 TEST(Uvlm3d, CheckpointResumesBitIdentically) {
   const Hover hover;
