@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
   // closes the gap before main (a blocked signal waits, across execve too): it is unblocked below, once
   // the handler is there and this process knows it stays fsi-solve.
   std::signal(SIGTERM, on_sigterm);
-  CLI::App app{"fsi-solve: partitioned FSI of one design point (plunging flexible airfoil)"};
+  CLI::App app{"fsi-solve: partitioned FSI of one design point (the plunging airfoil or the flapping wing)"};
   std::string point_file, out_dir;
   app.add_option("point", point_file, "point file (JSON)")->required();
   app.add_option("--out", out_dir, "output directory (result.json, history.csv, checkpoint.bin)");
