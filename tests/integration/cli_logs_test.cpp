@@ -190,17 +190,24 @@ TEST_F(CliLogs, TheAccessLogHasALinePerRequestFlushedAsItIsAnswered) {
   const std::vector<std::pair<std::string, int>> expected = {
       {"/api/campaigns", 200}, {"/api/campaigns/nope?state=done", 404}, {"/", 200}};
   const std::vector<std::size_t> bodies = {campaigns->body.size(), missing->body.size(), page->body.size()};
-  for (std::size_t i = 0; i < lines.size(); ++i) {
+  // A line is written once its answer's last byte is out, on the connection's worker: the client may
+  // have its answer and send the next request first, so the lines may come in any order.
+  std::vector<bool> seen(expected.size(), false);
+  for (const std::string& line : lines) {
     std::smatch m;
-    ASSERT_TRUE(std::regex_match(lines[i], m, entry)) << lines[i];
-    EXPECT_GE(log_time(m), std::floor(from * 1000) / 1000) << lines[i];
-    EXPECT_LE(log_time(m), to) << lines[i];
-    EXPECT_EQ(m[9], expected[i].first);
-    EXPECT_EQ(std::stoi(m[10]), expected[i].second);
+    ASSERT_TRUE(std::regex_match(line, m, entry)) << line;
+    EXPECT_GE(log_time(m), std::floor(from * 1000) / 1000) << line;
+    EXPECT_LE(log_time(m), to) << line;
+    std::size_t i = 0;
+    while (i < expected.size() && expected[i].first != m[9]) ++i;
+    ASSERT_LT(i, expected.size()) << line;
+    EXPECT_FALSE(seen[i]) << line;
+    seen[i] = true;
+    EXPECT_EQ(std::stoi(m[10]), expected[i].second) << line;
     // The bytes sent: the answer's head and its body.
-    EXPECT_GT(std::stoul(m[11]), bodies[i]) << lines[i];
-    EXPECT_LT(std::stoul(m[11]), bodies[i] + 1024) << lines[i];
-    EXPECT_LT(std::stod(m[12]), 5000.0) << lines[i];
+    EXPECT_GT(std::stoul(m[11]), bodies[i]) << line;
+    EXPECT_LT(std::stoul(m[11]), bodies[i] + 1024) << line;
+    EXPECT_LT(std::stod(m[12]), 5000.0) << line;
   }
   // -v shows each request too, as a debug line (less the time: the log line has its own).
   EXPECT_NE(untimed(serve.out()).find("\ndebug: GET /api/campaigns/nope?state=done 404 "), std::string::npos)

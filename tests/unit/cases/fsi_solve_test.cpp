@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <thread>
 #include <utility>
@@ -96,7 +97,9 @@ TEST_F(FsiSolve, HelpAndVersion) {
   EXPECT_NE(help.out.find("--out"), std::string::npos);
   const Finished version = run({"--version"});
   EXPECT_EQ(version.exit_code, 0);
-  EXPECT_EQ(version.out, std::string(FSIDOE_GIT_DESCRIBE) + "\n");
+  EXPECT_TRUE(
+      std::regex_match(version.out, std::regex(R"(fsidoe \d+\.\d+\.\d+( \(git [0-9a-f]+(-dirty)?\))?\n)")))
+      << version.out;
   EXPECT_EQ(run({write_point(point()).string()}).exit_code, 2);  // --out is required
 }
 
