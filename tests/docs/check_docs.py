@@ -11,9 +11,12 @@ Usage: check_docs.py --fsidoe PATH --fsi-solve PATH [--root DIR] [FILE.md ...]
    upper-case placeholder where a subcommand goes (`fsidoe SUBCOMMAND --help`) stands for any.
 2. Every fenced block opened with ```json campaign is a whole campaign file that `fsidoe design` accepts.
 3. Every relative link or image points at a file or directory that exists.
+4. Every key campaigns/schema.json defines (properties at any depth, the names `fixed` and a constraint's
+   coefficients may use, the values of enums) appears in docs/campaign.md in backticks.
 Prints one line per problem (FILE:LINE: what) and exits 1 when there is any.
 """
 import argparse
+import json
 import os
 import re
 import shlex
@@ -163,6 +166,32 @@ def check_links(path):
     return problems
 
 
+def schema_words(node):
+    """Every property name, allowed property name and enum value of a JSON Schema."""
+    words = set()
+    if isinstance(node, dict):
+        words |= set(node.get("properties", {}))
+        for key in ("enum",):
+            words |= {v for v in node.get(key, []) if isinstance(v, str)}
+        words |= {v for v in node.get("propertyNames", {}).get("enum", [])}
+        for value in node.values():
+            words |= schema_words(value)
+    elif isinstance(node, list):
+        for value in node:
+            words |= schema_words(value)
+    return words
+
+
+def check_schema_keys(schema_path, reference):
+    with open(schema_path, encoding="utf-8") as f:
+        words = schema_words(json.load(f))
+    with open(reference, encoding="utf-8") as f:
+        text = f.read()
+    shown = {w.strip('"') for span in INLINE_CODE.finditer(text) for w in re.split(r"[\s.,:{}\[\]()]+", span.group(2))}
+    return [f"{reference}: the schema's `{word}` ({schema_path}) is not described"
+            for word in sorted(words - shown)]
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--fsidoe", required=True)
@@ -170,6 +199,7 @@ def main():
     parser.add_argument("--root", default=".")
     parser.add_argument("files", nargs="*")
     args = parser.parse_args()
+    args.fsidoe, args.fsi_solve = os.path.abspath(args.fsidoe), os.path.abspath(args.fsi_solve)
     files = args.files
     if not files:
         docs = os.path.join(args.root, "docs")
@@ -189,6 +219,9 @@ def main():
             if problem:
                 problems.append(problem)
         problems += check_links(path)
+    reference = os.path.join(args.root, "docs", "campaign.md")
+    if os.path.normpath(reference) in map(os.path.normpath, files):
+        problems += check_schema_keys(os.path.join(args.root, "campaigns", "schema.json"), reference)
     for problem in problems:
         print(problem)
     print(f"{len(files)} files, {checked} commands, {campaigns} campaigns: {len(problems)} problems")
