@@ -7,7 +7,8 @@ Usage: check_docs.py --fsidoe PATH --fsi-solve PATH [--root DIR] [FILE.md ...]
 1. Every command that starts with `fsidoe` or `fsi-solve` (any directory before the name, a `$ ` prompt
    and VAR=value assignments allowed) in a fenced shell block (sh, bash, shell, console), and every inline
    code span that starts so, names real subcommands, and each flag it uses is in that subcommand's --help.
-   In inline spans `[`, `]`, `...` and `\\|` (a table's escaped alternative) are synopsis notation; an
+   docs/architecture.md's inline spans are not checked: it describes internals too, such as the
+   supervisor's hidden `__supervise` argument. In inline spans `[`, `]`, `...` and `\\|` (a table's escaped alternative) are synopsis notation; an
    upper-case placeholder where a subcommand goes (`fsidoe SUBCOMMAND --help`) stands for any.
 2. Every fenced block opened with ```json campaign is a whole campaign file that `fsidoe design` accepts.
 3. Every relative link or image points at a file or directory that exists.
@@ -31,6 +32,7 @@ LINK = re.compile(r"\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
 OPTION_LINE = re.compile(r"^  (-[\w,-]+)(?:\s+([A-Z]+)\b)?")
 NUMBER = re.compile(r"^-?\d+(\.\d*)?([eE][-+]?\d+)?$")
 ASSIGNMENT = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*=")
+INLINE_UNCHECKED = {"architecture.md"}
 VALUE_TYPES = {"TEXT", "INT", "UINT", "FLOAT", "NUMBER"}
 
 
@@ -60,10 +62,16 @@ class Program:
         return self.cache[key]
 
 
-def check_command(words, programs, inline):
-    """None when the command names only real subcommands and flags, else what is wrong."""
+def without_assignments(words):
+    """The command's words after its VAR=value assignments."""
     while words and ASSIGNMENT.match(words[0]):
         words = words[1:]
+    return words
+
+
+def check_command(words, programs, inline):
+    """None when the command names only real subcommands and flags, else what is wrong."""
+    words = without_assignments(words)
     if not words or os.path.basename(words[0]) not in programs:
         return None
     name = os.path.basename(words[0])
@@ -116,7 +124,7 @@ def commands(path):
                             words = part.split()
                         yield number, words, False
                 continue
-            for span in INLINE_CODE.finditer(line):
+            for span in [] if os.path.basename(path) in INLINE_UNCHECKED else INLINE_CODE.finditer(line):
                 yield number, span.group(2).split(), True
 
 
@@ -210,7 +218,7 @@ def main():
     for path in files:
         for number, words, inline in commands(path):
             problem = check_command(words, programs, inline)
-            checked += any(os.path.basename(w) in programs for w in words[:1])
+            checked += any(os.path.basename(w) in programs for w in without_assignments(words)[:1])
             if problem:
                 problems.append(f"{path}:{number}: {problem}")
         for number, text in campaign_blocks(path):
