@@ -14,6 +14,6 @@ foreach(test client events notebook install)
                                          "skipped: no python3 found when CMake configured this build")
     set_tests_properties(python.${test} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: no python3")
   endif()
-  set_tests_properties(python.${test} PROPERTIES TIMEOUT 240 LABELS python SKIP_RETURN_CODE 77
+  set_tests_properties(python.${test} PROPERTIES TIMEOUT 400 LABELS python SKIP_RETURN_CODE 77
                                                  ENVIRONMENT "${python_test_env}")
 endforeach()

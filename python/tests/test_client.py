@@ -395,11 +395,16 @@ def test_submit_watch_pause_resume_cancel_retry(fault_server):
     after = client.campaign(name)["last_event"]
     release.touch()
     done = set()
-    for event in client.events(name, after=after):
-        if event.kind == "point_state" and event.data["state"] == "done":
-            done.add(event.data["point"])
-        if len(done) == 9:
-            break
+    # The server ends a stream after 30 s; on a loaded machine the nine points may take longer: go on
+    # after the last event seen, within an overall bound.
+    deadline = time.monotonic() + 180
+    while len(done) < 9 and time.monotonic() < deadline:
+        for event in client.events(name, after=after):
+            after = event.id
+            if event.kind == "point_state" and event.data["state"] == "done":
+                done.add(event.data["point"])
+            if len(done) == 9:
+                break
     assert client.campaign(name)["counts"]["done"] == 9
 
 
