@@ -91,8 +91,7 @@ Uvlm::Uvlm(int chord_points, int span_points, const UvlmOptions& options, MPI_Co
     throw std::invalid_argument("UvlmOptions: wake_viscosity must not be negative");
   }
   if (options.wake_rows < 0) throw std::invalid_argument("UvlmOptions: wake_rows must not be negative");
-  if (options.wake_fade_rows < 0 ||
-      (options.wake_fade_rows > 0 && options.wake_fade_rows > options.wake_rows))
+  if (options.wake_fade_rows < 0 || options.wake_fade_rows > options.wake_rows)
     throw std::invalid_argument("UvlmOptions: wake_fade_rows must be in [0, wake_rows]");
   if (!options.free_stream.allFinite())
     throw std::invalid_argument("UvlmOptions: free_stream must be finite");

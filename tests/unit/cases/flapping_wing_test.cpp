@@ -140,9 +140,10 @@ std::string bytes(const std::vector<io::HistoryRow>& rows) {
   return out.str();
 }
 
-TEST(FlappingWing, ResumesBitIdentically) {
-  const io::PointSpec spec = io::parse_point(coarse_point(3.78e3, 57.2));
-  const auto straight = run(spec);
+// Runs `spec` straight through, and again with a checkpoint after 17 steps loaded into a fresh wing:
+// the two must end in the same bits. Returns the straight run.
+std::unique_ptr<FlappingWing> expect_bit_identical_resume(const io::PointSpec& spec) {
+  auto straight = run(spec);
   auto first = make_wing(spec);
   for (int i = 0; i < 17; ++i) first->advance();
   std::stringstream state;
@@ -155,6 +156,11 @@ TEST(FlappingWing, ResumesBitIdentically) {
   EXPECT_EQ(resumed->fsi_iterations(), straight->fsi_iterations());
   const Eigen::Matrix3Xd a = resumed->node_displacements(), b = straight->node_displacements();
   EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0);
+  return straight;
+}
+
+TEST(FlappingWing, ResumesBitIdentically) {
+  expect_bit_identical_resume(io::parse_point(coarse_point(3.78e3, 57.2)));
 }
 
 // The co-rotational shell through the same case: it runs a flexible point, resumes bit for bit and stays
@@ -162,19 +168,7 @@ TEST(FlappingWing, ResumesBitIdentically) {
 TEST(FlappingWing, CorotationalShellRunsResumesBitIdenticallyAndNearsTheLinearShell) {
   nlohmann::json point = coarse_point(3.16e2, 31.6);
   point["structure"]["model"] = "corotational_shell";
-  const io::PointSpec spec = io::parse_point(point);
-  const auto straight = run(spec);
-  auto first = make_wing(spec);
-  for (int i = 0; i < 17; ++i) first->advance();
-  std::stringstream state;
-  first->save(state);
-  auto resumed = make_wing(spec);
-  resumed->load(state);
-  while (!resumed->finished()) resumed->advance();
-  EXPECT_TRUE(bytes(resumed->history()) == bytes(straight->history()));
-  EXPECT_EQ(resumed->fsi_iterations(), straight->fsi_iterations());
-  const Eigen::Matrix3Xd a = resumed->node_displacements(), b = straight->node_displacements();
-  EXPECT_EQ(std::memcmp(a.data(), b.data(), sizeof(double) * a.size()), 0);
+  const auto straight = expect_bit_identical_resume(io::parse_point(point));
 
   point["structure"]["model"] = "shell";
   const auto linear = run(io::parse_point(point));

@@ -425,6 +425,15 @@ TEST(Uvlm3d, BadInputIsRefusedWithItsName) {
   UvlmOptions bad;
   bad.wake_core = 0;
   EXPECT_EQ(message([&] { Uvlm(3, 3, bad, MPI_COMM_WORLD); }), "UvlmOptions: wake_core must be positive");
+  UvlmOptions negative_floor;
+  negative_floor.convection_core = -0.01;
+  EXPECT_EQ(message([&] { Uvlm(3, 3, negative_floor, MPI_COMM_WORLD); }),
+            "UvlmOptions: convection_core must not be negative");
+  UvlmOptions fade_beyond;
+  fade_beyond.wake_rows = 4;
+  fade_beyond.wake_fade_rows = 5;
+  EXPECT_EQ(message([&] { Uvlm(3, 3, fade_beyond, MPI_COMM_WORLD); }),
+            "UvlmOptions: wake_fade_rows must be in [0, wake_rows]");
   EXPECT_EQ(message([&] { Uvlm(1, 3, UvlmOptions{}, MPI_COMM_WORLD); }),
             "UvlmOptions: the surface grid needs at least 2 x 2 points, got 1 x 3");
   Uvlm fluid(3, 3, UvlmOptions{}, MPI_COMM_WORLD);
