@@ -19,7 +19,7 @@ namespace fsidoe::cases {
 
 class CoupledStep {
  public:
-  // `interface_size`: the length of the coupled vector x (displacements, then velocities).
+  // `interface_size`: the length of the coupled vector x (the case's interface values).
   CoupledStep(const coupling::CouplingConfig& config, Eigen::Index interface_size);
 
   // Asked before every coupling iteration; true abandons the step with StepInterrupted.

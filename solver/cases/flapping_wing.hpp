@@ -9,14 +9,11 @@
 // rotating frame, the panel forces rotated back and carried by cases::SurfaceMap onto the shell's nodes.
 #pragma once
 
-#include <functional>
 #include <memory>
-#include <optional>
 #include <string>
 #include <vector>
 
-#include "solver/cases/case.hpp"
-#include "solver/cases/coupled_step.hpp"
+#include "solver/cases/coupled_case.hpp"
 #include "solver/cases/surface_map.hpp"
 #include "solver/cases/uvlm_fluid.hpp"
 #include "solver/io/point_file.hpp"
@@ -40,26 +37,16 @@ structure::shell::ZimmermanPlanform wing_planform(double aspect_ratio);
 // The clamped wing's lowest in-vacuo modes (circular frequencies in U_ref / c_m).
 structure::Modes wing_modes(const io::PointSpec& spec, int count);
 
-class FlappingWing final : public Case {
+class FlappingWing final : public CoupledCase {
  public:
   // `fluid` must be a UvlmFluid over spec.fluid.uvlm3d's lattice.
   FlappingWing(const io::PointSpec& spec, std::unique_ptr<UvlmFluid> fluid);
 
   int steps() const override { return steps_; }
-  int step() const override { return static_cast<int>(history_.size()); }
   double dt() const { return dt_; }
 
-  void set_stop_check(std::function<bool()> stop_requested) override {
-    coupled_->set_stop_check(std::move(stop_requested));
-  }
   const io::HistoryRow& advance() override;
-  double last_residual() const override { return coupled_->last_residual(); }
-  long fsi_iterations() const override { return coupled_->fsi_iterations(); }
-  int unconverged_steps() const override { return coupled_->unconverged_steps(); }
-  int retried_steps() const override { return coupled_->retried_steps(); }
-  const std::string& last_retry_reason() const override { return coupled_->last_retry_reason(); }
 
-  const std::vector<io::HistoryRow>& history() const override { return history_; }
   Objectives objectives() const override;
   // "modal": {"f_hz": [4], "f_over_drive": [4]} of this point's shell (f_hz at the study's 10 Hz).
   nlohmann::json result_blocks() const override;
@@ -100,9 +87,7 @@ class FlappingWing final : public Case {
   std::unique_ptr<SurfaceMap> probe_map_;  // shell nodes → the tip and the LE, TE of the 37.5 % section
   std::vector<int> translation_dof_;       // free index of node n's translation d at 3 n + d, −1 where held
   std::unique_ptr<UvlmFluid> fluid_;
-  std::optional<CoupledStep> coupled_;  // the step's coupling: accelerator, counters
-  SurfaceLoads last_loads_;             // of the accepted step (for the fields' pressure jump)
-  std::vector<io::HistoryRow> history_;
+  SurfaceLoads last_loads_;  // of the accepted step (for the fields' pressure jump)
   WingTimings timings_;
 };
 

@@ -6,15 +6,12 @@
 // Dirichlet–Neumann coupling each step on the displacements and velocities of the fluid nodes of the plate.
 #pragma once
 
-#include <functional>
 #include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "solver/cases/case.hpp"
-#include "solver/cases/coupled_step.hpp"
+#include "solver/cases/coupled_case.hpp"
 #include "solver/cases/fluid_model.hpp"
 #include "solver/io/output.hpp"
 #include "solver/io/point_file.hpp"
@@ -23,7 +20,7 @@
 
 namespace fsidoe::cases {
 
-class PlungingAirfoil final : public Case {
+class PlungingAirfoil final : public CoupledCase {
  public:
   PlungingAirfoil(const io::PointSpec& spec, std::unique_ptr<FluidModel> fluid);
 
@@ -31,22 +28,10 @@ class PlungingAirfoil final : public Case {
   static double time_step(const io::PointSpec& spec);
 
   int steps() const override { return steps_; }
-  int step() const override { return static_cast<int>(history_.size()); }
   double dt() const { return dt_; }
 
-  void set_stop_check(std::function<bool()> stop_requested) override {
-    coupled_->set_stop_check(std::move(stop_requested));
-  }
   const io::HistoryRow& advance() override;
-  double last_residual() const override { return coupled_->last_residual(); }
-  long fsi_iterations() const override { return coupled_->fsi_iterations(); }
-  int unconverged_steps() const override { return coupled_->unconverged_steps(); }
-  // Steps whose iterations broke down (the fluid or the beam failed on a trial iterate, or the residual
-  // overflowed) with IQN-ILS reusing earlier steps, and were iterated again without them.
-  int retried_steps() const override { return coupled_->retried_steps(); }
-  const std::string& last_retry_reason() const override { return coupled_->last_retry_reason(); }
 
-  const std::vector<io::HistoryRow>& history() const override { return history_; }
   Objectives objectives() const override;
 
   void save(std::ostream& out) const override;
@@ -68,9 +53,7 @@ class PlungingAirfoil final : public Case {
   std::unique_ptr<structure::TimeIntegrator> integrator_;
   std::unique_ptr<structure::InterfaceMap> map_;
   std::unique_ptr<FluidModel> fluid_;
-  std::optional<CoupledStep> coupled_;  // the step's coupling: accelerator, counters
-  int first_elastic_node_;              // fluid nodes before it are on the rigid part
-  std::vector<io::HistoryRow> history_;
+  int first_elastic_node_;  // fluid nodes before it are on the rigid part
 };
 
 }  // namespace fsidoe::cases
