@@ -84,6 +84,20 @@ class FsiSolve : public ::testing::Test {
     return Child(args, dir_ / "stderr.txt").wait();
   }
 
+  // Runs the point into `out`, sends SIGTERM once `lines` progress lines have come, and waits for it.
+  Finished stopped_after(const fs::path& file, const fs::path& out, int lines) {
+    Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
+    std::string line;
+    for (int i = 0; i < lines; ++i) {
+      if (!child.read_line(line)) {
+        ADD_FAILURE() << "the solver ended after " << i << " of " << lines << " progress lines";
+        break;
+      }
+    }
+    child.signal(SIGTERM);
+    return child.wait();
+  }
+
   static nlohmann::json result(const fs::path& out) {
     return nlohmann::json::parse(slurp(out / "result.json"));
   }
@@ -235,12 +249,8 @@ TEST_F(FsiSolve, SigtermWritesACheckpointAndTheResumedRunEqualsAnUninterruptedOn
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
 
   const fs::path out = dir_ / "stopped";
-  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
   // Stop it a third of the way through (progress comes every other step).
-  std::string line;
-  for (int i = 0; i < 30; ++i) ASSERT_TRUE(child.read_line(line));
-  child.signal(SIGTERM);
-  const Finished stopped = child.wait();
+  const Finished stopped = stopped_after(file, out, 30);
   ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(out / "result.json"));
@@ -378,11 +388,7 @@ TEST_F(FsiSolve, Ns2dSigtermCheckpointsAndTheResumedRunEqualsAnUninterruptedOne)
   EXPECT_GE(r["objectives"]["n_fsi"].get<double>(), 2.0);
 
   const fs::path out = dir_ / "stopped";
-  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
-  std::string line;
-  for (int i = 0; i < 10; ++i) ASSERT_TRUE(child.read_line(line));
-  child.signal(SIGTERM);
-  const Finished stopped = child.wait();
+  const Finished stopped = stopped_after(file, out, 10);
   ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
   EXPECT_NE(stopped.err.find("checkpoint written"), std::string::npos) << stopped.err;
   EXPECT_FALSE(fs::exists(out / "result.json"));
@@ -510,11 +516,7 @@ TEST_F(FsiSolve, FlappingWingSigtermCheckpointsResumesBitIdenticallyAndTwoRanksA
     EXPECT_TRUE(fs::exists(dir_ / "whole" / name)) << name;
 
   const fs::path out = dir_ / "stopped";
-  Child child({FSI_SOLVE, file.string(), "--out", out.string()}, dir_ / "stopped_err.txt");
-  std::string line;
-  for (int i = 0; i < 15; ++i) ASSERT_TRUE(child.read_line(line));
-  child.signal(SIGTERM);
-  const Finished stopped = child.wait();
+  const Finished stopped = stopped_after(file, out, 15);
   ASSERT_EQ(stopped.exit_code, 4) << stopped.err;
   EXPECT_TRUE(fs::exists(out / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(out / "result.json"));
